@@ -1,0 +1,135 @@
+"""Run policies on SensorlessPush tasks and collect the metrics users compare planners by."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import push_env  # noqa: F401  (registers the env)
+
+METRICS = (
+    "pushes",
+    "final_error_m",
+    "mean_lateral_error_m",
+    "max_lateral_error_m",
+    "terminated",
+    "wall_s",
+)
+
+
+@dataclass
+class EpisodeResult:
+    """Metrics of one episode, plus its trajectory for plots."""
+
+    seed: int
+    pushes: int
+    final_error_m: float
+    mean_lateral_error_m: float
+    max_lateral_error_m: float
+    terminated: bool
+    wall_s: float
+    decision_s: float  # wall time spent in the policy's predict, all pushes
+    overlaps: int
+    misses: int
+    unreachable: int
+    true_poses: np.ndarray
+    belief_poses: np.ndarray
+    contacts: np.ndarray
+
+    def metrics(self) -> dict[str, Any]:
+        d = asdict(self)
+        for key in ("true_poses", "belief_poses", "contacts"):
+            d.pop(key)
+        return d
+
+
+def run_episode(env: gym.Env, policy: Any, seed: int, options: dict | None = None) -> EpisodeResult:
+    """Roll out one episode of ``policy`` (anything with SB3's ``predict``) on ``env``."""
+    t0 = time.perf_counter()
+    obs, info = env.reset(seed=seed, options=options)
+    lateral = []
+    overlaps = misses = unreachable = 0
+    decision = 0.0
+    state = None
+    start = np.ones((1,), dtype=bool)
+    while True:
+        t1 = time.perf_counter()
+        action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
+        decision += time.perf_counter() - t1
+        start = np.zeros((1,), dtype=bool)
+        obs, _, terminated, truncated, info = env.step(action)
+        lateral.append(info["lateral_error"])
+        overlaps += info["overlap"]
+        misses += info["missed"]
+        unreachable += not info["reachable"]
+        if terminated or truncated:
+            break
+    hist = env.unwrapped.history
+    return EpisodeResult(
+        seed=seed,
+        pushes=int(info["pushes"]),
+        final_error_m=float(info["final_error"]),
+        mean_lateral_error_m=float(np.mean(lateral)),
+        max_lateral_error_m=float(np.max(lateral)),
+        terminated=bool(terminated),
+        wall_s=time.perf_counter() - t0,
+        decision_s=decision,
+        overlaps=overlaps,
+        misses=misses,
+        unreachable=unreachable,
+        true_poses=hist["true"],
+        belief_poses=hist["belief"],
+        contacts=hist["contacts"],
+    )
+
+
+def evaluate(
+    make_policy: Callable[[gym.Env], Any],
+    env_kwargs: dict[str, Any] | None = None,
+    *,
+    episodes: int = 20,
+    seed: int = 0,
+    progress: bool = True,
+    desc: str = "episodes",
+) -> list[EpisodeResult]:
+    """Run ``episodes`` episodes with seeds ``seed, seed+1, ...`` on one env of the task."""
+    from tqdm.auto import tqdm
+
+    env = gym.make(push_env.ENV_ID, **(env_kwargs or {}))
+    policy = make_policy(env)
+    results = []
+    for k in tqdm(range(episodes), desc=desc, disable=not progress, leave=False):
+        results.append(run_episode(env, policy, seed + k))
+    env.close()
+    return results
+
+
+def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
+    """Mean of each metric, plus median/90th percentile of the final error and a 95% CI."""
+    rows = [r.metrics() for r in results]
+    out: dict[str, Any] = {}
+    for key in METRICS:
+        out[key] = float(np.mean([r[key] for r in rows]))
+    final = np.array([r["final_error_m"] for r in rows])
+    out["final_error_median_m"] = float(np.median(final))
+    out["final_error_p90_m"] = float(np.percentile(final, 90))
+    out["final_error_ci95_m"] = ci95(final)
+    out["success_rate"] = float(np.mean(final <= 0.1))
+    out["decision_ms"] = float(
+        1e3 * sum(r.decision_s for r in results) / max(sum(r.pushes for r in results), 1)
+    )
+    return out
+
+
+def ci95(values: np.ndarray) -> tuple[float, float]:
+    """Normal-approximation 95% confidence interval of the mean."""
+    v = np.asarray(values, dtype=float)
+    if len(v) < 2:
+        return (float(v.mean()), float(v.mean()))
+    half = 1.96 * v.std(ddof=1) / np.sqrt(len(v))
+    return (float(v.mean() - half), float(v.mean() + half))

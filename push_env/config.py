@@ -1,0 +1,173 @@
+"""Configuration of a SensorlessPush task: one frozen dataclass, validated once.
+
+Every keyword of ``gym.make("SensorlessPush-v0", ...)`` is a field here; an unknown keyword is
+a ``TypeError`` from the dataclass and a bad value a ``ValueError`` naming it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from push_env import constants as C
+
+SHAPE_NAMES = ("box", "triangle", "z_shape")
+PATH_NAMES = ("s_curve", "straight", "arc")
+OBSERVATIONS = ("belief", "true")
+BELIEF_MODELS = ("paper", "limit_surface")
+TRANSITS = ("teleport", "unicycle")
+ACTION_TYPES = ("continuous", "discrete")
+LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
+
+
+def _as_points(value: Any, what: str, min_points: int) -> tuple[tuple[float, float], ...]:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(
+            f"{what} must be a name or a list of (x, y) points, got {value!r}"
+        ) from exc
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(
+            f"{what} must be a list of (x, y) points, got shape {arr.shape}: {value!r}"
+        )
+    if len(arr) < min_points:
+        raise ValueError(f"{what} needs at least {min_points} points, got {len(arr)}: {value!r}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} has a non-finite coordinate: {value!r}")
+    return tuple((float(x), float(y)) for x, y in arr)
+
+
+def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a number, got {value!r}") from exc
+    ok = math.isfinite(v) and (v >= 0 if allow_zero else v > 0)
+    if not ok:
+        bound = "non-negative" if allow_zero else "positive"
+        raise ValueError(f"{name} must be {bound} and finite, got {value!r}")
+    return v
+
+
+def _choice(name: str, value: Any, options: Sequence[str]) -> str:
+    if value not in options:
+        raise ValueError(f"{name} must be one of {list(options)}, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class PushTaskConfig:
+    """A task: object, path, physics, and what the robot senses. SI units.
+
+    Defaults are the paper's main experiment: the 0.7 m box along the 4 m S-curve with
+    0.18 m pushes on a mu = 0.35 floor, sensorless.
+    """
+
+    shape: str | tuple[tuple[float, float], ...] = "box"
+    path: str | tuple[tuple[float, float], ...] = "s_curve"
+    step_size: float = C.STEP_SIZE  # [m]
+    floor_friction: float = C.FLOOR_FRICTION  # [-]
+    contact_friction: float = C.CONTACT_FRICTION  # [-]
+    mass: float = C.OBJECT_MASS  # [kg]
+    max_pushes: int = C.MAX_PUSHES
+    start_noise: tuple[float, float] = C.START_NOISE  # [m, rad] std of the true start pose error
+    observation: str = "belief"
+    belief_model: str = "paper"
+    transit: str = "teleport"
+    safety_margin: float = C.SAFETY_MARGIN  # [m]
+    push_length_action: bool = False
+    action_type: str = "continuous"
+    n_actions: int = 64
+    lateral_weight: float = 1.0  # reward penalty per metre of lateral error, per push
+    unreachable_penalty: float = 0.5  # reward penalty for a contact the pusher cannot reach
+    goal_tolerance: float | None = None  # [m] default: half a step
+    lookahead: tuple[float, ...] = LOOKAHEAD
+    randomize: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        if isinstance(self.shape, str):
+            _choice("shape", self.shape, SHAPE_NAMES)
+        else:
+            set_(self, "shape", _as_points(self.shape, "shape", 3))
+        if isinstance(self.path, str):
+            _choice("path", self.path, PATH_NAMES)
+        else:
+            set_(self, "path", _as_points(self.path, "path", 2))
+        set_(self, "step_size", _positive("step_size", self.step_size))
+        set_(
+            self,
+            "floor_friction",
+            _positive("floor_friction", self.floor_friction, allow_zero=True),
+        )
+        set_(
+            self,
+            "contact_friction",
+            _positive("contact_friction", self.contact_friction, allow_zero=True),
+        )
+        set_(self, "mass", _positive("mass", self.mass))
+        if isinstance(self.max_pushes, bool) or not isinstance(self.max_pushes, int | np.integer):
+            raise ValueError(f"max_pushes must be a positive integer, got {self.max_pushes!r}")
+        if self.max_pushes < 1:
+            raise ValueError(f"max_pushes must be a positive integer, got {self.max_pushes!r}")
+        set_(self, "max_pushes", int(self.max_pushes))
+        noise = self.start_noise
+        if np.ndim(noise) == 0:
+            raise ValueError(
+                f"start_noise must be a pair (position std [m], angle std [rad]), got {noise!r}"
+            )
+        if len(noise) != 2:
+            raise ValueError(f"start_noise must have 2 entries, got {noise!r}")
+        set_(
+            self,
+            "start_noise",
+            (
+                _positive("start_noise[0]", noise[0], allow_zero=True),
+                _positive("start_noise[1]", noise[1], allow_zero=True),
+            ),
+        )
+        _choice("observation", self.observation, OBSERVATIONS)
+        _choice("belief_model", self.belief_model, BELIEF_MODELS)
+        _choice("transit", self.transit, TRANSITS)
+        _choice("action_type", self.action_type, ACTION_TYPES)
+        set_(self, "safety_margin", _positive("safety_margin", self.safety_margin, allow_zero=True))
+        if not isinstance(self.n_actions, int | np.integer) or self.n_actions < 2:
+            raise ValueError(f"n_actions must be an integer >= 2, got {self.n_actions!r}")
+        set_(
+            self,
+            "lateral_weight",
+            _positive("lateral_weight", self.lateral_weight, allow_zero=True),
+        )
+        set_(
+            self,
+            "unreachable_penalty",
+            _positive("unreachable_penalty", self.unreachable_penalty, allow_zero=True),
+        )
+        if self.goal_tolerance is not None:
+            set_(self, "goal_tolerance", _positive("goal_tolerance", self.goal_tolerance))
+        look = tuple(_positive("lookahead", d, allow_zero=True) for d in self.lookahead)
+        if not look:
+            raise ValueError(f"lookahead needs at least one distance, got {self.lookahead!r}")
+        set_(self, "lookahead", look)
+        if not isinstance(self.randomize, dict):
+            raise ValueError(f"randomize must be a dict, got {self.randomize!r}")
+
+    @property
+    def tolerance(self) -> float:
+        """[m] distance from the path's end at which the observed pose counts as arrived."""
+        return self.step_size / 2 if self.goal_tolerance is None else self.goal_tolerance
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (JSON/YAML friendly)."""
+        d = asdict(self)
+        for key in ("shape", "path"):
+            if not isinstance(d[key], str):
+                d[key] = [list(p) for p in d[key]]
+        d["start_noise"] = list(d["start_noise"])
+        d["lookahead"] = list(d["lookahead"])
+        return d

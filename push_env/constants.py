@@ -1,0 +1,43 @@
+"""Physical and algorithmic constants, each named once with its source. SI units."""
+
+from __future__ import annotations
+
+import math
+
+# --- Environment of the push -------------------------------------------------------------
+GRAVITY = 9.81  # [m/s^2] standard gravity
+FLOOR_FRICTION = (
+    0.35  # [-] object-floor Coulomb coefficient: paper IV.C.1 (Gazebo, "wooden surfaces")
+)
+CONTACT_FRICTION = 0.35  # [-] pusher-object coefficient: paper IV.C.1 sets all frictions to 0.35
+OBJECT_MASS = 5.0  # [kg] the box mass used for the measurements in shared/reference/mechanics.md
+
+# --- Robot (TurtleBot 2, paper IV.C.2) ----------------------------------------------------
+PUSHER_RADIUS = 0.177  # [m] TurtleBot 2 base radius (Kobuki spec: 354 mm diameter)
+PUSH_SPEED = 0.2  # [m/s] pushing speed used in mechanics.md section 3
+ROBOT_MAX_SPEED = 0.7  # [m/s] Kobuki maximum translational speed (spec sheet)
+ROBOT_MAX_TURN_RATE = 3.0  # [rad/s] Kobuki maximum rotational speed (spec sheet, about 180 deg/s)
+CONTROLLER_GAINS = (
+    3.0,
+    2.4,
+    2.4,
+)  # [-] k1, k2, k3 of the outer-loop tracking controller: paper III.D
+
+# --- Planning (paper III) -----------------------------------------------------------------
+STEP_SIZE = 0.18  # [m] constant push length: paper III.B
+N_CANDIDATES = 1000  # [-] contact points sampled on the perimeter: paper III.A
+SAFETY_MARGIN = 0.1  # [m] clearance beyond the pusher radius around the object: issue 3 default
+
+# --- Episode ------------------------------------------------------------------------------
+MAX_PUSHES = 300  # [-] truncation; the paper needs 91 pushes at 0.18 m (IV.A)
+START_NOISE = (0.01, math.radians(1.0))  # [m, rad] std of hand placement error (issue 2)
+
+# --- Simulation (pymunk), measured in mechanics.md section 3 --------------------------------
+DT = 1.0 / 120.0  # [s] physics substep; 60 Hz changes a push's rotation by < 0.1 deg
+SOLVER_ITERATIONS = 10  # [-] pymunk solver iterations used for the measurements
+COLLISION_SLOP = 1e-3  # [m] pymunk's default 0.1 is 10 cm in SI units
+MIN_FRICTION_CELLS = 16  # [-] floor-friction joints per object, at least (issue 2)
+REST_SPEED = (
+    1e-4  # [m/s] below this linear speed (and REST_SPEED / 0.1 m angular) the object is at rest
+)
+MAX_SETTLE_TIME = 2.0  # [s] cap on the simulated settling time after a push

@@ -1,0 +1,412 @@
+"""The Gymnasium face of the push world: spaces, belief, reward, episode."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from push_env.config import PushTaskConfig
+from push_env.geometry import Polygon, make_shape, rotate_vectors, to_local, to_world
+from push_env.models import PushModel, make_model
+from push_env.paths import Path, make_path
+from push_env.transit import UnicycleParams, reference_trajectory, shortest_path_around
+from push_env.world import PushResult, PushWorld, WorldParams
+
+OBS_POSITION_BOUND = 50.0  # [m] observation clip for positions (far beyond any task)
+
+
+class SensorlessPushEnv(gym.Env):
+    """Push an object along a path with a disc robot that cannot see the object.
+
+    One ``step`` is one push. The robot knows the object's shape and the path, and where it
+    placed the object at the start (up to ``start_noise``). After that it only knows the pushes
+    it made, and believes the object is where its motion model (the paper's Eq. 1/2 by default)
+    predicts. The simulated object, in a pymunk world with Coulomb floor friction, goes where
+    physics takes it.
+
+    ## Action Space
+    ``Box(-1, 1, (1,), float32)``: ``s = (a + 1) / 2`` is the contact point as a fraction of the
+    object's perimeter, counter-clockwise from its first vertex; the push goes along the inward
+    normal of that edge by ``step_size``. With ``push_length_action=True`` the space is
+    ``Box(-1, 1, (2,))`` and the push length is ``step_size * (a[1] + 1) / 2`` (at least 1 mm).
+    With ``action_type="discrete"`` it is ``Discrete(n_actions)``: contact ``(k + 0.5) / n``.
+
+    ## Observation Space
+    ``Box(float32)`` of ``6 + 2 K`` values, for the *observed* pose (the belief by default, the
+    simulated pose with ``observation="true"``), K = ``len(lookahead)``:
+
+    | index | meaning |
+    |---|---|
+    | 0, 1 | observed CoM x, y in the world [m] |
+    | 2, 3 | cos, sin of the observed orientation |
+    | 4 .. 3+2K | path points ``lookahead`` metres beyond the projection, in the object frame [m] |
+    | 4+2K, 5+2K | unit path tangent at the projection, in the object frame |
+    | 6+2K | progress along the path / path length |
+    | 7+2K | pushes made / ``max_pushes`` |
+
+    (So the size is ``8 + 2 K``: 18 with the default five look-ahead distances.)
+
+    ## Rewards
+    Per push: ``progress`` (metres the *true* CoM advanced along the path) minus
+    ``lateral_weight`` times the true CoM's distance from the path, minus
+    ``unreachable_penalty`` if the chosen contact cannot be reached by the pusher disc. The terms
+    are in ``info["reward_terms"]``.
+
+    ## Starting State
+    The robot believes the CoM is at the path's first point with orientation 0 (or at
+    ``options["pose"]``); the true pose differs by Gaussian noise of std ``start_noise``
+    (or is ``options["true_pose"]``).
+
+    ## Episode End
+    Terminated when the *observed* pose is within ``goal_tolerance`` (half a step by default) of
+    the path's end or past it, so that the true pose never leaks into a sensorless episode.
+    Truncated after ``max_pushes`` pushes. ``info["final_error"]`` is then the distance from the
+    true CoM to the path's end.
+
+    ## Arguments
+    All fields of :class:`push_env.config.PushTaskConfig`, plus ``render_mode``
+    (``"rgb_array"`` or ``"human"``).
+
+    ## Version History
+    - v0: initial release.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']} or None, "
+                f"got {render_mode!r}"
+            )
+        self.config = cfg = PushTaskConfig(**kwargs)
+        self.render_mode = render_mode
+        self.polygon: Polygon = make_shape(cfg.shape)
+        self.path: Path = make_path(cfg.path)
+        self.world_params = WorldParams(
+            floor_friction=cfg.floor_friction,
+            contact_friction=cfg.contact_friction,
+            mass=cfg.mass,
+        )
+        self.model: PushModel = make_model(
+            cfg.belief_model,
+            friction_radius=self.polygon.friction_radius,
+            contact_friction=cfg.contact_friction,
+        )
+        if cfg.action_type == "discrete":
+            self.action_space = spaces.Discrete(cfg.n_actions)
+        else:
+            n = 2 if cfg.push_length_action else 1
+            self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
+        k = len(cfg.lookahead)
+        b = OBS_POSITION_BOUND
+        high = np.array([b, b, 1, 1] + [b] * (2 * k) + [1, 1, 1, 1], dtype=np.float32)
+        low = -high
+        low[-2:] = 0.0
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self._lookahead = np.asarray(cfg.lookahead, dtype=float)
+        self._bound_radius = float(np.max(np.hypot(*self.polygon.vertices.T)))
+        r = self.world_params.pusher_radius
+        self._safety_local = self.polygon.outline(r + cfg.safety_margin)
+        self._unicycle = UnicycleParams()
+        self._reachable_cache: dict[float, bool] = {}
+        self.world: PushWorld | None = None
+        self._viewer = None
+
+    # ------------------------------------------------------------------ helpers
+    def contact_of(self, action: Any) -> tuple[float, float]:
+        """(perimeter fraction s, push length) of an action; ValueError on a bad action."""
+        cfg = self.config
+        if cfg.action_type == "discrete":
+            k = int(np.asarray(action).reshape(-1)[0]) if np.ndim(action) else int(action)
+            if not 0 <= k < cfg.n_actions:
+                raise ValueError(f"action must be in [0, {cfg.n_actions}), got {action!r}")
+            return (k + 0.5) / cfg.n_actions, cfg.step_size
+        a = np.asarray(action, dtype=float).reshape(-1)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {action!r}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be finite, got {action!r}")
+        a = np.clip(a, -1.0, 1.0)
+        s = float((a[0] + 1.0) / 2.0) % 1.0
+        length = cfg.step_size
+        if cfg.push_length_action:
+            length = max(cfg.step_size * float(a[1] + 1.0) / 2.0, 1e-3)
+        return s, length
+
+    def _is_reachable(self, s: float) -> bool:
+        if self.polygon.is_convex:
+            return True
+        hit = self._reachable_cache.get(s)
+        if hit is None:
+            hit = bool(self.polygon.reachable(s, self.world_params.pusher_radius))
+            self._reachable_cache[s] = hit
+        return hit
+
+    def _observe(self, pose: np.ndarray) -> np.ndarray:
+        path = self.path
+        progress, _, closest = path.project(pose[:2])
+        ahead = path.point_at(progress + self._lookahead)
+        local = to_local(pose, ahead)
+        tangent = rotate_vectors(-pose[2], path.tangent_at(progress))
+        obs = np.concatenate(
+            [
+                pose[:2],
+                [np.cos(pose[2]), np.sin(pose[2])],
+                local.reshape(-1),
+                np.reshape(tangent, -1),
+                [progress / path.length, self._pushes / self.config.max_pushes],
+            ]
+        )
+        return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
+            np.float32
+        )
+
+    @property
+    def observed_pose(self) -> np.ndarray:
+        return self.true_pose if self.config.observation == "true" else self.belief_pose
+
+    @property
+    def true_pose(self) -> np.ndarray:
+        assert self.world is not None, "call reset() first"
+        return self.world.pose
+
+    def _clear_point(self, pose: np.ndarray, point: np.ndarray, outward: np.ndarray) -> np.ndarray:
+        """First point from ``point`` along ``outward`` where the robot disc keeps the safety
+        margin from the object believed at ``pose``."""
+        need = self.world_params.pusher_radius + self.config.safety_margin
+        steps = np.arange(0.0, 2.0 + 1e-9, 0.01)[:, None]  # [m] 1 cm resolution
+        candidates = point + steps * outward
+        dist = self.polygon.distance(to_local(pose, candidates))
+        ok = np.flatnonzero(dist >= need - 1e-6)
+        return candidates[ok[0] if len(ok) else -1] + 1e-6 * outward
+
+    def _unicycle_push(self, contact: np.ndarray, normal: np.ndarray, length: float) -> PushResult:
+        """Transit around the believed safety margin, approach along the normal, push, back off.
+
+        The robot plans with its belief: the safety polygon is the believed outline grown by
+        the pusher radius plus ``safety_margin``; the shortest path around it (a visibility
+        graph) leads to where the contact's normal line leaves the margin. Then it pushes along
+        the normal until ``length`` past first contact (its bumper), and backs off until clear
+        of the margin around the pose its model predicts.
+        """
+        world, p, _cfg = self.world, self.world_params, self.config
+        belief = self.belief_pose
+        pose0 = world.pose
+        safety = to_world(belief, self._safety_local)
+        goal = self._clear_point(belief, contact - normal * p.pusher_radius, -normal)
+        robot = world.robot_state
+        heading = float(np.arctan2(normal[1], normal[0]))
+        waypoints = shortest_path_around(safety, robot[:2], goal)
+        ref = reference_trajectory(
+            waypoints, self._unicycle.cruise_speed, p.dt, heading, initial_heading=robot[2]
+        )
+        transit_states, transit_contact = world.drive(ref, self._unicycle)
+        start = world.robot_state
+        reach = float(np.hypot(*(goal - contact))) + p.approach_gap + 2 * length
+        touch = world.sweep_distance(start[:2], normal, reach)
+        travel = reach - length if touch is None else touch + length
+        end = start[:2] + normal * travel
+        ref = reference_trajectory(
+            np.array([start[:2], end]), p.push_speed, p.dt, initial_heading=heading
+        )
+        push_states, _ = world.drive(ref, self._unicycle)
+        predicted = self.model.predict(belief, *self._last_contact_local, length)
+        back_to = self._clear_point(predicted, world.robot_state[:2], -normal)
+        ref = _reverse_reference(world.robot_state[:2], back_to, heading, p.push_speed, p.dt)
+        back_states, _ = world.drive(ref, self._unicycle)
+        settle = world.settle()
+        substeps = len(transit_states) + len(push_states) + len(back_states) + settle
+        path = np.concatenate([transit_states, push_states, back_states])[:, :2]
+        return PushResult(
+            pose_before=pose0,
+            pose_after=world.pose,
+            pusher_start=start[:2],
+            pusher_end=push_states[-1, :2],
+            touched=touch is not None,
+            overlap=False,
+            missed=touch is None,
+            travel=travel,
+            pushed=length if touch is not None else 0.0,
+            substeps=substeps,
+            sim_time=substeps * p.dt,
+            robot_path=path,
+            transit_contact=transit_contact,
+        )
+
+    def _make_world(self) -> PushWorld:
+        return PushWorld(self.polygon, self.world_params)
+
+    def _info(self, result: PushResult | None, **extra: Any) -> dict[str, Any]:
+        true = self.true_pose
+        progress, lateral, _ = self.path.project(true[:2])
+        info: dict[str, Any] = {
+            "true_pose": true,
+            "belief_pose": self.belief_pose.copy(),
+            "progress": float(progress),
+            "lateral_error": float(abs(lateral)),
+            "pushes": self._pushes,
+            "overlap": bool(result.overlap) if result else False,
+            "missed": bool(result.missed) if result else False,
+            "sim_time": float(result.sim_time) if result else 0.0,
+            "substeps": int(result.substeps) if result else 0,
+        }
+        if self.config.transit == "unicycle":
+            info["robot_path"] = result.robot_path if result else np.zeros((0, 2))
+            info["transit_contact"] = bool(result.transit_contact) if result else False
+        info.update(extra)
+        return info
+
+    # ------------------------------------------------------------------ API
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = set(options) - {"pose", "true_pose"}
+        if unknown:
+            raise ValueError(f"unknown reset options {sorted(unknown)}; known: pose, true_pose")
+        cfg = self.config
+        belief = np.array([*self.path.start, 0.0], dtype=float)
+        if "pose" in options:
+            belief = _pose_option("pose", options["pose"])
+        sxy, sth = cfg.start_noise
+        noise = self.np_random.normal(size=3) * np.array([sxy, sxy, sth])
+        true = belief + noise
+        if "true_pose" in options:
+            true = _pose_option("true_pose", options["true_pose"])
+        self.world = self._make_world()
+        self.world.set_pose(true)
+        self.belief_pose = belief
+        if cfg.transit == "unicycle":  # the robot starts behind the object, facing +x
+            behind = self._bound_radius + self.world_params.pusher_radius + cfg.safety_margin + 0.1
+            self.world.place_robot(np.array([belief[0] - behind, belief[1], 0.0]))
+        self._pushes = 0
+        self._progress = float(self.path.project(true[:2])[0])
+        self._history: dict[str, list] = {
+            "true": [self.true_pose],
+            "belief": [belief.copy()],
+            "contacts": [],
+        }
+        obs = self._observe(self.observed_pose)
+        info = self._info(None, contact_point=np.full(2, np.nan), reachable=True)
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self.world is None:
+            raise RuntimeError("call reset() before step()")
+        cfg = self.config
+        s, length = self.contact_of(action)
+        point, normal, _ = self.polygon.point_at(s)
+        self._last_contact_local = (point, normal)
+        belief = self.belief_pose
+        contact_world = to_world(belief, point)
+        reachable = self._is_reachable(s)
+        result: PushResult | None = None
+        if reachable:
+            n_world = rotate_vectors(belief[2], normal)
+            start = contact_world - n_world * (
+                self.world_params.pusher_radius + self.world_params.approach_gap
+            )
+            if cfg.transit == "unicycle":
+                result = self._unicycle_push(contact_world, n_world, length)
+            else:
+                result = self.world.push(start, n_world, length)
+            self.belief_pose = np.asarray(self.model.predict(belief, point, normal, length))
+        self._pushes += 1
+        true = self.true_pose
+        progress, lateral, _ = self.path.project(true[:2])
+        terms = {
+            "progress": float(progress - self._progress),
+            "lateral": -cfg.lateral_weight * float(abs(lateral)),
+            "unreachable": 0.0 if reachable else -cfg.unreachable_penalty,
+        }
+        self._progress = float(progress)
+        reward = float(sum(terms.values()))
+        observed = self.observed_pose
+        obs_progress = float(self.path.project(observed[:2])[0])
+        to_end = float(np.hypot(*(observed[:2] - self.path.end)))
+        terminated = bool(to_end <= cfg.tolerance or obs_progress >= self.path.length - 1e-9)
+        truncated = bool(not terminated and self._pushes >= cfg.max_pushes)
+        self._history["true"].append(true)
+        self._history["belief"].append(self.belief_pose.copy())
+        self._history["contacts"].append(contact_world)
+        info = self._info(
+            result, contact_point=contact_world, reachable=reachable, reward_terms=terms
+        )
+        if terminated or truncated:
+            info["final_error"] = float(np.hypot(*(true[:2] - self.path.end)))
+        if self.render_mode == "human":
+            self.render()
+        return self._observe(observed), reward, terminated, truncated, info
+
+    # ------------------------------------------------------------------ rendering
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode to make()")
+            return None
+        from push_env import render as R
+
+        frame = R.render_frame(
+            object_outline=to_world(self.true_pose, self.polygon.vertices),
+            belief_outline=to_world(self.belief_pose, self.polygon.vertices),
+            pusher=None,
+            pusher_radius=self.world_params.pusher_radius,
+            path=self.path.waypoints,
+            contacts=np.array(self._history["contacts"]).reshape(-1, 2),
+            com_trail=np.array(self._history["true"])[:, :2],
+            belief_trail=np.array(self._history["belief"])[:, :2],
+            bounds=self._bounds(),
+        )
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._viewer is None:
+            self._viewer = R.HumanViewer()
+        self._viewer.show(frame)
+        return None
+
+    def _bounds(self) -> tuple[float, float, float, float]:
+        w = self.path.waypoints
+        pad = 1.0
+        x0, y0 = w.min(axis=0) - pad
+        x1, y1 = w.max(axis=0) + pad
+        half = max(x1 - x0, y1 - y0) / 2
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        return (cx - half, cx + half, cy - half, cy + half)
+
+    @property
+    def history(self) -> dict[str, np.ndarray]:
+        """Poses and contacts of the episode so far, for plots."""
+        return {k: np.array(v) for k, v in self._history.items()}
+
+    def close(self) -> None:
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+
+def _pose_option(name: str, value: Any) -> np.ndarray:
+    pose = np.asarray(value, dtype=float).reshape(-1)
+    if pose.shape != (3,) or not np.all(np.isfinite(pose)):
+        raise ValueError(f"options[{name!r}] must be a finite [x, y, theta], got {value!r}")
+    return pose
+
+
+def _reverse_reference(
+    start: np.ndarray, end: np.ndarray, heading: float, speed: float, dt: float
+) -> np.ndarray:
+    """Reference rows [x, y, theta, v, w] for backing straight from ``start`` to ``end`` while
+    facing ``heading`` (the robot reverses away from the object it just pushed)."""
+    dist = float(np.hypot(*(end - start)))
+    n = max(1, int(np.ceil(dist / (speed * dt))))
+    k = np.arange(n + 1)[:, None] / n
+    ref = np.zeros((n + 1, 5))
+    ref[:, :2] = start + k * (end - start)
+    ref[:, 2] = heading
+    ref[:-1, 3] = -dist / (n * dt)
+    return ref
