@@ -146,9 +146,10 @@ class SensorlessPushEnv(gym.Env):
             self._reachable_cache[s] = hit
         return hit
 
-    def _observe(self, pose: np.ndarray) -> np.ndarray:
+    def _observe(self, pose: np.ndarray, progress: float | None = None) -> np.ndarray:
         path = self.path
-        progress, _, closest = path.project(pose[:2])
+        if progress is None:
+            progress = float(path.project(pose[:2])[0])
         ahead = path.point_at(progress + self._lookahead)
         local = to_local(pose, ahead)
         tangent = rotate_vectors(-pose[2], path.tangent_at(progress))
@@ -240,9 +241,14 @@ class SensorlessPushEnv(gym.Env):
     def _make_world(self) -> PushWorld:
         return PushWorld(self.polygon, self.world_params)
 
-    def _info(self, result: PushResult | None, **extra: Any) -> dict[str, Any]:
-        true = self.true_pose
-        progress, lateral, _ = self.path.project(true[:2])
+    def _info(
+        self,
+        result: PushResult | None,
+        true: np.ndarray,
+        progress: float,
+        lateral: float,
+        **extra: Any,
+    ) -> dict[str, Any]:
         info: dict[str, Any] = {
             "true_pose": true,
             "belief_pose": self.belief_pose.copy(),
@@ -285,14 +291,22 @@ class SensorlessPushEnv(gym.Env):
             behind = self._bound_radius + self.world_params.pusher_radius + cfg.safety_margin + 0.1
             self.world.place_robot(np.array([belief[0] - behind, belief[1], 0.0]))
         self._pushes = 0
-        self._progress = float(self.path.project(true[:2])[0])
+        progress, lateral, _ = self.path.project(true[:2])
+        self._progress = float(progress)
         self._history: dict[str, list] = {
             "true": [self.true_pose],
             "belief": [belief.copy()],
             "contacts": [],
         }
         obs = self._observe(self.observed_pose)
-        info = self._info(None, contact_point=np.full(2, np.nan), reachable=True)
+        info = self._info(
+            None,
+            self.true_pose,
+            progress,
+            lateral,
+            contact_point=np.full(2, np.nan),
+            reachable=True,
+        )
         if self.render_mode == "human":
             self.render()
         return obs, info
@@ -329,7 +343,10 @@ class SensorlessPushEnv(gym.Env):
         self._progress = float(progress)
         reward = float(sum(terms.values()))
         observed = self.observed_pose
-        obs_progress = float(self.path.project(observed[:2])[0])
+        if cfg.observation == "true":
+            obs_progress = float(progress)
+        else:
+            obs_progress = float(self.path.project(observed[:2])[0])
         to_end = float(np.hypot(*(observed[:2] - self.path.end)))
         terminated = bool(to_end <= cfg.tolerance or obs_progress >= self.path.length - 1e-9)
         truncated = bool(not terminated and self._pushes >= cfg.max_pushes)
@@ -337,13 +354,19 @@ class SensorlessPushEnv(gym.Env):
         self._history["belief"].append(self.belief_pose.copy())
         self._history["contacts"].append(contact_world)
         info = self._info(
-            result, contact_point=contact_world, reachable=reachable, reward_terms=terms
+            result,
+            true,
+            progress,
+            lateral,
+            contact_point=contact_world,
+            reachable=reachable,
+            reward_terms=terms,
         )
         if terminated or truncated:
             info["final_error"] = float(np.hypot(*(true[:2] - self.path.end)))
         if self.render_mode == "human":
             self.render()
-        return self._observe(observed), reward, terminated, truncated, info
+        return self._observe(observed, obs_progress), reward, terminated, truncated, info
 
     # ------------------------------------------------------------------ rendering
     def render(self) -> np.ndarray | None:

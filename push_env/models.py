@@ -224,23 +224,19 @@ def _to_world(
         s0: Any = math.sin(b.th)
     else:
         c0, s0 = np.cos(b.th), np.sin(b.th)
-    np.multiply(bx, c0, out=tmp)
-    np.multiply(by, s0, out=tmp2)
-    np.subtract(tmp, tmp2, out=tmp)
-    np.add(tmp, b.px, out=out[:, 0])
-    np.multiply(bx, s0, out=tmp)
-    np.multiply(by, c0, out=tmp2)
-    np.add(tmp, tmp2, out=tmp)
-    np.add(tmp, b.py, out=out[:, 1])
-    th = np.add(rot, b.th, out=tmp)  # wrap_angle, in place, same arithmetic as _wrap_scalar
-    np.add(th, _PI, out=tmp2)
-    np.divide(tmp2, _TWO_PI, out=tmp2)
-    np.floor(tmp2, out=tmp2)
-    np.multiply(tmp2, _TWO_PI, out=tmp2)
-    np.subtract(th, tmp2, out=out[:, 2])
-    high = out[:, 2] >= _PI
-    if high.any():
-        out[high, 2] -= _TWO_PI
+    mul, add = np.multiply, np.add
+    mul(bx, c0, tmp)
+    mul(by, s0, tmp2)
+    np.subtract(tmp, tmp2, tmp)
+    add(tmp, b.px, out[:, 0])
+    mul(bx, s0, tmp)
+    mul(by, c0, tmp2)
+    add(tmp, tmp2, tmp)
+    add(tmp, b.py, out[:, 1])
+    th = add(rot, b.th, tmp)
+    if th.min() < -_PI or th.max() >= _PI:  # wrap_angle (identity on [-pi, pi), so skippable)
+        th = wrap_angle(th)
+    out[:, 2] = th
     if moving is not None and not moving.all():
         still = np.flatnonzero(~moving)
         for col, value in enumerate((b.px, b.py, b.th)):
@@ -477,19 +473,24 @@ class LimitSurfaceModel:
         a += mul(ry, ny)  # contact: normal coordinate r.n (fixed) ...
         s = mul(ry, nx)
         s -= mul(rx, ny)  # ... and tangential coordinate r.t (slides)
-        cp0 = mul(dx, nx)
-        cp0 += mul(dy, ny)  # push direction in the face frame, unit at the start
-        sp0 = mul(dy, nx)
-        sp0 -= mul(dx, ny)
-        moving = cp0 > 0.0
-        if not isinstance(b.length, float):
+        along = normal is None  # pushing along the normal: q = (1, 0) exactly
+        if along:
+            cp0, sp0 = np.ones(n), np.zeros(n)
+            moving = cp0 > 0.0
+        else:
+            cp0 = mul(dx, nx)
+            cp0 += mul(dy, ny)  # push direction in the face frame, unit at the start
+            sp0 = mul(dy, nx)
+            sp0 -= mul(dx, ny)
+            moving = cp0 > 0.0
+        scalar_len = isinstance(b.length, float)
+        if not scalar_len:
             moving &= b.length > 0.0
         a_abs = np.abs(a)
         if mu * float(a_abs.max()) >= 2.0 * c:
             self._check_reach(float(a_abs[moving].max(initial=0.0)))
         # hv: this piece's push length over |q|; the formulas below are of degree 1 in q
-        hv = div(b.length, k) if isinstance(b.length, float) else div(b.length, float(k))
-        hv = np.where(moving, hv, 0.0)
+        hv = np.where(moving, b.length / k, 0.0)
         cp = cp0.copy()
         sp = sp0.copy()
         kk = mul(a, a)
@@ -501,47 +502,50 @@ class LimitSurfaceModel:
         c2a, half, one = np.array(c2), np.array(0.5), np.array(1.0)
         maximum, minimum, square = np.maximum, np.minimum, np.square
         for step in range(k):
-            mul(a, s, out=as_)
-            square(s, out=s2c)
-            add(s2c, c2a, out=s2c)  # c^2 + s^2
-            mul(as_, cp, out=num)
-            mul(s2c, sp, out=tmp)
-            add(num, tmp, out=num)  # D f_t of the sticking force
-            mul(kk, cp, out=den)
-            mul(as_, sp, out=tmp)
-            add(den, tmp, out=den)  # D f_n of the sticking force
-            maximum(den, tiny, out=g)
-            div(num, g, out=g)
-            minimum(g, hi, out=g)
-            maximum(g, lo, out=g)  # f_t / f_n, clipped to the friction cone
-            mul(as_, g, out=den2)
-            sub(s2c, den2, out=den2)  # c^2 * normal contact velocity of the force (1, g)
-            div(hv, den2, out=inv)
-            mul(a, g, out=w)
-            sub(w, s, out=w)
-            mul(w, cp, out=w)
-            mul(w, inv, out=w)  # body rotation of this piece
-            mul(g, den, out=tmp)
-            sub(num, tmp, out=tmp)
-            mul(tmp, inv, out=tmp)
-            add(s, tmp, out=s)  # slide along the face (0 when sticking)
-            mul(cp, w, out=tmp)
-            mul(sp, w, out=num)
-            add(cp, num, out=cp)
-            sub(sp, tmp, out=sp)  # q <- q (1 - i w)
-            square(w, out=t2)
-            mul(t2, half, out=t2)
-            add(t2, one, out=t2)
-            div(hv, t2, out=hv)  # |q| grew by sqrt(1 + w^2) = 1 + w^2/2 + O(w^4)
+            mul(a, s, as_)
+            square(s, s2c)
+            add(s2c, c2a, s2c)  # c^2 + s^2
+            mul(as_, cp, num)
+            mul(s2c, sp, tmp)
+            add(num, tmp, num)  # D f_t of the sticking force
+            mul(kk, cp, den)
+            mul(as_, sp, tmp)
+            add(den, tmp, den)  # D f_n of the sticking force
+            maximum(den, tiny, g)
+            div(num, g, g)
+            minimum(g, hi, g)
+            maximum(g, lo, g)  # f_t / f_n, clipped to the friction cone
+            mul(as_, g, den2)
+            sub(s2c, den2, den2)  # c^2 * normal contact velocity of the force (1, g)
+            div(hv, den2, inv)
+            mul(a, g, w)
+            sub(w, s, w)
+            mul(w, cp, w)
+            mul(w, inv, w)  # body rotation of this piece
+            mul(g, den, tmp)
+            sub(num, tmp, tmp)
+            mul(tmp, inv, tmp)
+            add(s, tmp, s)  # slide along the face (0 when sticking)
+            mul(cp, w, tmp)
+            mul(sp, w, num)
+            add(cp, num, cp)
+            sub(sp, tmp, sp)  # q <- q (1 - i w)
+            square(w, t2)
+            mul(t2, half, t2)
+            add(t2, one, t2)
+            div(hv, t2, hv)  # |q| grew by sqrt(1 + w^2) = 1 + w^2/2 + O(w^4)
             if track and step < k - 1:
-                minimum(cmin, cp, out=cmin)
-        dot = mul(cp, cp0)
-        dot += mul(sp, sp0)
-        crs = mul(cp, sp0)
-        crs -= mul(sp, cp0)
-        rot = np.arctan2(crs, dot)  # body rotation: angle from the final q to the initial q
-        qn = mul(dot, dot)
-        qn += mul(crs, crs)
+                minimum(cmin, cp, cmin)
+        if along:  # angle from the final q to the initial q = (1, 0)
+            dot, crs = cp, np.negative(sp)
+        else:
+            dot = mul(cp, cp0)
+            dot += mul(sp, sp0)
+            crs = mul(cp, sp0)
+            crs -= mul(sp, cp0)
+        rot = np.arctan2(crs, dot)  # body rotation over the push
+        qn = np.square(dot)
+        qn += np.square(crs)
         np.sqrt(qn, out=qn)
         cr = div(dot, qn)
         sr = div(crs, qn)
@@ -565,7 +569,7 @@ class LimitSurfaceModel:
                     rows[i] = self._scalar(
                         float(cols[0][i]), float(cols[1][i]), float(cols[2][i]),
                         float(rx[i]), float(ry[i]), float(dx[i]), float(dy[i]),
-                        float(nx[i]), float(ny[i]), float(cols[3][i]),
+                        float(nx[i]), float(ny[i]), float(cols[3][i]), along,
                     )
         return out
 
@@ -578,20 +582,25 @@ class LimitSurfaceModel:
         normal: ArrayLike | None = None,
     ) -> np.ndarray:
         """Pure-Python scalar reference of :meth:`predict` for one candidate."""
-        return np.array(self._scalar(*_scalar_inputs(pose, contact, direction, length, normal)))
+        args = _scalar_inputs(pose, contact, direction, length, normal)
+        return np.array(self._scalar(*args, along=normal is None))
 
     def _scalar(
         self, x: float, y: float, th: float, rx: float, ry: float, dx: float, dy: float,
-        nx: float, ny: float, ln: float,
+        nx: float, ny: float, ln: float, along: bool,
     ) -> tuple[float, float, float]:
+        """The scalar path; ``along``: no normal given, push along it (q = (1, 0) exactly)."""
         c = float(self.friction_radius)
         c2 = c * c
         mu = float(self.contact_friction)
         k = int(self.substeps)
         a = rx * nx + ry * ny
         s = ry * nx - rx * ny
-        cp0 = dx * nx + dy * ny
-        sp0 = dy * nx - dx * ny
+        if along:
+            cp0, sp0 = 1.0, 0.0
+        else:
+            cp0 = dx * nx + dy * ny
+            sp0 = dy * nx - dx * ny
         if not (cp0 > 0.0 and ln > 0.0):
             return x, y, _wrap_scalar(th)
         self._check_reach(abs(a))
@@ -616,8 +625,11 @@ class LimitSurfaceModel:
             hv = hv / (w * w * 0.5 + 1.0)
             done = step + 1
         lp = ln if done == k else ln / k * done  # pusher travel while in contact
-        dot = cp * cp0 + sp * sp0
-        crs = cp * sp0 - sp * cp0
+        if along:
+            dot, crs = cp, -sp
+        else:
+            dot = cp * cp0 + sp * sp0
+            crs = cp * sp0 - sp * cp0
         rot = math.atan2(crs, dot)
         qn = math.sqrt(dot * dot + crs * crs)
         cr, sr = dot / qn, crs / qn

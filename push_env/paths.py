@@ -50,6 +50,10 @@ class Path:
         return np.diff(self.waypoints, axis=0)
 
     @cached_property
+    def _inv_len2(self) -> np.ndarray:
+        return 1.0 / self._seg_len**2
+
+    @cached_property
     def _seg_len(self) -> np.ndarray:
         return np.linalg.norm(self._seg, axis=1)
 
@@ -100,17 +104,22 @@ class Path:
         pts = np.asarray(points, dtype=float)
         if pts.ndim == 0 or pts.shape[-1] != 2:
             raise ValueError(f"points must have shape (..., 2), got {pts.shape}")
-        flat = pts.reshape(-1, 1, 2)
-        rel = flat - self.waypoints[:-1]  # (N, S, 2)
-        t = np.clip((rel * self._seg).sum(-1) / self._seg_len**2, 0.0, 1.0)
-        gap = rel - t[..., None] * self._seg
-        best = np.argmin((gap**2).sum(-1), axis=1)
+        flat = pts.reshape(-1, 2)
+        # per component, (N, S) arrays: a few passes over N x S floats, no (N, S, 2) temporaries
+        w = self.waypoints[:-1]
+        sx, sy = self._seg[:, 0], self._seg[:, 1]
+        rx = flat[:, :1] - w[:, 0]
+        ry = flat[:, 1:] - w[:, 1]
+        t = np.clip((rx * sx + ry * sy) * self._inv_len2, 0.0, 1.0)
+        gx = rx - t * sx
+        gy = ry - t * sy
+        best = np.argmin(gx * gx + gy * gy, axis=1)
         rows = np.arange(len(flat))
-        t_b, gap_b, seg_b = t[rows, best], gap[rows, best], self._seg[best]
-        side = np.sign(seg_b[:, 0] * gap_b[:, 1] - seg_b[:, 1] * gap_b[:, 0])
+        t_b, gxb, gyb = t[rows, best], gx[rows, best], gy[rows, best]
+        side = np.sign(sx[best] * gyb - sy[best] * gxb)
         progress = self.cumulative[best] + t_b * self._seg_len[best]
-        lateral = side * np.linalg.norm(gap_b, axis=1)
-        closest = flat[:, 0] - gap_b
+        lateral = side * np.hypot(gxb, gyb)
+        closest = flat - np.stack([gxb, gyb], axis=1)
         shape = pts.shape[:-1]
         if not shape:
             return float(progress[0]), float(lateral[0]), closest[0]

@@ -18,11 +18,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import lib as _cp_lib
 
 from push_env import constants as C
 from push_env.geometry import Polygon, wrap_angle
 from push_env.transit import UnicycleParams, outer_loop_control
 
+_cp_step = _cp_lib.cpSpaceStep
 _OBJECT_TYPE, _PUSHER_TYPE = 1, 2  # pymunk collision types
 _OBJECT_CATEGORY = 0b01
 _PUSHER_CATEGORY = 0b10
@@ -246,10 +248,7 @@ class PushWorld:
         pusher.position = (float(start[0]), float(start[1]))
         pusher.velocity = (float(d[0] * speed), float(d[1] * speed))
         self.space.reindex_shapes_for_body(pusher)
-        step = self.space.step
-        dt = p.dt
-        for _ in range(n):
-            step(dt)
+        _run_steps(self.space, p.dt, n)
         end = np.array(pusher.position, dtype=float)
         # Back off: the object decelerates at mu g away from the pusher, so parking the pusher
         # now is the same as reversing it (it can no longer catch up with the object).
@@ -269,18 +268,16 @@ class PushWorld:
             travel=travel,
             pushed=max(travel - contact_travel, 0.0),
             substeps=substeps,
-            sim_time=substeps * dt,
+            sim_time=substeps * p.dt,
         )
 
     def _settle(self, chunk: int = 6) -> int:
         """Step until the object is at rest (or MAX_SETTLE_TIME); returns the steps taken."""
-        step = self.space.step
         dt = self.params.dt
         limit = math.ceil(C.MAX_SETTLE_TIME / dt)
         steps = 0
         while steps < limit and not self.at_rest:
-            for _ in range(chunk):
-                step(dt)
+            _run_steps(self.space, dt, chunk)
             steps += chunk
         return steps
 
@@ -342,9 +339,31 @@ class PushWorld:
 
     def step_idle(self, seconds: float) -> None:
         """Simulate ``seconds`` with nothing touching the object (for tests of drift)."""
-        n = math.ceil(seconds / self.params.dt)
-        for _ in range(n):
-            self.space.step(self.params.dt)
+        _run_steps(self.space, self.params.dt, math.ceil(seconds / self.params.dt))
+
+
+def _run_steps(space: pymunk.Space, dt: float, n: int) -> None:
+    """``n`` calls of ``space.step(dt)``, with pymunk's per-step Python bookkeeping paid once.
+
+    ``Space.step`` wraps ``cpSpaceStep`` with checks of newly added bodies and queues of
+    objects added or removed from callbacks; none occur inside a push (our only callback
+    counts contacts), so after one ordinary step the rest go straight to Chipmunk. This is
+    pymunk 7's private API (hence the <8 bound); it is the same computation, bit for bit
+    (tests/test_world.py compares it with plain ``space.step``).
+    """
+    if n <= 0:
+        return
+    space.step(dt)
+    if n == 1:
+        return
+    step = _cp_step
+    handle = space._space
+    space._locked = True
+    try:
+        for _ in range(n - 1):
+            step(handle, dt)
+    finally:
+        space._locked = False
 
 
 def _count_touch(arbiter: pymunk.Arbiter, space: pymunk.Space, world: PushWorld) -> None:

@@ -129,3 +129,22 @@ def test_friction_cells_centre_under_the_com(name):
 def test_cell_friction_shape_is_checked():
     with pytest.raises(ValueError, match="cell_friction"):
         PushWorld(BOX, cell_friction=np.ones(3))
+
+
+def test_fast_step_loop_equals_plain_space_step():
+    from push_env import world as W
+
+    poses = []
+    for fast in (True, False):
+        w = PushWorld(BOX)
+        w.set_pose(np.zeros(3))
+        w.pusher.position = (-0.35 - R - 0.01, 0.1)
+        w.pusher.velocity = (0.2, 0.0)
+        if fast:
+            W._run_steps(w.space, w.params.dt, 150)
+        else:
+            for _ in range(150):
+                w.space.step(w.params.dt)
+        poses.append(w.pose)
+    assert poses[0].tobytes() == poses[1].tobytes()
+    assert poses[0][0] > 0.1  # it did push

@@ -1,0 +1,119 @@
+"""Throughput of SensorlessPush-v0 under a random policy, against a Push-T-style reference.
+
+Prints pushes per second, simulated seconds per wall second, pymunk substeps per second and
+the share of the time spent stepping pymunk. The reference, measured in the same run when
+``--pusht-python`` names an interpreter with gym-pusht, is gym-pusht's PushT-v0, the closest
+pymunk peer (it needs pymunk 6, so it runs in its own virtual environment).
+
+    python benchmarks/bench_env.py [--pushes 3000] [--pusht-python /tmp/pusht/bin/python]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import time
+
+import gymnasium as gym
+import numpy as np
+import pymunk
+
+import push_env
+from push_env import world as W
+
+
+def bench_push_env(pushes: int) -> dict[str, float]:
+    env = gym.make(push_env.ENV_ID).unwrapped
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, size=(pushes, 1)).astype(np.float32)
+    stepping = [0.0]
+    plain = W._run_steps
+
+    def timed(space: pymunk.Space, dt: float, n: int) -> None:
+        t = time.perf_counter()
+        plain(space, dt, n)
+        stepping[0] += time.perf_counter() - t
+
+    W._run_steps = timed
+    try:
+        env.reset(seed=0)
+        substeps = 0
+        sim = 0.0
+        t0 = time.perf_counter()
+        for a in actions:
+            _, _, term, trunc, info = env.step(a)
+            substeps += info["substeps"]
+            sim += info["sim_time"]
+            if term or trunc:
+                env.reset()
+        wall = time.perf_counter() - t0
+    finally:
+        W._run_steps = plain
+    return {
+        "pushes_per_s": pushes / wall,
+        "sim_s_per_wall_s": sim / wall,
+        "substeps_per_s": substeps / wall,
+        "step_share": stepping[0] / wall,
+        "substeps_per_push": substeps / pushes,
+    }
+
+
+_PUSHT_SCRIPT = """
+import json, time, gymnasium as gym, gym_pusht
+env = gym.make("gym_pusht/PushT-v0", obs_type="state")
+env.reset(seed=0)
+env.action_space.seed(0)
+n = {n}
+t0 = time.perf_counter()
+for _ in range(n):
+    _, _, term, trunc, _ = env.step(env.action_space.sample())
+    if term or trunc:
+        env.reset()
+wall = time.perf_counter() - t0
+print(json.dumps({{"env_steps_per_s": n / wall, "sim_s_per_wall_s": n * 0.1 / wall}}))
+"""
+
+
+def bench_pusht(python: str, env_steps: int) -> dict[str, float]:
+    """gym-pusht's PushT-v0 (state observations, random actions; 10 substeps of 10 ms a step),
+    run by another interpreter because it needs pymunk 6 and pygame."""
+    out = subprocess.run(
+        [python, "-c", _PUSHT_SCRIPT.format(n=env_steps)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--pushes", type=int, default=3000)
+    parser.add_argument(
+        "--pusht-python",
+        default=None,
+        help="a Python with gym-pusht installed (python -m venv /tmp/pusht && "
+        "/tmp/pusht/bin/pip install gym-pusht), to measure it in the same run",
+    )
+    args = parser.parse_args()
+    ours = bench_push_env(args.pushes)
+    print(f"SensorlessPush-v0, random policy, {args.pushes} pushes (one core):")
+    print(f"  pushes per second          {ours['pushes_per_s']:10.0f}   (target >= 500)")
+    print(f"  simulated s per wall s     {ours['sim_s_per_wall_s']:10.0f}")
+    print(f"  pymunk substeps per second {ours['substeps_per_s']:10.0f}")
+    print(f"  substeps per push          {ours['substeps_per_push']:10.1f}")
+    print(f"  share of time in stepping  {ours['step_share']:10.0%}")
+    if args.pusht_python is None:
+        print("gym-pusht reference: skipped (pass --pusht-python, see --help)")
+        return
+    ref = bench_pusht(args.pusht_python, args.pushes)
+    print("gym-pusht PushT-v0 reference (same run):")
+    print(f"  env steps per second       {ref['env_steps_per_s']:10.0f}")
+    print(f"  simulated s per wall s     {ref['sim_s_per_wall_s']:10.0f}")
+    ratio = ours["sim_s_per_wall_s"] / ref["sim_s_per_wall_s"]
+    print(f"simulated-time rate, ours / gym-pusht: {ratio:.2f}x   (target >= 2)")
+
+
+if __name__ == "__main__":
+    main()
