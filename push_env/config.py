@@ -22,6 +22,15 @@ BELIEF_MODELS = ("paper", "limit_surface")
 TRANSITS = ("teleport", "unicycle")
 ACTION_TYPES = ("continuous", "discrete")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
+# The world parameters `randomize` can draw at each reset (the robot's model does not know them):
+RANDOMIZE_KEYS = {
+    "floor_friction": "world floor coefficient: a value or a (low, high) uniform range",
+    "contact_friction": "world pusher-object coefficient: a value or a (low, high) range",
+    "floor_patches": "(patch side [m], relative spread): square floor patches, mu*(1 +- spread)",
+    "com_offset": "[m] centre of mass moved from the centroid, uniform in a disc of this radius",
+    "push_angle_noise": "[rad] std of the executed push direction's error",
+    "contact_noise": "[m] std of the executed contact's error along the perimeter",
+}
 
 
 def _as_points(value: Any, what: str, min_points: int) -> tuple[tuple[float, float], ...]:
@@ -58,6 +67,28 @@ def _choice(name: str, value: Any, options: Sequence[str]) -> str:
     if value not in options:
         raise ValueError(f"{name} must be one of {list(options)}, got {value!r}")
     return value
+
+
+def _randomize_value(key: str, value: Any) -> float | tuple[float, float]:
+    if key not in RANDOMIZE_KEYS:
+        raise ValueError(f"unknown randomize key {key!r}; known: {sorted(RANDOMIZE_KEYS)}")
+    name = f"randomize[{key!r}]"
+    if key in ("floor_friction", "contact_friction") and np.ndim(value) == 1:
+        if len(value) != 2:
+            raise ValueError(f"{name} must be a value or a (low, high) pair, got {value!r}")
+        lo, hi = (_positive(name, v, allow_zero=True) for v in value)
+        if lo > hi:
+            raise ValueError(f"{name} must have low <= high, got {value!r}")
+        return (lo, hi)
+    if key == "floor_patches":
+        if np.ndim(value) != 1 or len(value) != 2:
+            raise ValueError(f"{name} must be (patch side [m], relative spread), got {value!r}")
+        side = _positive(name, value[0])
+        spread = _positive(name, value[1], allow_zero=True)
+        if spread >= 1:
+            raise ValueError(f"{name} relative spread must be below 1, got {value!r}")
+        return (side, spread)
+    return _positive(name, value, allow_zero=True)
 
 
 @dataclass(frozen=True)
@@ -156,6 +187,7 @@ class PushTaskConfig:
         set_(self, "lookahead", look)
         if not isinstance(self.randomize, dict):
             raise ValueError(f"randomize must be a dict, got {self.randomize!r}")
+        set_(self, "randomize", {k: _randomize_value(k, v) for k, v in self.randomize.items()})
 
     @property
     def tolerance(self) -> float:
@@ -170,4 +202,7 @@ class PushTaskConfig:
                 d[key] = [list(p) for p in d[key]]
         d["start_noise"] = list(d["start_noise"])
         d["lookahead"] = list(d["lookahead"])
+        d["randomize"] = {
+            k: list(v) if isinstance(v, tuple) else v for k, v in d["randomize"].items()
+        }
         return d

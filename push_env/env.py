@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -54,6 +55,10 @@ class SensorlessPushEnv(gym.Env):
     ``lateral_weight`` times the true CoM's distance from the path, minus
     ``unreachable_penalty`` if the chosen contact cannot be reached by the pusher disc. The terms
     are in ``info["reward_terms"]``.
+
+    With ``observation="true"`` the robot senses the object before every push (closed loop): it
+    plans and executes from the simulated pose, and ``belief_pose`` is only the model's
+    prediction of the push just made.
 
     ## Starting State
     The robot believes the CoM is at the path's first point with orientation 0 (or at
@@ -239,7 +244,43 @@ class SensorlessPushEnv(gym.Env):
         )
 
     def _make_world(self) -> PushWorld:
-        return PushWorld(self.polygon, self.world_params)
+        """The world of this episode, with what ``randomize`` draws (always in the same order,
+        from ``self.np_random``, so a seed fixes the world)."""
+        rnd = self.config.randomize
+        rng = self.np_random
+        params = self.world_params
+        changes: dict[str, float] = {}
+        for key in ("floor_friction", "contact_friction"):
+            if key in rnd:
+                v = rnd[key]
+                changes[key] = float(rng.uniform(*v)) if isinstance(v, tuple) else float(v)
+        if changes:
+            params = replace(params, **changes)
+        com = None
+        if rnd.get("com_offset"):
+            r = rnd["com_offset"] * np.sqrt(rng.uniform())
+            phi = rng.uniform(0, 2 * np.pi)
+            com = np.array([r * np.cos(phi), r * np.sin(phi)])
+        self._floor_patches = None
+        if "floor_patches" in rnd:
+            side, spread = rnd["floor_patches"]
+            # a floor of square patches over the task's area (path bounds plus 3 m)
+            lo = self.path.waypoints.min(axis=0) - 3.0
+            n = np.ceil((self.path.waypoints.max(axis=0) + 3.0 - lo) / side).astype(int)
+            mu = params.floor_friction * (1 + spread * rng.uniform(-1, 1, size=(n[0], n[1])))
+            self._floor_patches = (lo, side, mu)
+        world = PushWorld(self.polygon, params, com_offset=com)
+        self.world_truth = {**changes, "com_offset": com}
+        return world
+
+    def _update_floor(self) -> None:
+        """Set each friction cell's coefficient to that of the floor patch under it."""
+        if self._floor_patches is None:
+            return
+        lo, side, mu = self._floor_patches
+        idx = np.floor((self.world.cell_positions() - lo) / side).astype(int)
+        idx = np.clip(idx, 0, np.array(mu.shape) - 1)
+        self.world.set_cell_friction(mu[idx[:, 0], idx[:, 1]])
 
     def _info(
         self,
@@ -286,6 +327,7 @@ class SensorlessPushEnv(gym.Env):
             true = _pose_option("true_pose", options["true_pose"])
         self.world = self._make_world()
         self.world.set_pose(true)
+        self._update_floor()
         self.belief_pose = belief
         if cfg.transit == "unicycle":  # the robot starts behind the object, facing +x
             behind = self._bound_radius + self.world_params.pusher_radius + cfg.safety_margin + 0.1
@@ -316,6 +358,8 @@ class SensorlessPushEnv(gym.Env):
             raise RuntimeError("call reset() before step()")
         cfg = self.config
         s, length = self.contact_of(action)
+        if cfg.observation == "true":  # closed loop: the robot senses the pose before each push
+            self.belief_pose = self.true_pose
         point, normal, _ = self.polygon.point_at(s)
         self._last_contact_local = (point, normal)
         belief = self.belief_pose
@@ -324,14 +368,22 @@ class SensorlessPushEnv(gym.Env):
         result: PushResult | None = None
         if reachable:
             n_world = rotate_vectors(belief[2], normal)
-            start = contact_world - n_world * (
+            contact_exec = contact_world
+            rnd = cfg.randomize
+            if rnd.get("contact_noise"):  # the robot misses its contact along the edge
+                shift = rnd["contact_noise"] * self.np_random.normal()
+                contact_exec = contact_world + shift * np.array([n_world[1], -n_world[0]])
+            if rnd.get("push_angle_noise"):  # and its push direction
+                n_world = rotate_vectors(rnd["push_angle_noise"] * self.np_random.normal(), n_world)
+            start = contact_exec - n_world * (
                 self.world_params.pusher_radius + self.world_params.approach_gap
             )
             if cfg.transit == "unicycle":
-                result = self._unicycle_push(contact_world, n_world, length)
+                result = self._unicycle_push(contact_exec, n_world, length)
             else:
                 result = self.world.push(start, n_world, length)
             self.belief_pose = np.asarray(self.model.predict(belief, point, normal, length))
+            self._update_floor()
         self._pushes += 1
         true = self.true_pose
         progress, lateral, _ = self.path.project(true[:2])

@@ -234,7 +234,7 @@ def _to_world(
     add(tmp, tmp2, tmp)
     add(tmp, b.py, out[:, 1])
     th = add(rot, b.th, tmp)
-    if th.min() < -_PI or th.max() >= _PI:  # wrap_angle (identity on [-pi, pi), so skippable)
+    if not (th.min() >= -_PI and th.max() < _PI):  # wrap_angle is identity on [-pi, pi)
         th = wrap_angle(th)
     out[:, 2] = th
     if moving is not None and not moving.all():
@@ -423,8 +423,9 @@ class LimitSurfaceModel:
 
     If vp.n <= 0 the pusher leaves the face and the object does not move (also mid-push: the
     object then keeps the pose reached when contact was lost). The face is treated as an
-    infinite line (the contact may slide past a vertex). Valid while mu |r.n| < 2 c, which
-    keeps every sliding twist pushing into the face; ``predict`` raises otherwise.
+    infinite line (the contact may slide past a vertex). While vp.n > 0 the chosen force always
+    has a positive normal contact velocity (c^2 + s^2 - a s g > 0: it is linear in g and positive
+    at g = 0 and at the sticking ratio), so the sliding twist is well defined for any geometry.
     """
 
     friction_radius: float
@@ -441,14 +442,6 @@ class LimitSurfaceModel:
             raise ValueError(f"contact_friction must be finite and >= 0, got {mu!r}")
         if not isinstance(self.substeps, (int, np.integer)) or self.substeps < 1:
             raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
-
-    def _check_reach(self, a_max: float) -> None:
-        c = float(self.friction_radius)
-        if float(self.contact_friction) * a_max >= 2.0 * c:
-            raise ValueError(
-                f"contact too far from the CoM for the limit surface: contact_friction * |r.n| "
-                f"must be < 2 * friction_radius = {2 * c:.4g} m, got |r.n| = {a_max:.4g} m"
-            )
 
     def predict(
         self,
@@ -483,12 +476,8 @@ class LimitSurfaceModel:
             sp0 = mul(dy, nx)
             sp0 -= mul(dx, ny)
             moving = cp0 > 0.0
-        scalar_len = isinstance(b.length, float)
-        if not scalar_len:
+        if not isinstance(b.length, float):
             moving &= b.length > 0.0
-        a_abs = np.abs(a)
-        if mu * float(a_abs.max()) >= 2.0 * c:
-            self._check_reach(float(a_abs[moving].max(initial=0.0)))
         # hv: this piece's push length over |q|; the formulas below are of degree 1 in q
         hv = np.where(moving, b.length / k, 0.0)
         cp = cp0.copy()
@@ -501,41 +490,44 @@ class LimitSurfaceModel:
         lo, hi, tiny = np.full(n, -mu), np.full(n, mu), np.full(n, _TINY)  # full: faster
         c2a, half, one = np.array(c2), np.array(0.5), np.array(1.0)
         maximum, minimum, square = np.maximum, np.minimum, np.square
-        for step in range(k):
-            mul(a, s, as_)
-            square(s, s2c)
-            add(s2c, c2a, s2c)  # c^2 + s^2
-            mul(as_, cp, num)
-            mul(s2c, sp, tmp)
-            add(num, tmp, num)  # D f_t of the sticking force
-            mul(kk, cp, den)
-            mul(as_, sp, tmp)
-            add(den, tmp, den)  # D f_n of the sticking force
-            maximum(den, tiny, g)
-            div(num, g, g)
-            minimum(g, hi, g)
-            maximum(g, lo, g)  # f_t / f_n, clipped to the friction cone
-            mul(as_, g, den2)
-            sub(s2c, den2, den2)  # c^2 * normal contact velocity of the force (1, g)
-            div(hv, den2, inv)
-            mul(a, g, w)
-            sub(w, s, w)
-            mul(w, cp, w)
-            mul(w, inv, w)  # body rotation of this piece
-            mul(g, den, tmp)
-            sub(num, tmp, tmp)
-            mul(tmp, inv, tmp)
-            add(s, tmp, s)  # slide along the face (0 when sticking)
-            mul(cp, w, tmp)
-            mul(sp, w, num)
-            add(cp, num, cp)
-            sub(sp, tmp, sp)  # q <- q (1 - i w)
-            square(w, t2)
-            mul(t2, half, t2)
-            add(t2, one, t2)
-            div(hv, t2, hv)  # |q| grew by sqrt(1 + w^2) = 1 + w^2/2 + O(w^4)
-            if track and step < k - 1:
-                minimum(cmin, cp, cmin)
+        # In contact every quantity below is finite; a candidate that loses contact mid-push is
+        # redone by the scalar path, so its (possibly non-finite) lanes must not warn.
+        with np.errstate(all="ignore"):
+            for step in range(k):
+                mul(a, s, as_)
+                square(s, s2c)
+                add(s2c, c2a, s2c)  # c^2 + s^2
+                mul(as_, cp, num)
+                mul(s2c, sp, tmp)
+                add(num, tmp, num)  # D f_t of the sticking force
+                mul(kk, cp, den)
+                mul(as_, sp, tmp)
+                add(den, tmp, den)  # D f_n of the sticking force
+                maximum(den, tiny, out=g)
+                div(num, g, g)
+                minimum(g, hi, out=g)
+                maximum(g, lo, out=g)  # f_t / f_n, clipped to the friction cone
+                mul(as_, g, den2)
+                sub(s2c, den2, den2)  # c^2 * normal contact velocity of the force (1, g)
+                div(hv, den2, inv)
+                mul(a, g, w)
+                sub(w, s, w)
+                mul(w, cp, w)
+                mul(w, inv, w)  # body rotation of this piece
+                mul(g, den, tmp)
+                sub(num, tmp, tmp)
+                mul(tmp, inv, tmp)
+                add(s, tmp, s)  # slide along the face (0 when sticking)
+                mul(cp, w, tmp)
+                mul(sp, w, num)
+                add(cp, num, cp)
+                sub(sp, tmp, sp)  # q <- q (1 - i w)
+                square(w, t2)
+                mul(t2, half, t2)
+                add(t2, one, t2)
+                div(hv, t2, hv)  # |q| grew by sqrt(1 + w^2) = 1 + w^2/2 + O(w^4)
+                if track and step < k - 1:
+                    np.fmin(cmin, cp, out=cmin)  # fmin: a lost lane may turn NaN later
         if along:  # angle from the final q to the initial q = (1, 0)
             dot, crs = cp, np.negative(sp)
         else:
@@ -603,7 +595,6 @@ class LimitSurfaceModel:
             sp0 = dy * nx - dx * ny
         if not (cp0 > 0.0 and ln > 0.0):
             return x, y, _wrap_scalar(th)
-        self._check_reach(abs(a))
         hv = ln / k
         cp, sp = cp0, sp0
         kk = a * a + c2

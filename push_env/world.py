@@ -112,21 +112,21 @@ class PushWorld:
         space.add(body, *shapes)
 
         anchors, weights = polygon.friction_cells(p.min_friction_cells)
-        mu = np.full(len(weights), p.floor_friction) if cell_friction is None else cell_friction
-        mu = np.asarray(mu, dtype=float)
-        if mu.shape != weights.shape:
-            raise ValueError(
-                f"cell_friction has shape {mu.shape}, expected {weights.shape} (one per cell)"
-            )
+        weights = _pressure_weights(anchors, weights, cog)
         joints = []
-        for anchor, w, mu_i in zip(anchors, weights, mu, strict=True):
+        for anchor in anchors:
             a = (float(anchor[0]), float(anchor[1]))
             joint = pymunk.PivotJoint(space.static_body, body, a, a)
             joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
-            joint.max_force = float(mu_i * p.mass * C.GRAVITY * w)
             joint.collide_bodies = False
             joints.append(joint)
         space.add(*joints)
+        self.joints = joints
+        self.cell_anchors = anchors
+        self.cell_weights = weights  # share of the object's weight each cell carries
+        self.set_cell_friction(
+            np.full(len(weights), p.floor_friction) if cell_friction is None else cell_friction
+        )
 
         pusher = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         pusher.position = _PARK
@@ -143,12 +143,31 @@ class PushWorld:
         self.space = space
         self.body = body
         self.shapes = shapes
-        self.joints = joints
         self.pusher = pusher
         self.disc = disc
-        self.cell_anchors = anchors
-        self.cell_friction = mu
         self._query_filter = pymunk.ShapeFilter(mask=_OBJECT_CATEGORY)
+
+    def set_cell_friction(self, mu: np.ndarray) -> None:
+        """Floor coefficient under each friction cell (for floors with patches)."""
+        mu = np.asarray(mu, dtype=float)
+        if mu.shape != self.cell_weights.shape or not np.all(np.isfinite(mu)) or np.any(mu < 0):
+            raise ValueError(
+                f"cell_friction must be {self.cell_weights.shape[0]} finite non-negative "
+                f"coefficients (one per cell), got {mu!r}"
+            )
+        force = mu * self.params.mass * C.GRAVITY * self.cell_weights
+        for joint, f in zip(self.joints, force, strict=True):
+            joint.max_force = float(f)
+        self.cell_friction = mu
+
+    def cell_positions(self) -> np.ndarray:
+        """World positions of the friction cells (N, 2)."""
+        pose = self.pose
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        a = self.cell_anchors
+        return np.stack(
+            [pose[0] + c * a[:, 0] - s * a[:, 1], pose[1] + s * a[:, 0] + c * a[:, 1]], 1
+        )
 
     # ------------------------------------------------------------------ state
     @property
@@ -340,6 +359,23 @@ class PushWorld:
     def step_idle(self, seconds: float) -> None:
         """Simulate ``seconds`` with nothing touching the object (for tests of drift)."""
         _run_steps(self.space, self.params.dt, math.ceil(seconds / self.params.dt))
+
+
+def _pressure_weights(anchors: np.ndarray, weights: np.ndarray, cog: np.ndarray) -> np.ndarray:
+    """Floor pressure shares with the centre of pressure under the centre of gravity.
+
+    A uniform body presses uniformly (``weights`` are the cells' area shares, centred on the
+    centroid). With the CoM moved by ``cog`` the rigid body's pressure is taken linear over the
+    footprint, ``w_i (1 + g . a_i)``, with ``g`` solving ``sum w_i (1 + g . a_i) a_i = cog``.
+    """
+    if not np.any(cog):
+        return weights
+    m = (weights[:, None, None] * anchors[:, :, None] * anchors[:, None, :]).sum(0)
+    g = np.linalg.solve(m, cog)
+    w = weights * (1.0 + anchors @ g)
+    if np.any(w < 0):
+        raise ValueError(f"com_offset {cog!r} lies too far out: the floor pressure turns negative")
+    return w / w.sum()
 
 
 def _run_steps(space: pymunk.Space, dt: float, n: int) -> None:

@@ -1,0 +1,58 @@
+"""`randomize`: each broken assumption really changes the world, and a seed fixes it."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import push_env
+
+PUSHES = [np.array([a], np.float32) for a in (0.75, 0.70, 0.80, 0.72, 0.78, 0.74)]
+OPTIONS = {"true_pose": [0.0, 0.0, 0.0]}  # the same start, so only the world differs
+
+
+def final_pose(randomize, seed):
+    env = gym.make(push_env.ENV_ID, randomize=randomize)
+    env.reset(seed=seed, options=OPTIONS)
+    for a in PUSHES:
+        _, _, _, _, info = env.step(a)
+    return info["true_pose"], env.unwrapped.world_truth
+
+
+CASES = {
+    "floor_friction": {"floor_friction": (0.2, 0.5)},
+    "contact_friction": {"contact_friction": (0.1, 0.8)},
+    "floor_patches": {"floor_patches": (0.3, 0.6)},
+    "com_offset": {"com_offset": 0.1},
+    "push_angle_noise": {"push_angle_noise": np.radians(3.0)},
+    "contact_noise": {"contact_noise": 0.02},
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_randomization_changes_the_world_and_the_seed_fixes_it(name):
+    nominal, _ = final_pose({}, 0)
+    a, truth_a = final_pose(CASES[name], 0)
+    b, _ = final_pose(CASES[name], 0)
+    c, truth_c = final_pose(CASES[name], 1)
+    assert a.tobytes() == b.tobytes()  # same seed, same world, same trajectory
+    assert np.max(np.abs(a - nominal)) > 1e-4  # the same pushes give a different pose
+    assert np.max(np.abs(a - c)) > 1e-6  # another seed, another world
+
+
+def test_com_offset_moves_the_centre_of_pressure_under_the_com():
+    env = gym.make(push_env.ENV_ID, randomize={"com_offset": 0.1})
+    env.reset(seed=3)
+    world = env.unwrapped.world
+    com = env.unwrapped.world_truth["com_offset"]
+    centre = (world.cell_weights[:, None] * world.cell_anchors).sum(0)
+    np.testing.assert_allclose(centre, com, atol=1e-12)
+    assert 0 < np.hypot(*com) <= 0.1
+
+
+def test_unknown_or_bad_randomize_raises():
+    with pytest.raises(ValueError, match="gravity"):
+        gym.make(push_env.ENV_ID, randomize={"gravity": 1})
+    with pytest.raises(ValueError, match="floor_friction"):
+        gym.make(push_env.ENV_ID, randomize={"floor_friction": (0.5, 0.2)})
+    with pytest.raises(ValueError, match="floor_patches"):
+        gym.make(push_env.ENV_ID, randomize={"floor_patches": (0.3, 1.5)})
