@@ -40,21 +40,23 @@ def policy_factory(name: str) -> tuple[Callable[[Any], Any], dict[str, Any]]:
     raise SystemExit(f"unknown policy {name!r}: use one of {known} or a path to a model.zip")
 
 
+def _optional_module(name: str) -> Any | None:
+    """Import a module of a later floor if it exists; a real error inside it still raises."""
+    import importlib
+    import importlib.util
+
+    if importlib.util.find_spec(name) is None:
+        return None
+    return importlib.import_module(name)
+
+
 def _extra_policies() -> dict[str, Callable[[], tuple[Callable[[Any], Any], dict[str, Any]]]]:
-    """Policies contributed by later floors (learned agents, robust planners), if installed."""
+    """Policies contributed by later floors (robust planners, learned agents), if present."""
     out: dict[str, Callable[[], tuple[Callable[[Any], Any], dict[str, Any]]]] = {}
-    try:
-        from baselines import robust  # noqa: F401
-    except ImportError:
-        pass
-    else:
-        out.update(robust.CLI_POLICIES)
-    try:
-        import agents.pretrained as pre
-    except ImportError:
-        pass
-    else:
-        out.update(pre.CLI_POLICIES)
+    for name in ("baselines.robust", "agents.pretrained"):
+        module = _optional_module(name)
+        if module is not None:
+            out.update(getattr(module, "CLI_POLICIES", {}))
     return out
 
 
@@ -98,7 +100,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     )
     print(
         f"demo: {res.pushes} pushes, final error {res.final_error_m:.3f} m, mean lateral error "
-        f"{np.mean(res.mean_lateral_error_m):.3f} m, {res.wall_s:.1f} s wall; plot: {png}"
+        f"{np.mean(res.mean_lateral_error_m):.3f} m, {res.wall_s:.2f} s wall; plot: {png}"
     )
     return 0
 
@@ -193,14 +195,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _extra_commands() -> list[Callable[[Any], None]]:
-    """Sub-commands of later issues (reproduce, compare), registered if their modules exist."""
+    """Sub-commands of later issues (reproduce, calibrate, compare), if their modules exist."""
     found = []
-    for mod in ("baselines.reproduce", "agents.compare"):
-        try:
-            module = __import__(mod, fromlist=["add_parser"])
-        except ImportError:
-            continue
-        found.append(module.add_parser)
+    for name in ("baselines.reproduce", "baselines.robust", "agents.compare"):
+        module = _optional_module(name)
+        if module is not None and hasattr(module, "add_parser"):
+            found.append(module.add_parser)
     return found
 
 
