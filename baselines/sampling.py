@@ -126,13 +126,15 @@ class SamplingPlanner:
             if progress + self.lookahead >= self.path.length:
                 length = float(np.clip(remaining, 1e-3, self.step_size))
         pred = self.model.predict(pose, self.points, self.normals, length)
-        rotation = np.abs(np.angle(np.exp(1j * (pred[:, 2] - pose[2]))))
         if self.criterion == "lookahead":
-            target = self.path.point_at(progress + self.lookahead)
-            cost = np.hypot(pred[:, 0] - target[0], pred[:, 1] - target[1])
+            tx, ty = self.path.point_at(progress + self.lookahead)
+            dx = pred[:, 0] - tx
+            dy = pred[:, 1] - ty
+            cost = dx * dx + dy * dy
         else:
             cost = np.abs(self.path.project(pred[:, :2])[1])
-        cost = np.where(rotation <= self.max_rotation, cost, cost + 1e3)
+        turn = np.remainder(pred[:, 2] - pose[2] + math.pi, 2 * math.pi) - math.pi
+        cost[np.abs(turn) > self.max_rotation] += 1e3  # would leave the friction cone
         return int(np.argmin(cost)), length
 
     def predict(

@@ -13,7 +13,9 @@ axes rotated by theta). The pusher moves in a straight line fixed in the WORLD (
 direction rotated by the pose's theta at the start of the push) for ``length`` metres.
 
 Both models expose ``predict`` (vectorized, one call per planning decision) and ``predict_one``
-(a pure-Python scalar reference of the same arithmetic, used by :func:`predict_loop`).
+(a pure-Python scalar reference of the same arithmetic, used by :func:`predict_loop`). An
+unbatched ``predict`` call (one push, e.g. a belief update) takes the scalar path: numpy's
+per-call overhead makes it slower on length-1 arrays. Both paths agree to ~1e-16.
 """
 
 from __future__ import annotations
@@ -89,8 +91,19 @@ class _Batch:
     __slots__ = ("px", "py", "th", "rx", "ry", "dx", "dy", "nx", "ny", "length", "n", "batched")
 
     def __init__(
-        self, px: Any, py: Any, th: Any, rx: np.ndarray, ry: np.ndarray, dx: np.ndarray,
-        dy: np.ndarray, nx: np.ndarray, ny: np.ndarray, length: Any, n: int, batched: bool,
+        self,
+        px: Any,
+        py: Any,
+        th: Any,
+        rx: np.ndarray,
+        ry: np.ndarray,
+        dx: np.ndarray,
+        dy: np.ndarray,
+        nx: np.ndarray,
+        ny: np.ndarray,
+        length: Any,
+        n: int,
+        batched: bool,
     ) -> None:
         self.px, self.py, self.th = px, py, th
         self.rx, self.ry, self.dx, self.dy, self.nx, self.ny = rx, ry, dx, dy, nx, ny
@@ -154,7 +167,7 @@ def _prepare(
                 row += 1
         elif lab != "pose" or pose_rows:
             w = a.shape[-1]
-            np.copyto(buf[row:row + w], a.T if a.ndim == 2 else a[:, None])
+            np.copyto(buf[row : row + w], a.T if a.ndim == 2 else a[:, None])
             row += w
     scalars = ([] if pose_rows else p.tolist()) + ([] if len_rows else [float(ln)])
     if not (np.isfinite(buf).all() and all(math.isfinite(v) for v in scalars)):
@@ -183,7 +196,10 @@ def _prepare(
 
 
 def _scalar_inputs(
-    pose: ArrayLike, contact: ArrayLike, direction: ArrayLike, length: float,
+    pose: ArrayLike,
+    contact: ArrayLike,
+    direction: ArrayLike,
+    length: float,
     normal: ArrayLike | None,
 ) -> tuple[float, ...]:
     """Unpack and normalize one candidate as Python floats (scalar twin of _prepare)."""
@@ -284,6 +300,9 @@ class PaperModel:
     ) -> np.ndarray:
         """Poses after the pushes; ``normal`` is accepted for a uniform interface and ignored."""
         b = _prepare(pose, contact, direction, length)
+        if not b.batched:  # one push: the scalar path is faster than numpy on length-1 arrays
+            rx, ry, dx, dy = float(b.rx[0]), float(b.ry[0]), float(b.dx[0]), float(b.dy[0])
+            return np.array(self._scalar(b.px, b.py, b.th, rx, ry, dx, dy, b.length))
         if isinstance(b.length, float) and b.length == 0.0:
             return _unchanged(b)
         rx, ry, dx, dy = b.rx, b.ry, b.dx, b.dy
@@ -334,10 +353,15 @@ class PaperModel:
         normal: ArrayLike | None = None,
     ) -> np.ndarray:
         """Pure-Python scalar reference of :meth:`predict` for one candidate."""
-        x, y, th, rx, ry, dx, dy, _, _, ln = _scalar_inputs(pose, contact, direction, length,
-                                                            None)
+        x, y, th, rx, ry, dx, dy, _, _, ln = _scalar_inputs(pose, contact, direction, length, None)
+        return np.array(self._scalar(x, y, th, rx, ry, dx, dy, ln))
+
+    def _scalar(
+        self, x: float, y: float, th: float, rx: float, ry: float, dx: float, dy: float, ln: float
+    ) -> tuple[float, float, float]:
+        """The scalar path (unit direction)."""
         if ln == 0.0:
-            return np.array([x, y, _wrap_scalar(th)])
+            return x, y, _wrap_scalar(th)
         k = int(self.substeps)
         h = ln / k if k > 1 else ln
         rd = rx * dx + ry * dy
@@ -369,13 +393,17 @@ class PaperModel:
                 rot += alpha
                 ca, sa = math.cos(rot), math.sin(rot)
         c0, s0 = math.cos(th), math.sin(th)
-        return np.array([x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by),
-                         _wrap_scalar(th + rot)])
+        return x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by), _wrap_scalar(th + rot)
 
 
 def _paper_piece(
-    rx: np.ndarray, ry: np.ndarray, l2: np.ndarray, inv_l: np.ndarray, rd: np.ndarray,
-    rc: np.ndarray, h: Any,
+    rx: np.ndarray,
+    ry: np.ndarray,
+    l2: np.ndarray,
+    inv_l: np.ndarray,
+    rd: np.ndarray,
+    rc: np.ndarray,
+    h: Any,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Eq. 1/2 for a push ``h`` along a unit direction with r.d = rd, r x d = rc.
 
@@ -453,6 +481,9 @@ class LimitSurfaceModel:
     ) -> np.ndarray:
         """Poses after the pushes. ``normal``: inward face normal(s), default ``direction``."""
         b = _prepare(pose, contact, direction, length, normal)
+        if not b.batched:  # one push: the scalar path is faster than numpy on length-1 arrays
+            vals = [float(v[0]) for v in (b.rx, b.ry, b.dx, b.dy, b.nx, b.ny)]
+            return np.array(self._scalar(b.px, b.py, b.th, *vals, b.length, normal is None))
         if isinstance(b.length, float) and b.length == 0.0:
             return _unchanged(b)
         c = float(self.friction_radius)
@@ -468,20 +499,23 @@ class LimitSurfaceModel:
         s -= mul(rx, ny)  # ... and tangential coordinate r.t (slides)
         along = normal is None  # pushing along the normal: q = (1, 0) exactly
         if along:
-            cp0, sp0 = np.ones(n), np.zeros(n)
-            moving = cp0 > 0.0
+            cp0, sp0 = None, None
+            cp, sp = np.ones(n), np.zeros(n)
+            moving = np.ones(n, dtype=bool)
         else:
             cp0 = mul(dx, nx)
             cp0 += mul(dy, ny)  # push direction in the face frame, unit at the start
             sp0 = mul(dy, nx)
             sp0 -= mul(dx, ny)
             moving = cp0 > 0.0
+            cp, sp = cp0.copy(), sp0.copy()
         if not isinstance(b.length, float):
             moving &= b.length > 0.0
         # hv: this piece's push length over |q|; the formulas below are of degree 1 in q
-        hv = np.where(moving, b.length / k, 0.0)
-        cp = cp0.copy()
-        sp = sp0.copy()
+        if isinstance(b.length, float) and along:
+            hv = np.full(n, b.length / k)
+        else:
+            hv = np.where(moving, b.length / k, 0.0)
         kk = mul(a, a)
         kk += c2
         as_, s2c, num, den, g, den2, inv, w, tmp, t2 = (np.empty(n) for _ in range(10))
@@ -528,7 +562,7 @@ class LimitSurfaceModel:
                 div(hv, t2, hv)  # |q| grew by sqrt(1 + w^2) = 1 + w^2/2 + O(w^4)
                 if track and step < k - 1:
                     np.fmin(cmin, cp, out=cmin)  # fmin: a lost lane may turn NaN later
-        if along:  # angle from the final q to the initial q = (1, 0)
+        if cp0 is None or sp0 is None:  # along: angle from the final q to the initial q = (1, 0)
             dot, crs = cp, np.negative(sp)
         else:
             dot = mul(cp, cp0)
@@ -559,9 +593,17 @@ class LimitSurfaceModel:
                 cols = [np.broadcast_to(v, (n,)) for v in (b.px, b.py, b.th, b.length)]
                 for i in lost:
                     rows[i] = self._scalar(
-                        float(cols[0][i]), float(cols[1][i]), float(cols[2][i]),
-                        float(rx[i]), float(ry[i]), float(dx[i]), float(dy[i]),
-                        float(nx[i]), float(ny[i]), float(cols[3][i]), along,
+                        float(cols[0][i]),
+                        float(cols[1][i]),
+                        float(cols[2][i]),
+                        float(rx[i]),
+                        float(ry[i]),
+                        float(dx[i]),
+                        float(dy[i]),
+                        float(nx[i]),
+                        float(ny[i]),
+                        float(cols[3][i]),
+                        along,
                     )
         return out
 
@@ -578,8 +620,18 @@ class LimitSurfaceModel:
         return np.array(self._scalar(*args, along=normal is None))
 
     def _scalar(
-        self, x: float, y: float, th: float, rx: float, ry: float, dx: float, dy: float,
-        nx: float, ny: float, ln: float, along: bool,
+        self,
+        x: float,
+        y: float,
+        th: float,
+        rx: float,
+        ry: float,
+        dx: float,
+        dy: float,
+        nx: float,
+        ny: float,
+        ln: float,
+        along: bool,
     ) -> tuple[float, float, float]:
         """The scalar path; ``along``: no normal given, push along it (q = (1, 0) exactly)."""
         c = float(self.friction_radius)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -74,8 +75,20 @@ class Path:
     def end(self) -> np.ndarray:
         return self.waypoints[-1].copy()
 
+    @cached_property
+    def _lists(self) -> tuple[list[float], list[float], float]:
+        return self.cumulative.tolist(), self._seg_len.tolist(), self.length
+
     def _locate(self, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and fraction along it for arc lengths s (clamped to [0, length])."""
+        if isinstance(s, float | int):  # one arc length: plain Python is 10x faster
+            cum, seg_len, length = self._lists
+            v = float(s)
+            if v != v:
+                raise ValueError(f"arc length s must not be NaN, got {s!r}")
+            v = min(max(v, 0.0), length)
+            i = min(max(bisect.bisect_right(cum, v) - 1, 0), len(seg_len) - 1)
+            return np.intp(i), np.float64(min(max((v - cum[i]) / seg_len[i], 0.0), 1.0))
         s = np.asarray(s, dtype=float)
         if np.isnan(s).any():
             raise ValueError(f"arc length s must not be NaN, got {s.tolist()}")
