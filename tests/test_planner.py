@@ -125,3 +125,31 @@ def test_random_policy_is_seeded_and_batched():
     b = RandomPolicy.from_env(env, seed=1).predict(np.zeros((3, 18)))[0]
     assert a.shape == (3, 1)
     np.testing.assert_array_equal(a, b)
+
+
+# Regression numbers, default task, 20 seeds (0..19), measured with
+# `sensorless-push evaluate --policy {analytic,analytic-ls} [--observation true] --episodes 20`:
+#   analytic    sensorless: final error mean 0.638 m (95% CI 0.40-0.88), 23 pushes every seed
+#   analytic-ls sensorless: mean 0.741 m (CI 0.51-0.97), 24 pushes
+#   analytic    true pose:  mean 0.017 m (max 0.036), analytic-ls true pose: mean 0.041 (max 0.055)
+# Bounds sit at the upper end of each 95% interval (sensorless) or ~1.5x the mean (closed loop).
+@pytest.mark.parametrize(
+    "model, observation, bound",
+    [
+        ("paper", "belief", 0.90),
+        ("limit_surface", "belief", 1.00),
+        ("paper", "true", 0.03),
+        ("limit_surface", "true", 0.06),
+    ],
+)
+def test_default_task_regression(model, observation, bound):
+    results = evaluate(
+        lambda env: SamplingPlanner.from_env(env, model=model),
+        {"belief_model": model, "observation": observation},
+        episodes=20,
+        progress=False,
+    )
+    s = summarize(results)
+    assert s["terminated"] == 1.0
+    assert 21 <= s["pushes"] <= 26  # about path length / step size = 22.2
+    assert s["final_error_m"] <= bound, s
