@@ -17,6 +17,7 @@ from push_env.transit import UnicycleParams, reference_trajectory, shortest_path
 from push_env.world import PushResult, PushWorld, WorldParams
 
 OBS_POSITION_BOUND = 50.0  # [m] observation clip for positions (far beyond any task)
+RENDER_PAD = 0.8  # [m] margin around the path in rendered frames
 
 
 class SensorlessPushEnv(gym.Env):
@@ -120,6 +121,8 @@ class SensorlessPushEnv(gym.Env):
         self._reachable_cache: dict[float, bool] = {}
         self.world: PushWorld | None = None
         self._viewer = None
+        self._render_bounds: tuple[float, float, float, float] | None = None
+        self._pusher_xy: np.ndarray | None = None
 
     # ------------------------------------------------------------------ helpers
     def contact_of(self, action: Any) -> tuple[float, float]:
@@ -405,6 +408,7 @@ class SensorlessPushEnv(gym.Env):
         self._history["true"].append(true)
         self._history["belief"].append(self.belief_pose.copy())
         self._history["contacts"].append(contact_world)
+        self._pusher_xy = None if result is None else result.pusher_end
         info = self._info(
             result,
             true,
@@ -427,16 +431,20 @@ class SensorlessPushEnv(gym.Env):
             return None
         from push_env import render as R
 
+        if self._render_bounds is None:
+            self._render_size = self._frame_size()
+            self._render_bounds = R.frame_bounds(self.path.waypoints, RENDER_PAD, self._render_size)
         frame = R.render_frame(
             object_outline=to_world(self.true_pose, self.polygon.vertices),
             belief_outline=to_world(self.belief_pose, self.polygon.vertices),
-            pusher=None,
+            pusher=self._pusher_xy,
             pusher_radius=self.world_params.pusher_radius,
             path=self.path.waypoints,
             contacts=np.array(self._history["contacts"]).reshape(-1, 2),
             com_trail=np.array(self._history["true"])[:, :2],
             belief_trail=np.array(self._history["belief"])[:, :2],
-            bounds=self._bounds(),
+            size=self._render_size,
+            bounds=self._render_bounds,
         )
         if self.render_mode == "rgb_array":
             return frame
@@ -445,14 +453,11 @@ class SensorlessPushEnv(gym.Env):
         self._viewer.show(frame)
         return None
 
-    def _bounds(self) -> tuple[float, float, float, float]:
-        w = self.path.waypoints
-        pad = 1.0
-        x0, y0 = w.min(axis=0) - pad
-        x1, y1 = w.max(axis=0) + pad
-        half = max(x1 - x0, y1 - y0) / 2
-        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-        return (cx - half, cx + half, cy - half, cy + half)
+    def _frame_size(self) -> tuple[int, int]:
+        """(W, H) pixels: 800 wide, the height following the path's aspect (200 to 800)."""
+        span = np.ptp(self.path.waypoints, axis=0) + 2 * RENDER_PAD
+        h = int(np.clip(800 * span[1] / span[0], 200, 800)) if span[0] > 0 else 800
+        return (800, h - h % 2)
 
     @property
     def history(self) -> dict[str, np.ndarray]:
