@@ -1,0 +1,32 @@
+"""Learned contact selection: Stable-Baselines3 agents for SensorlessPush-v0.
+
+- ``agents.models``: hyperparameters as data (``agents/hyperparams/*.yml``, rl-zoo format) and
+  one model factory per algorithm (PPO, SAC on the continuous contact; DQN on the discrete one).
+- ``agents.tasks``: ``SensorlessPushTasks-v0``, a task distribution (shapes, start poses).
+- ``agents.callbacks``: evaluation against the analytic planner, rolling checkpoints.
+- ``agents.training``: the loop behind ``train.py``.
+- ``agents.policy``: :func:`load_policy`, a trained model as a policy with SB3's ``predict``.
+- ``agents.pretrained``: the shipped agents (``--policy learned``).
+- ``agents.compare``: ``sensorless-push compare``.
+
+Importing ``agents`` (or ``agents.pretrained``, ``agents.compare``) does not import torch;
+loading or training a model does.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from agents.models import ALGOS
+from agents.tasks import TASKS_ENV_ID, register
+
+__all__ = ["ALGOS", "TASKS_ENV_ID", "load_policy"]
+
+register()
+
+
+def load_policy(path: str, env: Any = None) -> Any:
+    """A trained model (run folder or ``.zip``) as a policy for ``env`` with SB3's ``predict``."""
+    from agents.policy import load_policy as _load
+
+    return _load(path, env)

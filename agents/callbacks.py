@@ -1,0 +1,228 @@
+"""Training callbacks: evaluation against the analytic planner on fixed seeds, checkpoints."""
+
+from __future__ import annotations
+
+import csv
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+import push_env
+from agents.policy import LearnedPolicy
+from agents.tasks import StartPoses
+
+EVAL_COLUMNS = (
+    "timesteps",
+    "wall_s",
+    "task",
+    "policy",
+    "final_error_m",
+    "mean_lateral_error_m",
+    "max_lateral_error_m",
+    "pushes",
+    "success_rate",
+    "terminated",
+)
+
+
+@dataclass(frozen=True)
+class EvalTask:
+    """One evaluation task: ``SensorlessPush-v0`` keywords and the believed start poses."""
+
+    name: str
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    start: StartPoses = StartPoses()
+
+    def make_env(self) -> gym.Env:
+        return gym.make(push_env.ENV_ID, **self.env_kwargs)
+
+    def options(self, env: gym.Env, seed: int) -> dict[str, Any] | None:
+        return self.start.options(seed, env.unwrapped.path.start)
+
+
+def evaluate_policy_on(
+    task: EvalTask, env: gym.Env, policy: Any, episodes: int, seed: int
+) -> dict[str, float]:
+    """Mean metrics of ``episodes`` seeded episodes of ``policy`` on ``task``."""
+    from baselines.evaluation import run_episode, summarize
+
+    results = [
+        run_episode(env, policy, seed + k, options=task.options(env, seed + k))
+        for k in range(episodes)
+    ]
+    return summarize(results)
+
+
+class PlannerEvalCallback(BaseCallback):
+    """Every ``eval_freq`` steps, run the model on each task's seeded episodes, beside the
+    analytic planner on the same seeds (run once).
+
+    Logs ``eval/<task>/<metric>`` and the mean over tasks ``eval/<metric>`` to TensorBoard,
+    appends rows to ``<out>/evaluations.csv`` and keeps the model with the lowest mean final
+    error as ``<out>/best_model.zip``.
+    """
+
+    def __init__(
+        self,
+        tasks: list[EvalTask],
+        *,
+        shapes: tuple[str, ...],
+        out: str | Path,
+        eval_freq: int = 20_000,
+        episodes: int = 10,
+        seed: int = 10_000,
+        analytic: bool = True,
+        verbose: int = 1,
+    ) -> None:
+        super().__init__(verbose)
+        self.tasks = tasks
+        self.shapes = shapes
+        self.out = Path(out)
+        self.eval_freq = int(eval_freq)
+        self.episodes = int(episodes)
+        self.seed = int(seed)
+        self.analytic = analytic
+        self.best = np.inf
+        self._envs: list[gym.Env] = []
+        self._next = 0
+        self._t0 = time.perf_counter()
+        self._reference: dict[str, dict[str, float]] = {}
+
+    @property
+    def csv_path(self) -> Path:
+        return self.out / "evaluations.csv"
+
+    def _init_callback(self) -> None:
+        self._envs = [t.make_env() for t in self.tasks]
+        self._t0 = time.perf_counter()
+        self._next = (self.num_timesteps // self.eval_freq + 1) * self.eval_freq
+        if self.csv_path.exists():  # resumed run: keep the best so far
+            with open(self.csv_path) as f:
+                rows = [r for r in csv.DictReader(f) if r["policy"] == "learned"]
+            by_step: dict[str, list[float]] = {}
+            for r in rows:
+                by_step.setdefault(r["timesteps"], []).append(float(r["final_error_m"]))
+            if by_step:
+                self.best = min(float(np.mean(v)) for v in by_step.values())
+        if self.analytic:
+            from baselines import SamplingPlanner
+
+            for task, env in zip(self.tasks, self._envs, strict=True):
+                planner = SamplingPlanner.from_env(env, model="paper")
+                s = evaluate_policy_on(task, env, planner, self.episodes, self.seed)
+                self._reference[task.name] = s
+                self._write(task.name, "analytic", s)
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self._next:
+            self._next += self.eval_freq
+            self.evaluate()
+        return True
+
+    def evaluate(self) -> float:
+        """Evaluate now; returns the mean final error over tasks [m]."""
+        finals = []
+        for task, env in zip(self.tasks, self._envs, strict=True):
+            base = env.unwrapped
+            index = self.shapes.index(base.config.shape) if base.config.shape in self.shapes else 0
+            policy = LearnedPolicy(
+                self.model, shapes=self.shapes, shape_index=index, action_space=base.action_space
+            )
+            s = evaluate_policy_on(task, env, policy, self.episodes, self.seed)
+            finals.append(s["final_error_m"])
+            for key in ("final_error_m", "mean_lateral_error_m", "pushes", "success_rate"):
+                self.logger.record(f"eval/{task.name}/{key}", s[key])
+            if task.name in self._reference:
+                ref = self._reference[task.name]["final_error_m"]
+                self.logger.record(f"eval/{task.name}/analytic_final_error_m", ref)
+            self._write(task.name, "learned", s)
+        mean = float(np.mean(finals))
+        self.logger.record("eval/final_error_m", mean)
+        if self.verbose:
+            ref = [
+                self._reference[t.name]["final_error_m"]
+                for t in self.tasks
+                if t.name in self._reference
+            ]
+            note = f" (analytic {np.mean(ref):.3f} m)" if ref else ""
+            print(f"eval at {self.num_timesteps} steps: final error {mean:.3f} m{note}", flush=True)
+        if mean < self.best:
+            self.best = mean
+            self.model.save(self.out / "best_model.zip")
+        return mean
+
+    def _write(self, task: str, policy: str, s: dict[str, float]) -> None:
+        new = not self.csv_path.exists()
+        self.out.mkdir(parents=True, exist_ok=True)
+        with open(self.csv_path, "a", newline="") as f:
+            w = csv.writer(f)
+            if new:
+                w.writerow(EVAL_COLUMNS)
+            w.writerow(
+                [
+                    self.num_timesteps,
+                    f"{time.perf_counter() - self._t0:.1f}",
+                    task,
+                    policy,
+                    *(f"{s[k]:.5f}" for k in EVAL_COLUMNS[4:]),
+                ]
+            )
+
+    def _on_training_end(self) -> None:
+        for env in self._envs:
+            env.close()
+
+
+class RollingCheckpoint(BaseCallback):
+    """Save ``checkpoints/model_<steps>_steps.zip`` every ``save_freq`` steps, keeping the
+    ``keep`` newest; the replay buffer (off-policy) and reward-normalization statistics go
+    beside them, latest only, so ``--resume`` continues where the run stopped."""
+
+    def __init__(self, save_freq: int, out: str | Path, keep: int = 3, verbose: int = 0) -> None:
+        super().__init__(verbose)
+        self.save_freq = int(save_freq)
+        self.dir = Path(out) / "checkpoints"
+        self.keep = int(keep)
+        self._next = 0
+
+    def _init_callback(self) -> None:
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self._next = (self.num_timesteps // self.save_freq + 1) * self.save_freq
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self._next:
+            self._next += self.save_freq
+            self.save()
+        return True
+
+    def save(self) -> Path:
+        path = self.dir / f"model_{self.num_timesteps}_steps.zip"
+        save_state(self.model, path)
+        old = sorted(self.dir.glob("model_*_steps.zip"), key=_steps_of)[: -self.keep]
+        for p in old:
+            p.unlink()
+        if self.verbose:
+            print(f"checkpoint {path}")
+        return path
+
+
+def save_state(model: Any, path: Path) -> None:
+    """Save ``model`` to ``path`` and, beside it, what resuming needs besides the weights."""
+    model.save(path)
+    if hasattr(model, "replay_buffer") and model.replay_buffer is not None:
+        model.save_replay_buffer(path.parent / "replay_buffer.pkl")
+    vec = model.get_vec_normalize_env()
+    if vec is not None:
+        vec.save(str(path.parent / "vecnormalize.pkl"))
+
+
+def _steps_of(p: Path) -> int:
+    try:
+        return int(p.stem.split("_")[1])
+    except (IndexError, ValueError):
+        return -1

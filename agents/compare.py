@@ -1,0 +1,305 @@
+"""``sensorless-push compare``: analytic planners, shipped learned agents and a random policy
+on the same tasks and seeds, sensorless and sensing; a table, JSON, and a PNG.
+
+Every policy of a task row runs on the same episode seeds ``seed, seed+1, ...`` (hence the same
+start poses). Which learned agent runs on a task is the shipped agent trained for that shape
+and observation (the single-shape one first); a task without one shows no learned row.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.tasks import RANDOM_START, StartPoses
+
+POLICIES = ("analytic", "analytic-ls", "learned", "random")
+OBSERVATIONS = ("belief", "true")
+METRICS = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes", "success")
+SUCCESS_M = 0.1  # [m] final error counted as a success (as in baselines.evaluation.summarize)
+
+
+@dataclass(frozen=True)
+class Task:
+    """A comparison task: shape, and believed start poses (the rest is the default task)."""
+
+    name: str
+    shape: str = "box"
+    start: StartPoses = field(default_factory=StartPoses)
+
+
+TASKS: dict[str, Task] = {
+    "default": Task("default"),
+    "random-start": Task("random-start", start=RANDOM_START),
+    "triangle": Task("triangle", shape="triangle"),
+    "z_shape": Task("z_shape", shape="z_shape"),
+}
+
+
+def learned_agent_for(shape: str, observation: str) -> str | None:
+    """The shipped agent to run on ``shape`` with ``observation`` (None if there is none)."""
+    from agents import pretrained
+
+    fits = []
+    for name in pretrained.available():
+        shapes, obs = pretrained.trained_for(name)
+        if shape in shapes and obs == observation:
+            fits.append((len(shapes), name))
+    return min(fits)[1] if fits else None
+
+
+def policy_spec(
+    policy: str, shape: str, observation: str
+) -> tuple[str, Callable[[Any], Any], dict[str, Any]] | None:
+    """(label, make_policy(env), env keywords) of a named policy on a task, or None."""
+    from baselines import RandomPolicy, SamplingPlanner
+
+    if policy == "analytic":
+        return (
+            "analytic",
+            lambda e: SamplingPlanner.from_env(e, model="paper"),
+            {"belief_model": "paper"},
+        )
+    if policy == "analytic-ls":
+        return (
+            "analytic-ls",
+            lambda e: SamplingPlanner.from_env(e, model="limit_surface"),
+            {"belief_model": "limit_surface"},
+        )
+    if policy == "random":
+        return "random", lambda e: RandomPolicy.from_env(e, seed=0), {}
+    if policy == "learned":
+        name = learned_agent_for(shape, observation)
+        if name is None:
+            return None
+        from agents import pretrained
+
+        make, kw = pretrained.CLI_POLICIES[name]()
+        return name, make, {**kw, "belief_model": "paper"}
+    raise ValueError(f"unknown policy {policy!r}; known: {list(POLICIES)}")
+
+
+def stats(values: Sequence[float]) -> dict[str, float]:
+    """Mean and normal-approximation 95% interval over episodes."""
+    v = np.asarray(values, dtype=float)
+    half = 1.96 * v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
+    return {"mean": float(v.mean()), "lo": float(v.mean() - half), "hi": float(v.mean() + half)}
+
+
+def run_cell(
+    task: Task,
+    observation: str,
+    policy: str,
+    episodes: int,
+    seed: int,
+) -> dict[str, Any] | None:
+    """One task x observation x policy: per-episode metrics, summary and the first episode."""
+    import gymnasium as gym
+
+    import push_env
+    from baselines.evaluation import run_episode
+
+    spec = policy_spec(policy, task.shape, observation)
+    if spec is None:
+        return None
+    label, make_policy, policy_env = spec
+    env = gym.make(push_env.ENV_ID, shape=task.shape, observation=observation, **policy_env)
+    pol = make_policy(env)
+    t0 = time.perf_counter()
+    results = [
+        run_episode(
+            env, pol, seed + k, options=task.start.options(seed + k, env.unwrapped.path.start)
+        )
+        for k in range(episodes)
+    ]
+    env.close()
+    per = {
+        "final_error_m": [r.final_error_m for r in results],
+        "mean_lateral_error_m": [r.mean_lateral_error_m for r in results],
+        "max_lateral_error_m": [r.max_lateral_error_m for r in results],
+        "pushes": [r.pushes for r in results],
+        "success": [float(r.final_error_m <= SUCCESS_M) for r in results],
+    }
+    first = results[0]
+    return {
+        "task": task.name,
+        "shape": task.shape,
+        "observation": observation,
+        "policy": policy,
+        "agent": label,
+        "episodes": episodes,
+        "seeds": [seed, seed + episodes - 1],
+        "wall_s": time.perf_counter() - t0,
+        "summary": {k: stats(v) for k, v in per.items()},
+        "per_episode": per,
+        "example": {
+            "seed": first.seed,
+            "true_xy": first.true_poses[:, :2].tolist(),
+            "belief_xy": first.belief_poses[:, :2].tolist(),
+        },
+    }
+
+
+def compare(
+    tasks: Sequence[str] = tuple(TASKS),
+    observations: Sequence[str] = OBSERVATIONS,
+    policies: Sequence[str] = POLICIES,
+    *,
+    episodes: int = 20,
+    seed: int = 0,
+    progress: bool = True,
+) -> list[dict[str, Any]]:
+    """Every cell of tasks x observations x policies (learned cells without an agent skipped)."""
+    rows = []
+    cells = [(t, o, p) for t in tasks for o in observations for p in policies]
+    for k, (t, o, p) in enumerate(cells):
+        if t not in TASKS:
+            raise ValueError(f"unknown task {t!r}; known: {list(TASKS)}")
+        if progress:
+            print(f"[{k + 1}/{len(cells)}] {t} / {o} / {p}", file=sys.stderr, flush=True)
+        row = run_cell(TASKS[t], o, p, episodes, seed)
+        if row is not None:
+            rows.append(row)
+    return rows
+
+
+def format_table(rows: Sequence[dict[str, Any]]) -> str:
+    """The comparison as a Markdown table: mean [95% interval] over episodes."""
+
+    def cell(s: dict[str, float], fmt: str, scale: float = 1.0) -> str:
+        return f"{s['mean'] * scale:{fmt}} [{s['lo'] * scale:{fmt}}, {s['hi'] * scale:{fmt}}]"
+
+    head = (
+        "| task | obs | policy | final error m | mean lateral m | max lateral m | pushes | "
+        "success % |\n|---|---|---|---|---|---|---|---|"
+    )
+    lines = [head]
+    for r in rows:
+        s = r["summary"]
+        lines.append(
+            f"| {r['task']} | {r['observation']} | {r['agent']} | "
+            f"{cell(s['final_error_m'], '.3f')} | {cell(s['mean_lateral_error_m'], '.3f')} | "
+            f"{cell(s['max_lateral_error_m'], '.3f')} | {cell(s['pushes'], '.1f')} | "
+            f"{cell(s['success'], '.0f', 100.0)} |"
+        )
+    return "\n".join(lines)
+
+
+def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
+    """Bars (mean final and mean lateral error with 95% intervals) per task and observation,
+    and the true CoM path of the first episode of each policy on the default task."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    import push_env.paths as P
+
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    groups = list(dict.fromkeys((r["task"], r["observation"]) for r in rows))
+    pols = list(dict.fromkeys(r["policy"] for r in rows))
+    colours = {p: c for p, c in zip(POLICIES, ("C0", "C2", "C3", "C7"), strict=True)}
+    fig = plt.figure(figsize=(14, 9))
+    grid = fig.add_gridspec(2, 2, height_ratios=[1, 1.1])
+    for col, metric in enumerate(("final_error_m", "mean_lateral_error_m")):
+        ax = fig.add_subplot(grid[0, col])
+        width = 0.8 / max(len(pols), 1)
+        for j, p in enumerate(pols):
+            xs, ys, lo, hi = [], [], [], []
+            for i, g in enumerate(groups):
+                hit = [r for r in rows if (r["task"], r["observation"]) == g and r["policy"] == p]
+                if not hit:
+                    continue
+                s = hit[0]["summary"][metric]
+                xs.append(i + (j - (len(pols) - 1) / 2) * width)
+                ys.append(s["mean"])
+                lo.append(s["mean"] - s["lo"])
+                hi.append(s["hi"] - s["mean"])
+            ax.bar(xs, ys, width, yerr=[lo, hi], capsize=2, label=p, color=colours.get(p))
+        ax.set_xticks(range(len(groups)))
+        ax.set_xticklabels([f"{t}\n{o}" for t, o in groups], fontsize=8)
+        ax.set_yscale("log")
+        ax.set_ylabel(f"{metric.replace('_m', '')} [m] (log)")
+        ax.set_title(f"{metric.replace('_', ' ')}: mean and 95% interval")
+        ax.grid(axis="y", alpha=0.3)
+        if col == 0:
+            ax.legend(fontsize=8)
+    path = P.make_path("s_curve").waypoints
+    for col, obs in enumerate(OBSERVATIONS):
+        ax = fig.add_subplot(grid[1, col])
+        ax.plot(path[:, 0], path[:, 1], color="0.6", lw=6, alpha=0.5, label="path")
+        for r in rows:
+            if r["task"] != "default" or r["observation"] != obs:
+                continue
+            xy = np.asarray(r["example"]["true_xy"])
+            ax.plot(
+                xy[:, 0],
+                xy[:, 1],
+                ".-",
+                ms=3,
+                color=colours.get(r["policy"]),
+                label=f"{r['agent']} (final {r['summary']['final_error_m']['mean']:.2f} m)",
+            )
+        ax.set_aspect("equal")
+        ax.set_xlim(path[:, 0].min() - 1.5, path[:, 0].max() + 1.5)
+        ax.set_ylim(path[:, 1].min() - 1.5, path[:, 1].max() + 1.5)
+        ax.set_title(
+            f"default task, observation={obs}: true CoM, episode seed {rows[0]['seeds'][0]}"
+        )
+        ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    tasks = [t.strip() for t in args.tasks.split(",") if t.strip()]
+    obs = [o.strip() for o in args.observations.split(",") if o.strip()]
+    pols = [p.strip() for p in args.policies.split(",") if p.strip()]
+    for o in obs:
+        if o not in OBSERVATIONS:
+            raise ValueError(f"observations must be among {list(OBSERVATIONS)}, got {o!r}")
+    for p in pols:
+        if p not in POLICIES:
+            raise ValueError(f"policies must be among {list(POLICIES)}, got {p!r}")
+    rows = compare(tasks, obs, pols, episodes=args.episodes, seed=args.seed, progress=not args.json)
+    png = None if args.no_plot else plot(rows, args.out)
+    if args.json:
+        slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
+        json.dump({"rows": slim, "plot": str(png) if png else None}, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    print(
+        f"{args.episodes} episodes per row, seeds {args.seed}..{args.seed + args.episodes - 1}; "
+        "mean [95% interval]"
+    )
+    print(format_table(rows))
+    if png:
+        print(f"plot: {png}")
+    return 0
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register ``compare`` on the ``sensorless-push`` sub-command parsers."""
+    p = subparsers.add_parser(
+        "compare", help="analytic planners vs shipped learned agents vs random, with a plot"
+    )
+    p.add_argument("--episodes", type=int, default=20, help="episodes per task and policy")
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--tasks", default=",".join(TASKS), help=f"comma list of {list(TASKS)}")
+    p.add_argument("--observations", default=",".join(OBSERVATIONS), help="belief,true")
+    p.add_argument("--policies", default=",".join(POLICIES), help=f"comma list of {list(POLICIES)}")
+    p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
+    p.add_argument("--no-plot", action="store_true")
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.set_defaults(func=cmd_compare)

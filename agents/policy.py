@@ -1,0 +1,170 @@
+"""Trained models as policies with SB3's ``predict``, runnable on any SensorlessPush env.
+
+A model's ``config.yml`` (written by ``train.py`` beside ``model.zip``) says which algorithm
+made it and on which task distribution. ``LearnedPolicy`` adapts the model to the env it
+runs on: it appends the shape one-hot a multi-shape model expects, and converts between the
+discrete (DQN) and continuous contact actions, which name the same perimeter fractions.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+from agents.models import ALGOS, algo_class
+from agents.tasks import shape_features
+
+
+def resolve(path: str | Path) -> tuple[Path, dict[str, Any]]:
+    """(model zip, run config) of a run folder, a ``model.zip`` or a shipped ``name.zip``.
+
+    The config is ``<name>.yml`` beside ``<name>.zip``, else ``config.yml`` in its folder (if
+    it is one of ours), else empty (the algorithm is then read from the zip).
+    """
+    p = Path(path)
+    if p.is_dir():
+        p = p / "model.zip"
+    if not p.exists() and p.suffix != ".zip" and p.with_suffix(".zip").exists():
+        p = p.with_suffix(".zip")
+    if not p.exists():
+        raise FileNotFoundError(f"no model at {path}")
+    for cfg in (p.with_suffix(".yml"), p.parent / "config.yml"):
+        if cfg.exists():
+            try:
+                data = yaml.safe_load(cfg.read_text())
+            except yaml.YAMLError:  # not ours (rl-zoo writes Python-tagged YAML)
+                continue
+            if isinstance(data, dict) and "algo" in data:
+                return p, data
+    return p, {}
+
+
+def guess_algo(model_zip: str | Path) -> str:
+    """The algorithm of an SB3 zip, from its policy class's module (PPO, SAC or DQN)."""
+    with zipfile.ZipFile(model_zip) as z:
+        data = json.loads(z.read("data"))
+    module = str(data.get("policy_class", {}).get("__module__", ""))
+    for algo in ALGOS:
+        if f".{algo}." in module:
+            return algo
+    if "common.policies" in module:  # ActorCriticPolicy: the on-policy algorithm here is PPO
+        return "ppo"
+    raise ValueError(f"cannot tell the algorithm of {model_zip} (policy module {module!r})")
+
+
+class LearnedPolicy:
+    """An SB3 model behind SB3's ``PolicyPredictor.predict``, adapted to one env.
+
+    ``shapes`` are the shapes of the model's training distribution (a one-hot of
+    ``shape_index`` is appended to each observation when there are several); ``action_space``
+    is the env's, into which the model's actions are converted when the two differ.
+    """
+
+    def __init__(
+        self,
+        model: Any,
+        *,
+        shapes: tuple[str, ...] = ("box",),
+        shape_index: int = 0,
+        action_space: gym.Space | None = None,
+        config: dict[str, Any] | None = None,
+    ) -> None:
+        self.model = model
+        self.shapes = tuple(shapes)
+        self.shape_index = int(shape_index)
+        self.action_space = action_space if action_space is not None else model.action_space
+        self.config = config or {}
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, Any]:
+        """SB3's ``predict`` for one observation (D,) or a batch (N, D)."""
+        obs = np.asarray(observation, dtype=np.float32)
+        want = self.model.observation_space.shape[-1]
+        if obs.shape[-1] != want:
+            obs = shape_features(obs, self.shape_index, len(self.shapes))
+        action, state = self.model.predict(
+            obs, state=state, episode_start=episode_start, deterministic=deterministic
+        )
+        return convert_action(action, self.model.action_space, self.action_space), state
+
+
+def convert_action(action: np.ndarray, src: gym.Space, dst: gym.Space) -> np.ndarray:
+    """An action of ``src`` as the action of ``dst`` with the same contact (perimeter fraction).
+
+    Discrete k names ``s = (k + 0.5) / n``; continuous a names ``s = (a + 1) / 2``.
+    """
+    if src == dst:
+        return action
+    a = np.asarray(action)
+    if isinstance(src, gym.spaces.Discrete):
+        s = (a.astype(float) + 0.5) / src.n
+    else:
+        s = ((np.clip(a[..., 0], -1.0, 1.0) + 1.0) / 2.0) % 1.0
+    if isinstance(dst, gym.spaces.Discrete):
+        return np.clip(np.floor(s * dst.n), 0, dst.n - 1).astype(np.int64)
+    if not isinstance(dst, gym.spaces.Box) or dst.shape[-1] != 1:
+        raise ValueError(f"cannot convert actions of {src} into {dst}")
+    return (2.0 * s - 1.0)[..., None].astype(dst.dtype)
+
+
+def load_policy(path: str | Path, env: gym.Env | None = None, device: str = "cpu") -> LearnedPolicy:
+    """Load a trained model (run folder or zip) as a policy for ``env`` (SB3's ``predict``).
+
+    Warns when ``env``'s task differs from the one the model was trained on in what the
+    model cannot see (observation mode, path); raises if ``env``'s shape is not among a
+    multi-shape model's shapes.
+    """
+    model_zip, config = resolve(path)
+    algo = config.get("algo") or guess_algo(model_zip)
+    model = algo_class(algo).load(model_zip, device=device)
+    shapes = tuple(config.get("tasks", {}).get("shapes", ("box",)))
+    index = 0
+    action_space = None
+    if env is not None:
+        base = env.unwrapped
+        action_space = base.action_space
+        env_dim = base.observation_space.shape[-1]
+        model_dim = model.observation_space.shape[-1]
+        cfg = getattr(base, "config", None)
+        if env_dim != model_dim:
+            if env_dim + len(shapes) != model_dim or cfg is None:
+                raise ValueError(
+                    f"{model_zip}: the model observes {model_dim} values, the env {env_dim}"
+                )
+            if cfg.shape not in shapes:
+                raise ValueError(
+                    f"{model_zip} was trained on shapes {list(shapes)}, not {cfg.shape!r}"
+                )
+            index = shapes.index(cfg.shape)
+        if cfg is not None:
+            _warn_mismatch(model_zip, config.get("task", {}), cfg.to_dict(), shapes)
+    return LearnedPolicy(
+        model, shapes=shapes, shape_index=index, action_space=action_space, config=config
+    )
+
+
+def _warn_mismatch(
+    name: Path, trained: dict[str, Any], task: dict[str, Any], shapes: tuple[str, ...]
+) -> None:
+    notes = []
+    for key in ("observation", "path", "step_size", "belief_model"):
+        if key in trained and trained[key] != task.get(key):
+            notes.append(f"{key}={task.get(key)!r} (trained with {trained[key]!r})")
+    if isinstance(task.get("shape"), str) and task["shape"] not in shapes:
+        notes.append(f"shape={task['shape']!r} (trained on {list(shapes)})")
+    if notes:
+        warnings.warn(
+            f"{name}: running on a task it was not trained for: " + ", ".join(notes), stacklevel=3
+        )

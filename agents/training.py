@@ -1,0 +1,355 @@
+"""The training loop behind ``train.py``: vectorized envs, callbacks, saving, resuming.
+
+Every run folder says how its model was made::
+
+    <out>/model.zip          final (or interrupted) model
+    <out>/best_model.zip     lowest mean final error at a periodic evaluation
+    <out>/config.yml         algorithm, task, hyperparameters, seed, versions, training stats
+    <out>/args.yml           the parsed command-line arguments
+    <out>/command.txt        the exact command line(s), one per (resumed) invocation
+    <out>/evaluations.csv    the learning curve, beside the analytic planner on the same seeds
+    <out>/checkpoints/       rolling checkpoints (+ replay buffer) for ``--resume``
+    <out>/tb/                TensorBoard logs
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import multiprocessing
+import platform
+import shlex
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import yaml
+
+import push_env
+from agents.models import ALGOS, algo_kwargs, check_algo, dump_yaml, load_hyperparams
+from agents.tasks import TASKS_ENV_ID, StartPoses, register
+
+TASK_KEYS = ("shape", "path", "observation")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="train.py",
+        description="Train a Stable-Baselines3 agent (PPO, SAC, DQN) on SensorlessPush-v0.",
+    )
+    p.add_argument("--algo", choices=ALGOS, default="ppo")
+    p.add_argument(
+        "--timesteps", type=int, default=None, help="total pushes (default: n_timesteps)"
+    )
+    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: yml)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--shape",
+        nargs="+",
+        default=["box"],
+        help="shape(s); several = a task distribution with a shape one-hot in the observation",
+    )
+    p.add_argument("--path", default="s_curve", help="s_curve, straight or arc")
+    p.add_argument("--observation", choices=["belief", "true"], default="belief")
+    p.add_argument(
+        "--start-xy", type=float, default=0.0, help="[m] half-width of the random start offset"
+    )
+    p.add_argument(
+        "--start-theta", type=float, default=0.0, help="[deg] half-width of the random start angle"
+    )
+    p.add_argument("--out", default=None, help="run folder (default runs/<algo>_<shape>_<obs>)")
+    p.add_argument("--resume", default=None, help="run folder or checkpoint zip to continue")
+    p.add_argument("--hyperparams", default=None, help="rl-zoo style YAML (default: ours)")
+    p.add_argument(
+        "-params",
+        "--set",
+        nargs="+",
+        default=[],
+        metavar="KEY:VALUE",
+        help="override hyperparameters, YAML values (e.g. learning_rate:1e-4 gamma:0.98)",
+    )
+    p.add_argument("--max-episode-steps", type=int, default=None, help="training time limit")
+    p.add_argument("--eval-freq", type=int, default=20_000, help="steps between evaluations")
+    p.add_argument("--eval-episodes", type=int, default=10, help="episodes per eval and task")
+    p.add_argument("--no-analytic", action="store_true", help="skip the analytic reference")
+    p.add_argument("--checkpoint-freq", type=int, default=50_000, help="steps between saves")
+    p.add_argument("--vec-env", choices=["subproc", "dummy"], default=None)
+    p.add_argument("--torch-threads", type=int, default=1)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--verbose", type=int, default=0)
+    return p
+
+
+def parse_set(items: list[str]) -> dict[str, Any]:
+    """``["key:value", ...]`` with YAML-typed values."""
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition(":")
+        if not sep or not key:
+            raise ValueError(f"hyperparameter overrides are key:value, got {item!r}")
+        out[key] = yaml.safe_load(value)
+    return out
+
+
+def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[str, Any]:
+    """What a model was made from: the plain-data content of ``config.yml``."""
+    shapes = list(args.shape)
+    start = StartPoses(args.start_xy, math.radians(args.start_theta))
+    env_kwargs = dict(hyperparams.get("env_kwargs", {}))
+    if args.max_episode_steps is not None:
+        env_kwargs["max_episode_steps"] = args.max_episode_steps
+    task = {k: v for k, v in env_kwargs.items() if k != "max_episode_steps"}
+    task.update(path=args.path, observation=args.observation)
+    if args.algo == "dqn":
+        task.setdefault("action_type", "discrete")
+    multi = len(shapes) > 1 or start.active
+    train_kwargs = {**task, "max_episode_steps": env_kwargs.get("max_episode_steps")}
+    if multi:
+        train_kwargs.update(shapes=shapes, start_xy=start.xy, start_theta=start.theta)
+    else:
+        train_kwargs["shape"] = shapes[0]
+    train_kwargs = {k: v for k, v in train_kwargs.items() if v is not None}
+    return {
+        "algo": args.algo,
+        "env_id": TASKS_ENV_ID if multi else push_env.ENV_ID,
+        "env_kwargs": train_kwargs,
+        "task": push_env.PushTaskConfig(shape=shapes[0], **task).to_dict(),
+        "tasks": {"shapes": shapes, "start_xy": start.xy, "start_theta": start.theta},
+        "hyperparams": hyperparams,
+        "seed": args.seed,
+        "timesteps": args.timesteps,
+        "n_envs": args.n_envs,
+        "vec_env": args.vec_env,
+        "versions": _versions(),
+    }
+
+
+def _versions() -> dict[str, str]:
+    import stable_baselines3
+    import torch
+
+    return {
+        "python": platform.python_version(),
+        "torch": str(torch.__version__),
+        "stable_baselines3": stable_baselines3.__version__,
+        "gymnasium": gym.__version__,
+        "sensorless_push": push_env.__version__,
+    }
+
+
+def make_env(env_id: str, **kwargs: Any) -> gym.Env:
+    """``gym.make(env_id, **kwargs)``; in a worker process Ctrl-C is left to the trainer, which
+    saves the model (so the worker must outlive the interrupt)."""
+    if multiprocessing.parent_process() is not None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    register()
+    return gym.make(env_id, **kwargs)
+
+
+def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> Any:
+    """The training VecEnv (Monitor-wrapped, seeded, reward-normalized if configured)."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    cls = SubprocVecEnv if vec_env == "subproc" and n_envs > 1 else DummyVecEnv
+    venv = make_vec_env(
+        make_env,
+        n_envs=n_envs,
+        seed=seed,
+        env_kwargs={"env_id": config["env_id"], **config["env_kwargs"]},
+        vec_env_cls=cls,
+    )
+    norm = config["hyperparams"].get("normalize")
+    if norm:
+        kw = dict(norm) if isinstance(norm, dict) else {}
+        kw.setdefault("gamma", config["hyperparams"].get("gamma", 0.99))
+        venv = VecNormalize(venv, **kw)
+    return venv
+
+
+def eval_tasks(config: dict[str, Any]) -> list[Any]:
+    """One evaluation task per training shape, on the full task (no training time limit)."""
+    from agents.callbacks import EvalTask
+
+    t = config["tasks"]
+    start = StartPoses(t["start_xy"], t["start_theta"])
+    task = {k: config["task"][k] for k in ("path", "observation", "action_type", "n_actions")}
+    extra = {
+        k: v
+        for k, v in config["env_kwargs"].items()
+        if k not in ("max_episode_steps", "shape", "shapes", "start_xy", "start_theta")
+        and k not in task
+    }
+    return [
+        EvalTask(name=s, env_kwargs={**extra, **task, "shape": s}, start=start) for s in t["shapes"]
+    ]
+
+
+def _latest_checkpoint(run: Path) -> Path:
+    candidates = list((run / "checkpoints").glob("model_*_steps.zip"))
+    if (run / "model.zip").exists():
+        candidates.append(run / "model.zip")
+    if not candidates:
+        raise FileNotFoundError(f"nothing to resume in {run}")
+    return max(candidates, key=lambda p: p.stat().st_mtime)
+
+
+def _resume_source(path: str) -> tuple[Path, Path]:
+    """(run folder, model zip) of ``--resume PATH``."""
+    p = Path(path)
+    if p.is_dir():
+        return p, _latest_checkpoint(p)
+    run = p.parent.parent if p.parent.name == "checkpoints" else p.parent
+    return run, p
+
+
+def _write_yaml(path: Path, data: dict[str, Any]) -> None:
+    with open(path, "w") as f:
+        dump_yaml(data, f)
+
+
+def train(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> Path:
+    """Parse ``argv``, train, save; returns the run folder. ``callbacks``: extra SB3 callbacks."""
+    args = build_parser().parse_args(argv)
+    if argv is None:  # the process's own command line, exactly
+        command = shlex.join(getattr(sys, "orig_argv", [sys.executable, *sys.argv]))
+    else:
+        command = shlex.join(["python", "train.py", *argv])
+    return run(args, command, callbacks)
+
+
+def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) -> Path:
+    """Train as ``args`` says; ``command`` goes to ``command.txt``."""
+    import torch
+
+    from agents.callbacks import PlannerEvalCallback, RollingCheckpoint, save_state
+    from agents.models import algo_class, make_model
+
+    torch.set_num_threads(max(1, args.torch_threads))
+    resume_zip = None
+    if args.resume:
+        run_dir, resume_zip = _resume_source(args.resume)
+        with open(run_dir / "config.yml") as f:
+            config = yaml.safe_load(f)
+        if args.timesteps is not None:
+            config["timesteps"] = args.timesteps
+        out = Path(args.out) if args.out else run_dir
+    else:
+        args.algo = check_algo(args.algo)
+        hp = load_hyperparams(args.algo, push_env.ENV_ID, args.hyperparams)
+        hp.update(parse_set(args.set))
+        args.timesteps = int(args.timesteps or hp["n_timesteps"])
+        args.n_envs = int(args.n_envs or hp["n_envs"])
+        args.vec_env = args.vec_env or ("subproc" if args.n_envs > 1 else "dummy")
+        config = run_config(args, hp)
+        name = f"{args.algo}_{'-'.join(args.shape)}_{args.observation}"
+        out = Path(args.out or Path("runs") / name)
+    out.mkdir(parents=True, exist_ok=True)
+    if not args.resume:
+        _write_yaml(out / "args.yml", vars(args))
+    with open(out / "command.txt", "a") as f:
+        f.write(command + "\n")
+    _write_yaml(out / "config.yml", config)
+
+    algo = config["algo"]
+    hp = config["hyperparams"]
+    sessions = len(config.get("training", {}).get("sessions", []))  # a resumed run: new episodes
+    venv = make_vec(config, config["n_envs"], config["vec_env"], config["seed"] + 1000 * sessions)
+    if resume_zip is not None:
+        norm = resume_zip.parent / "vecnormalize.pkl"
+        if hasattr(venv, "obs_rms") and norm.exists():
+            from stable_baselines3.common.vec_env import VecNormalize
+
+            venv = VecNormalize.load(str(norm), venv.venv)
+        model = algo_class(algo).load(
+            resume_zip,
+            env=venv,
+            device=args.device,
+            tensorboard_log=str(out / "tb"),
+            custom_objects=algo_kwargs(
+                {k: hp[k] for k in ("learning_rate", "clip_range") if k in hp}
+            ),
+        )
+        buffer = resume_zip.parent / "replay_buffer.pkl"
+        if hasattr(model, "replay_buffer") and buffer.exists():
+            model.load_replay_buffer(buffer)
+        print(f"resuming {resume_zip} at {model.num_timesteps} steps")
+    else:
+        model = make_model(
+            algo,
+            venv,
+            hp,
+            seed=config["seed"],
+            tensorboard_log=str(out / "tb"),
+            verbose=args.verbose,
+            device=args.device,
+        )
+    shapes = tuple(config["tasks"]["shapes"])
+    callbacks = [RollingCheckpoint(args.checkpoint_freq, out), *(extra or [])]
+    if args.eval_freq > 0 and args.eval_episodes > 0:
+        callbacks.append(
+            PlannerEvalCallback(
+                eval_tasks(config),
+                shapes=shapes,
+                out=out,
+                eval_freq=args.eval_freq,
+                episodes=args.eval_episodes,
+                analytic=not args.no_analytic and resume_zip is None,
+            )
+        )
+    start_steps = model.num_timesteps
+    remaining = max(int(config["timesteps"]) - start_steps, 0)
+    t0 = time.perf_counter()
+    interrupted = False
+    try:
+        model.learn(
+            remaining,
+            callback=callbacks,
+            progress_bar=not args.no_progress,
+            reset_num_timesteps=resume_zip is None,
+            tb_log_name=algo.upper(),
+        )
+    except KeyboardInterrupt:
+        interrupted = True
+        print(f"\ninterrupted at {model.num_timesteps} steps: saving {out / 'model.zip'}")
+    wall = time.perf_counter() - t0
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut it
+    try:
+        save_state(model, out / "model.zip")
+        history = config.get("training", {}).get("sessions", [])
+        steps = model.num_timesteps - start_steps
+        history.append(
+            {
+                "steps": steps,
+                "wall_s": round(wall, 1),
+                "steps_per_s": round(steps / wall, 1) if wall > 0 else None,
+                "interrupted": interrupted,
+            }
+        )
+        config["training"] = {
+            "num_timesteps": model.num_timesteps,
+            "wall_s": round(sum(h["wall_s"] for h in history), 1),
+            "sessions": history,
+        }
+        _write_yaml(out / "config.yml", config)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        venv.close()
+    print(
+        f"{'interrupted' if interrupted else 'done'}: {model.num_timesteps} steps in "
+        f"{wall:.0f} s ({(model.num_timesteps - start_steps) / max(wall, 1e-9):.0f} steps/s); "
+        f"model {out / 'model.zip'}"
+    )
+    return out
+
+
+def main(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> int:
+    """Entry point of ``train.py``; exit code 130 after Ctrl-C (the model is saved)."""
+    out = train(argv, callbacks)
+    with open(out / "config.yml") as f:
+        sessions = yaml.safe_load(f)["training"]["sessions"]
+    return 130 if sessions[-1]["interrupted"] else 0
