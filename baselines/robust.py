@@ -1,0 +1,630 @@
+"""Robust sensorless planners (issue 6): a calibrated model and a belief over poses.
+
+Every planner here is a policy with SB3's ``predict`` and is sensorless: it reads the task
+(polygon, path, config, world parameters) and its observations, never the simulated pose or
+the env's world. Models that come from world pushes are identified in a PushWorld the planner
+builds itself (:mod:`baselines.identify`).
+
+Policies (``sensorless-push evaluate --policy NAME``):
+
+| name | belief | target | model |
+|---|---|---|---|
+| ``calibrated`` | point (the paper's Algorithm 1) | one step ahead | calibrated |
+| ``particles`` | particles over the start pose | one step ahead | calibrated |
+| ``particles-point`` | point | one step ahead | calibrated |
+| ``robust`` | particles over the start pose | half a step ahead | calibrated |
+| ``robust-point`` | point | half a step ahead | calibrated |
+| ``robust-parametric`` | particles | half a step ahead | fitted disc model only |
+| ``world-model`` | particles (8) | half a step ahead | cloned pymunk worlds |
+
+"calibrated" is the disc-pusher model with fitted parameters plus a residual table of what
+the world does beyond it (:class:`baselines.identify.TaskModels`).
+
+The env's own belief (its observation and its termination test) must come from the same
+model as the planner's, or the pushes it executes drift from those planned: the policy
+factories install the planner's model as the env's belief model (:func:`use_belief_model`).
+
+The particle planner (:class:`ParticlePlanner`) keeps particles of the true pose, drawn at
+the start from the task's ``start_noise`` around the believed start. Each decision it
+predicts, for every candidate push (contact, stroke) and every particle, where that particle
+ends when the push the env will execute (placed on the env's belief) meets it, and picks the
+push with the least expected squared distance to the path point a step ahead plus a price on
+the spread of orientations; pushes whose outcome depends on the unknown pose error cost more.
+It ends the episode (the env stops when its belief reaches the end) with the push that brings
+the particles closest to the path's end, choosing the stroke too when the env has
+``push_length_action``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from baselines.identify import TaskModels, error_summary, identify, residual_file, world_key
+from baselines.sampling import SamplingPlanner, decode_pose
+from push_env.calibration import save_params
+from push_env.geometry import Polygon, make_shape
+from push_env.paths import Path
+from push_env.world import PushWorld, WorldParams
+
+__all__ = [
+    "CLI_POLICIES",
+    "ParticlePlanner",
+    "WorldCloneModel",
+    "add_parser",
+    "use_belief_model",
+]
+
+
+def use_belief_model(env: gym.Env, model: Any) -> None:
+    """Make ``env`` believe with ``model`` (its observation and termination follow it).
+
+    A stand-in for an env option (``belief_model`` takes only the two built-in names): the
+    env's belief update calls ``model.predict(belief, contact, normal, length)``.
+    """
+    if not hasattr(model, "predict"):
+        raise ValueError(f"model must have a predict method, got {model!r}")
+    env.unwrapped.model = model
+
+
+# ------------------------------------------------------------------------------ world clone
+class WorldCloneModel:
+    """Predict pushes by making them in a PushWorld of the task (the world as the model).
+
+    The world is the planner's own, built from the task's parameters; each push is made from
+    rest with the object at the origin (a uniform floor makes that exact). Same interface as
+    :class:`push_env.calibration.DiscPushModel`.
+    """
+
+    name = "world"
+
+    def __init__(self, polygon: Polygon, params: WorldParams) -> None:
+        self.polygon = polygon
+        self.params = params
+        self.world = PushWorld(polygon, params)
+        self.pushes = 0
+
+    def displacement(self, cx: Any, cy: Any, dx: Any, dy: Any, length: Any) -> np.ndarray:
+        """Pose after each push in the object's frame before it, (N, 3)."""
+        cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
+        length = np.broadcast_to(np.asarray(length, dtype=float), cx.shape)
+        back = self.params.pusher_radius + self.params.approach_gap
+        out = np.zeros((len(cx), 3))
+        zero = np.zeros(3)
+        for i in range(len(cx)):
+            if length[i] <= 0:
+                continue
+            d = np.array([dx[i], dy[i]]) / math.hypot(dx[i], dy[i])
+            self.world.set_pose(zero)
+            res = self.world.push(np.array([cx[i], cy[i]]) - back * d, d, float(length[i]))
+            out[i] = res.pose_after
+        self.pushes += len(cx)
+        return out
+
+    def predict(
+        self, pose: Any, contact: Any, direction: Any, length: Any, normal: Any = None
+    ) -> np.ndarray:
+        """World poses after the pushes, like :meth:`DiscPushModel.predict`."""
+        p = np.atleast_2d(np.asarray(pose, dtype=float))
+        c = np.atleast_2d(np.asarray(contact, dtype=float))
+        d = np.atleast_2d(np.asarray(direction, dtype=float))
+        ln = np.atleast_1d(np.asarray(length, dtype=float))
+        n = max(len(p), len(c), len(d), len(ln))
+        p, c, d = (np.broadcast_to(a, (n, a.shape[1])) for a in (p, c, d))
+        rel = self.displacement(c[:, 0], c[:, 1], d[:, 0], d[:, 1], np.broadcast_to(ln, (n,)))
+        out = _compose(p, rel)
+        batched = any(np.ndim(a) == 2 for a in (pose, contact, direction)) or np.ndim(length)
+        return out if batched else out[0]
+
+
+def _compose(pose: np.ndarray, rel: np.ndarray) -> np.ndarray:
+    c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
+    out = np.empty_like(rel)
+    out[:, 0] = pose[:, 0] + c * rel[:, 0] - s * rel[:, 1]
+    out[:, 1] = pose[:, 1] + s * rel[:, 0] + c * rel[:, 1]
+    out[:, 2] = _wrap(pose[:, 2] + rel[:, 2])
+    return out
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+# ------------------------------------------------------------------------------ particles
+@dataclass(frozen=True)
+class ParticleSettings:
+    """Tuning of :class:`ParticlePlanner` (SI units)."""
+
+    n_particles: int = 64
+    n_contacts: int = 200
+    lookahead_steps: float = 0.5  # target this many steps along the path (the paper: 1)
+    orientation_weight: float = 10.0  # price of orientation variance, in squared gyration radii
+    lateral_weight: float = 1.0  # price of squared error across the path, relative to along it
+    n_end_contacts: int = 24  # contacts tried with every stroke on the final approach
+    n_end_lengths: int = 18  # strokes tried on the final approach (push_length_action)
+    accept_error: float = 0.01  # [m] end with a push whose particle mean lands this close
+    end_margin: float = 0.01  # [m] pushes this close to ending the episode count as ending it
+    process_noise: tuple[float, float] = (0.0, 0.0)  # [m, rad] per push, model error
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("n_particles", "n_contacts", "n_end_contacts", "n_end_lengths"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 1:
+                raise ValueError(f"{name} must be a positive integer, got {v!r}")
+        for name in ("orientation_weight", "lateral_weight", "accept_error", "end_margin"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} must be finite and >= 0, got {v!r}")
+        if not (math.isfinite(self.lookahead_steps) and self.lookahead_steps > 0):
+            raise ValueError(f"lookahead_steps must be positive, got {self.lookahead_steps!r}")
+        pn = self.process_noise
+        if len(pn) != 2 or not all(math.isfinite(v) and v >= 0 for v in pn):
+            raise ValueError(f"process_noise must be two values >= 0, got {pn!r}")
+
+
+class ParticlePlanner:
+    """Plan pushes over a particle belief of the object's pose, through a push model.
+
+    ``model`` needs ``displacement(cx, cy, dx, dy, length) -> (N, 3)`` (the pose after a push
+    in the object frame, for pusher lines in that frame); ``belief_model`` (default ``model``)
+    is the env's own, with which the planner foresees when the env's belief ends the episode.
+    The planner decodes the env's belief from each observation: that is where the env will
+    place the next push. Its particles are re-drawn at ``episode_start``; in between
+    they follow the pushes it made (its own last action). With ``observation="true"`` the
+    observation is the true pose and the particles collapse onto it at every step.
+    """
+
+    def __init__(
+        self,
+        polygon: Polygon,
+        path: Path,
+        model: Any,
+        *,
+        step_size: float,
+        start_noise: tuple[float, float],
+        tolerance: float,
+        pusher_radius: float,
+        settings: ParticleSettings | None = None,
+        push_length_action: bool = False,
+        n_actions: int | None = None,
+        closed_loop: bool = False,
+        belief_model: Any = None,
+    ) -> None:
+        if not hasattr(model, "displacement"):
+            raise ValueError(f"model must have a displacement method, got {model!r}")
+        if belief_model is not None and not hasattr(belief_model, "predict"):
+            raise ValueError(f"belief_model must have a predict method, got {belief_model!r}")
+        if not (math.isfinite(step_size) and step_size > 0):
+            raise ValueError(f"step_size must be positive, got {step_size!r}")
+        self.settings = st = settings or ParticleSettings()
+        self.polygon = polygon
+        self.path = path
+        self.model = model
+        self.belief_model = model if belief_model is None else belief_model
+        self.step_size = float(step_size)
+        self.tolerance = float(tolerance)
+        self.push_length_action = bool(push_length_action)
+        self.closed_loop = bool(closed_loop)
+        self.lookahead = self.step_size * st.lookahead_steps
+        self.gyration2 = float(polygon.moment_per_mass)  # [m^2]
+        if n_actions is not None:
+            s = (np.arange(n_actions) + 0.5) / n_actions
+        else:
+            s = polygon.sample_perimeter(st.n_contacts)
+        keep = polygon.reachable(s, pusher_radius)
+        self._index = np.flatnonzero(keep)
+        self.discrete = n_actions is not None
+        self.s = s[keep]
+        self.points, self.normals, _ = polygon.point_at(self.s)
+        rng = np.random.default_rng(st.seed)
+        half = (st.n_particles + 1) // 2
+        z = rng.standard_normal((half, 3))
+        z = np.concatenate([z, -z])[: st.n_particles]  # antithetic: the mean stays at the belief
+        if st.n_particles == 1:
+            z[:] = 0.0
+        self._unit = z
+        self._noise_rng = np.random.default_rng(st.seed + 1)
+        self.start_noise = (float(start_noise[0]), float(start_noise[1]))
+        self.particles: np.ndarray | None = None
+        self._next: np.ndarray | None = None
+        self._declined = 0
+        self.decisions = 0
+
+    @classmethod
+    def from_env(
+        cls, env: gym.Env, model: Any, settings: ParticleSettings | None = None
+    ) -> ParticlePlanner:
+        """A planner for ``env``'s task (shape, path, step, start noise; never its world)."""
+        base = env.unwrapped
+        cfg = base.config
+        if cfg.transit != "teleport":
+            raise ValueError(f"ParticlePlanner supports transit='teleport', got {cfg.transit!r}")
+        return cls(
+            base.polygon,
+            base.path,
+            model,
+            step_size=cfg.step_size,
+            start_noise=cfg.start_noise,
+            tolerance=cfg.tolerance,
+            pusher_radius=base.world_params.pusher_radius,
+            settings=settings,
+            push_length_action=cfg.push_length_action,
+            n_actions=cfg.n_actions if cfg.action_type == "discrete" else None,
+            closed_loop=cfg.observation == "true",
+            belief_model=base.model,
+        )
+
+    # ------------------------------------------------------------------ belief
+    def reset(self, belief: np.ndarray) -> None:
+        """Particles around the believed start pose, from the task's start noise."""
+        sxy, sth = (0.0, 0.0) if self.closed_loop else self.start_noise
+        self.particles = np.asarray(belief, dtype=float) + self._unit * np.array([sxy, sxy, sth])
+        self._next = None
+        self._declined = 0
+
+    def _advance(self) -> None:
+        """Particles after the last push (computed when it was chosen), plus process noise."""
+        if self._next is None:
+            return
+        p = self._next
+        sp, sa = self.settings.process_noise
+        if sp > 0 or sa > 0:
+            p = p + self._noise_rng.standard_normal(p.shape) * np.array([sp, sp, sa])
+            p[:, 2] = _wrap(p[:, 2])
+        self.particles = p
+        self._next = None
+
+    # ------------------------------------------------------------------ planning
+    def _outcomes(self, belief: np.ndarray, idx: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+        """Particle poses (P, C, 3) after candidate pushes ``idx`` with strokes ``lengths``,
+        each executed by the env from its ``belief``."""
+        parts = self.particles
+        assert parts is not None
+        cb, sb = math.cos(belief[2]), math.sin(belief[2])
+        pts, nrm = self.points[idx], self.normals[idx]
+        cwx = belief[0] + cb * pts[:, 0] - sb * pts[:, 1]  # contact in the world
+        cwy = belief[1] + sb * pts[:, 0] + cb * pts[:, 1]
+        dwx = cb * nrm[:, 0] - sb * nrm[:, 1]  # push direction in the world
+        dwy = sb * nrm[:, 0] + cb * nrm[:, 1]
+        c, s = np.cos(parts[:, 2])[:, None], np.sin(parts[:, 2])[:, None]
+        rx = cwx[None] - parts[:, 0, None]
+        ry = cwy[None] - parts[:, 1, None]
+        lx, ly = c * rx + s * ry, -s * rx + c * ry
+        ldx, ldy = c * dwx[None] + s * dwy[None], -s * dwx[None] + c * dwy[None]
+        shape = lx.shape
+        rel = self.model.displacement(
+            lx.ravel(),
+            ly.ravel(),
+            ldx.ravel(),
+            ldy.ravel(),
+            np.broadcast_to(lengths, shape).ravel(),
+        ).reshape(*shape, 3)
+        out = np.empty_like(rel)
+        out[..., 0] = parts[:, 0, None] + c * rel[..., 0] - s * rel[..., 1]
+        out[..., 1] = parts[:, 1, None] + s * rel[..., 0] + c * rel[..., 1]
+        out[..., 2] = parts[:, 2, None] + rel[..., 2]
+        return out
+
+    def _follow_cost(self, out: np.ndarray, target: np.ndarray, tangent: np.ndarray) -> np.ndarray:
+        ex, ey = out[..., 0] - target[0], out[..., 1] - target[1]
+        along = ex * tangent[0] + ey * tangent[1]
+        across = ey * tangent[0] - ex * tangent[1]
+        d2 = along * along + self.settings.lateral_weight * across * across
+        th = out[..., 2]
+        dth = _wrap(th - th[:1])
+        var = dth.var(axis=0)
+        return d2.mean(axis=0) + self.settings.orientation_weight * self.gyration2 * var
+
+    def _terminates(self, belief: np.ndarray, idx: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+        """Whether the env's belief after each candidate may end the episode: the env's test,
+        with ``end_margin`` to spare (in closed loop the observed pose is not the prediction)."""
+        pred = np.atleast_2d(
+            self.belief_model.predict(belief, self.points[idx], self.normals[idx], lengths)
+        )
+        end = self.path.end
+        margin = self.settings.end_margin
+        near = np.hypot(pred[:, 0] - end[0], pred[:, 1] - end[1]) <= self.tolerance + margin
+        progress = np.asarray(self.path.project(pred[:, :2])[0])
+        return near | (progress >= self.path.length - margin - 1e-9)
+
+    def plan(self, belief: np.ndarray) -> tuple[int, float]:
+        """Candidate index (into ``self.s``) and stroke of the next push."""
+        st = self.settings
+        parts = self.particles
+        assert parts is not None
+        n = len(self.s)
+        all_idx = np.arange(n)
+        step = np.full(n, self.step_size)
+        mean = parts[:, :2].mean(axis=0)
+        progress = float(self.path.project(mean)[0])
+        ahead = min(progress + self.lookahead, self.path.length)
+        target = self.path.point_at(ahead)
+        tangent = self.path.tangent_at(min(ahead, self.path.length - 1e-6))
+        out = self._outcomes(belief, all_idx, step)
+        cost = self._follow_cost(out, target, tangent)
+        term = self._terminates(belief, all_idx, step)
+        end = self.path.end
+        to_end = float(np.hypot(*(mean - end)))
+        cand = [(all_idx, step, out, cost, term)]
+        if self.push_length_action and to_end < 2.0 * self.step_size:
+            # the final approach: the contacts best for the end, with every stroke
+            e2 = ((out[..., 0] - end[0]) ** 2 + (out[..., 1] - end[1]) ** 2).mean(axis=0)
+            best = np.argsort(e2)[: st.n_end_contacts]
+            ls = self.step_size * np.arange(1, st.n_end_lengths + 1) / st.n_end_lengths
+            idx = np.repeat(best, len(ls))
+            lens = np.tile(ls, len(best))
+            o2 = self._outcomes(belief, idx, lens)
+            cand.append(
+                (
+                    idx,
+                    lens,
+                    o2,
+                    self._follow_cost(o2, target, tangent),
+                    self._terminates(belief, idx, lens),
+                )
+            )
+        idx = np.concatenate([c[0] for c in cand])
+        lens = np.concatenate([c[1] for c in cand])
+        outs = np.concatenate([c[2] for c in cand], axis=1)
+        costs = np.concatenate([c[3] for c in cand])
+        terms = np.concatenate([c[4] for c in cand])
+        choice = int(np.argmin(costs + np.where(terms, np.inf, 0.0))) if (~terms).any() else -1
+        if terms.any():  # pushes after which the env stops: end with the best, if close
+            ex, ey = outs[..., 0] - end[0], outs[..., 1] - end[1]
+            rms = np.where(terms, np.sqrt((ex * ex + ey * ey).mean(axis=0)), np.inf)
+            k = int(np.argmin(rms))
+            bias = math.hypot(float(ex[:, k].mean()), float(ey[:, k].mean()))
+            # the bar rises with every push declined, so the episode surely ends
+            if choice < 0 or bias <= st.accept_error * (1 + self._declined):
+                choice = k
+            else:
+                self._declined += 1
+        self._next = outs[:, choice].copy()
+        self._next[:, 2] = _wrap(self._next[:, 2])
+        return int(idx[choice]), float(lens[choice])
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, Any]:
+        """SB3's ``predict`` for one env (a stateful belief cannot serve a batch)."""
+        obs = np.asarray(observation, dtype=float)
+        if obs.ndim == 2:
+            if obs.shape[0] != 1:
+                raise ValueError(
+                    f"ParticlePlanner serves one env at a time, got a batch of {obs.shape[0]}"
+                )
+            obs = obs[0]
+            single = False
+        else:
+            single = True
+        belief = decode_pose(obs)
+        start = self.particles is None or (
+            episode_start is not None and bool(np.asarray(episode_start).reshape(-1)[0])
+        )
+        if start or self.closed_loop:
+            self.reset(belief)
+        else:
+            self._advance()
+        i, length = self.plan(belief)
+        self.decisions += 1
+        if self.discrete:
+            action: Any = np.int64(self._index[i])
+        else:
+            a = [2.0 * self.s[i] - 1.0]
+            if self.push_length_action:
+                a.append(2.0 * length / self.step_size - 1.0)
+            action = np.asarray(a, dtype=np.float32)
+        return (action if single else np.asarray([action])), state
+
+    @property
+    def mean(self) -> np.ndarray:
+        """Mean pose of the particles [x, y, theta] (the orientation as a circular mean)."""
+        p = self.particles if self._next is None else self._next
+        assert p is not None
+        th = math.atan2(float(np.sin(p[:, 2]).mean()), float(np.cos(p[:, 2]).mean()))
+        return np.array([p[:, 0].mean(), p[:, 1].mean(), th])
+
+
+# ------------------------------------------------------------------------------ factories
+def _sampling(model_of: Callable[[TaskModels], Any]) -> Callable[[gym.Env], Any]:
+    def make(env: gym.Env) -> SamplingPlanner:
+        model = model_of(TaskModels.of_env(env))
+        use_belief_model(env, model)
+        return SamplingPlanner.from_env(env, model=model)
+
+    return make
+
+
+def _particles(
+    model_of: Callable[[TaskModels], Any], settings: ParticleSettings | None = None
+) -> Callable[[gym.Env], Any]:
+    def make(env: gym.Env) -> ParticlePlanner:
+        model = model_of(TaskModels.of_env(env))
+        use_belief_model(env, model)
+        return ParticlePlanner.from_env(env, model, settings)
+
+    return make
+
+
+def _world_model(env: gym.Env) -> ParticlePlanner:
+    base = env.unwrapped
+    model = WorldCloneModel(base.polygon, base.world_params)
+    use_belief_model(env, model)
+    return ParticlePlanner.from_env(env, model, WORLD_MODEL_SETTINGS)
+
+
+ROBUST_SETTINGS = ParticleSettings()
+PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
+POINT_SETTINGS = ParticleSettings(n_particles=1)
+PARTICLES_POINT_SETTINGS = ParticleSettings(n_particles=1, lookahead_steps=1.0)
+WORLD_MODEL_SETTINGS = ParticleSettings(
+    n_particles=8, n_contacts=64, n_end_contacts=6, n_end_lengths=6
+)
+_LENGTH = {"push_length_action": True}
+
+CLI_POLICIES: dict[str, Callable[[], tuple[Callable[[gym.Env], Any], dict[str, Any]]]] = {
+    # the paper's planner (point belief, one-step target) with the calibrated model
+    "calibrated": lambda: (_sampling(lambda t: t.calibrated), {}),
+    # + particles over the start pose, and the stroke on the final approach
+    "particles": lambda: (_particles(lambda t: t.calibrated, PARTICLES_SETTINGS), dict(_LENGTH)),
+    # + a half-step target: the best sensorless planner
+    "robust": lambda: (_particles(lambda t: t.calibrated, ROBUST_SETTINGS), dict(_LENGTH)),
+    # ablations: a point belief (for particles and robust); no residual table (robust)
+    "particles-point": lambda: (
+        _particles(lambda t: t.calibrated, PARTICLES_POINT_SETTINGS),
+        dict(_LENGTH),
+    ),
+    "robust-point": lambda: (_particles(lambda t: t.calibrated, POINT_SETTINGS), dict(_LENGTH)),
+    "robust-parametric": lambda: (
+        _particles(lambda t: t.parametric_table, ROBUST_SETTINGS),
+        dict(_LENGTH),
+    ),
+    # robust predicting with cloned pymunk worlds (fewer particles and contacts)
+    "world-model": lambda: (_world_model, dict(_LENGTH)),
+}
+
+
+# ------------------------------------------------------------------------------ calibrate
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """Identify the calibrated model of a task and report held-out one-push errors."""
+    from pathlib import Path as FsPath
+
+    import push_env
+    from push_env.models import make_model
+
+    polygon = make_shape(args.shape)
+    params = WorldParams()
+    t0 = time.perf_counter()
+    base, fitted, train, test = identify(
+        polygon,
+        params,
+        n_fit=args.pushes,
+        n_test=args.held_out,
+        seed=args.seed,
+        step_size=args.step_size,
+    )
+    t_fit = time.perf_counter() - t0
+    tm = TaskModels(polygon, params, args.step_size, args.shape)
+    tm._cache["parametric"] = fitted
+    t0 = time.perf_counter()
+    residual = calibrated = None
+    if args.residual:
+        residual = tm.build_residual()
+        tm._cache["residual"] = residual
+        calibrated = tm.calibrated
+    t_res = time.perf_counter() - t0
+    p = fitted.params
+    print(
+        f"calibrate {args.shape}: fitted on {len(train)} random world pushes ({t_fit:.1f} s), "
+        + (
+            f"residual from {np.isfinite(residual.touch).sum() * (len(residual.lengths) - 1)} "
+            f"grid pushes ({t_res:.1f} s); "
+            if residual is not None
+            else "no residual; "
+        )
+        + f"{len(test)} held-out pushes (seed {args.seed + 10_000})"
+    )
+    print(
+        f"  friction radius c {p.friction_radius:.4f} m (uniform footprint "
+        f"{polygon.friction_radius:.4f}), contact mu {p.contact_friction:.3f}, "
+        f"slide {1e3 * p.slide:.2f} mm, slide rotation {1e3 * p.slide_rotation:.2f} mm"
+    )
+    rows: list[tuple[str, dict[str, float]]] = []
+    for name in ("paper", "limit_surface"):
+        model = make_model(
+            name, friction_radius=polygon.friction_radius, contact_friction=params.contact_friction
+        )
+        rows.append((f"{name} (point contact)", error_summary(_PointModel(model, polygon), test)))
+    rows.append(("disc, uncalibrated", error_summary(base, test)))
+    rows.append(("disc, fitted (parametric)", error_summary(fitted, test)))
+    if calibrated is not None:
+        rows.append(("calibrated (+ residual)", error_summary(calibrated, test)))
+    print(
+        f"  {'held-out one-push error':<28} {'pos mean':>9} {'pos p90':>8} "
+        f"{'ang mean':>9} {'ang p90':>8}"
+    )
+    for name, e in rows:
+        print(
+            f"  {name:<28} {e['pos_mean_mm']:>6.2f} mm {e['pos_p90_mm']:>5.2f} mm "
+            f"{e['ang_mean_deg']:>5.2f} deg {e['ang_p90_deg']:>4.2f} deg"
+        )
+    if args.save:
+        folder = FsPath(push_env.__file__).parent / "data"
+        folder.mkdir(exist_ok=True)
+        best = fitted if calibrated is None else calibrated
+        summary = {k: round(v, 4) for k, v in error_summary(best, test).items()}
+        key = world_key(args.shape, params)
+        save_params(key, p, str(folder / "calibration.json"), {"held_out": summary})
+        print(f"  saved {folder / 'calibration.json'}")
+        if residual is not None:
+            name = residual_file(args.shape, tm.residual_digest)
+            for old in folder.glob(f"residual_{args.shape}_*.npz"):
+                old.unlink()
+            residual.save(str(folder / name), dtype=np.float16, key=key)
+            print(f"  saved {folder / name}")
+    return 0
+
+
+class _PointModel:
+    """A point-contact model of push_env.models seen through the disc models' interface (for
+    the error report): the planned contact is the contact, its edge gives the normal."""
+
+    def __init__(self, model: Any, polygon: Polygon) -> None:
+        self.model = model
+        self.polygon = polygon
+
+    def displacement(self, cx: Any, cy: Any, dx: Any, dy: Any, length: Any) -> np.ndarray:
+        c = np.stack([cx, cy], axis=1)
+        d = np.stack([dx, dy], axis=1)
+        a, b = self.polygon.edge_starts, self.polygon.edge_ends
+        e = b - a
+        t = np.clip(((c[:, None] - a) * e).sum(-1) / (e * e).sum(-1), 0, 1)
+        gap = np.linalg.norm(c[:, None] - (a + t[..., None] * e), axis=-1)
+        normal = -self.polygon.edge_outward_normals[np.argmin(gap, axis=1)]
+        return np.atleast_2d(
+            self.model.predict(np.zeros(3), c, d, np.asarray(length), normal=normal)
+        )
+
+
+def add_parser(subparsers: Any) -> None:
+    """The ``calibrate`` sub-command."""
+    p = subparsers.add_parser(
+        "calibrate",
+        help="identify the calibrated push model from world pushes; held-out errors",
+    )
+    p.add_argument("--shape", default="box", choices=["box", "triangle", "z_shape"])
+    p.add_argument("--pushes", type=int, default=400, help="pushes to fit on (400)")
+    p.add_argument("--held-out", type=int, default=200, help="held-out pushes (200)")
+    p.add_argument("--step-size", type=float, default=0.18, help="push length [m] (0.18)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--no-residual",
+        dest="residual",
+        action="store_false",
+        help="skip the residual table (its ~20k grid pushes); report the fitted model only",
+    )
+    p.add_argument(
+        "--save",
+        action="store_true",
+        help="store the fitted parameters and the residual table in push_env/data",
+    )
+    p.set_defaults(func=cmd_calibrate)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    from push_env.cli import main
+
+    sys.exit(main(["calibrate", *sys.argv[1:]]))

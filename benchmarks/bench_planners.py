@@ -1,0 +1,88 @@
+"""Planning time per push decision for every planner, on the default task (ms per decision).
+
+Run: ``python benchmarks/bench_planners.py`` (``--policies robust analytic`` for a subset,
+``--episodes 2`` for more decisions). Each policy is built as ``sensorless-push evaluate``
+builds it (``push_env.cli.policy_factory``); the one-off set-up (loading or building the
+calibrated model's tables) is timed apart. Then one episode per seed is run and every
+``predict`` call is timed. Target (issue 6): a decision of ``robust`` under 50 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout, no install
+
+import push_env  # noqa: E402
+from push_env.cli import policy_factory  # noqa: E402
+
+POLICIES = (
+    "analytic",
+    "analytic-ls",
+    "calibrated",
+    "particles",
+    "robust",
+    "robust-point",
+    "robust-parametric",
+    "world-model",
+)
+TARGET_MS = 50.0
+
+
+def bench(name: str, episodes: int) -> dict[str, float]:
+    """Set-up time [s] and per-decision times [ms] of one policy."""
+    make_policy, env_kwargs = policy_factory(name)
+    env = gym.make(push_env.ENV_ID, **env_kwargs)
+    t0 = time.perf_counter()
+    policy = make_policy(env)
+    setup = time.perf_counter() - t0
+    times = []
+    for seed in range(episodes):
+        obs, _ = env.reset(seed=seed)
+        start = np.ones(1, dtype=bool)
+        while True:
+            t1 = time.perf_counter()
+            action, _ = policy.predict(obs, episode_start=start, deterministic=True)
+            times.append(time.perf_counter() - t1)
+            start = np.zeros(1, dtype=bool)
+            obs, _, term, trunc, _ = env.step(action)
+            if term or trunc:
+                break
+    env.close()
+    ms = 1e3 * np.array(times)
+    return {
+        "setup_s": setup,
+        "decisions": len(ms),
+        "median_ms": float(np.median(ms)),
+        "mean_ms": float(ms.mean()),
+        "max_ms": float(ms.max()),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--policies", nargs="+", default=list(POLICIES))
+    parser.add_argument("--episodes", type=int, default=1)
+    args = parser.parse_args()
+    print(
+        f"{'policy':<18} {'set-up s':>8} {'decisions':>9} {'median ms':>9} {'mean ms':>8} "
+        f"{'max ms':>8}"
+    )
+    for name in args.policies:
+        r = bench(name, args.episodes)
+        flag = "" if r["mean_ms"] < TARGET_MS else f"  (over {TARGET_MS:.0f} ms)"
+        print(
+            f"{name:<18} {r['setup_s']:>8.2f} {r['decisions']:>9d} {r['median_ms']:>9.2f} "
+            f"{r['mean_ms']:>8.2f} {r['max_ms']:>8.2f}{flag}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,177 @@
+"""Robust sensorless planners (baselines/robust.py): particles, calibrated model, world model."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import push_env
+from baselines import robust
+from baselines.evaluation import run_episode
+from baselines.identify import TaskModels
+from baselines.robust import (
+    CLI_POLICIES,
+    ParticlePlanner,
+    ParticleSettings,
+    WorldCloneModel,
+    use_belief_model,
+)
+from push_env.cli import main, policy_factory
+from push_env.geometry import make_shape
+from push_env.world import PushWorld, WorldParams
+
+
+def _env(**kwargs):
+    return gym.make(push_env.ENV_ID, push_length_action=True, **kwargs)
+
+
+@pytest.fixture(scope="module")
+def box_model():
+    env = _env()
+    return TaskModels.of_env(env).calibrated
+
+
+def _robust(env, model, **settings):
+    use_belief_model(env, model)
+    return ParticlePlanner.from_env(env, model, ParticleSettings(**settings))
+
+
+def test_cli_exposes_the_planners():
+    for name in ("robust", "calibrated", "particles", "world-model", "robust-point"):
+        make, env_kwargs = policy_factory(name)
+        assert callable(make) and isinstance(env_kwargs, dict)
+    assert set(CLI_POLICIES) >= {"robust", "calibrated", "particles", "world-model"}
+
+
+def test_robust_reaches_the_end_of_the_s_curve(box_model):
+    """A regression floor: the default task, seed 0, sensorless, within 5 cm."""
+    env = _env()
+    res = run_episode(env, _robust(env, box_model), seed=0)
+    assert res.terminated
+    assert res.final_error_m < 0.05, res.final_error_m
+    assert res.mean_lateral_error_m < 0.05
+    assert res.decision_s / res.pushes < 0.2  # generous: the target is 50 ms on a quiet core
+
+
+def test_particle_mean_tracks_the_truth_better_than_the_point_belief(box_model):
+    """Issue 6: same seeds, same pushes (the planner's), the same model for both beliefs."""
+    env = _env()
+    planner = _robust(env, box_model)
+    err_mean, err_point = [], []
+    for seed in range(5):
+        obs, _ = env.reset(seed=seed)
+        start = np.ones(1, dtype=bool)
+        while True:
+            action, _ = planner.predict(obs, episode_start=start)
+            start = np.zeros(1, dtype=bool)
+            obs, _, term, trunc, info = env.step(action)
+            truth = info["true_pose"][:2]
+            err_mean.append(np.hypot(*(planner.mean[:2] - truth)))
+            err_point.append(np.hypot(*(info["belief_pose"][:2] - truth)))
+            if term or trunc:
+                break
+    assert np.mean(err_mean) < 0.95 * np.mean(err_point), (np.mean(err_mean), np.mean(err_point))
+
+
+def test_planner_never_reads_the_world(box_model, monkeypatch):
+    """Sensorless: during predict the env's world and true pose are out of reach."""
+    env = _env()
+    planner = _robust(env, box_model, n_particles=8, n_contacts=40)
+    base = env.unwrapped
+    obs, _ = env.reset(seed=0)
+
+    class Forbidden:
+        def __getattr__(self, name):
+            raise AssertionError(f"the planner read world.{name}")
+
+    start = np.ones(1, dtype=bool)
+    for _ in range(3):
+        world = base.world
+        base.world = Forbidden()
+        try:
+            action, _ = planner.predict(obs, episode_start=start)
+        finally:
+            base.world = world
+        start = np.zeros(1, dtype=bool)
+        obs, *_ = env.step(action)
+
+
+def test_planner_is_deterministic_and_resets_on_episode_start(box_model):
+    env = _env()
+    planner = _robust(env, box_model, n_particles=16, n_contacts=60)
+    first = run_episode(env, planner, seed=1)
+    again = run_episode(env, planner, seed=1)
+    np.testing.assert_array_equal(first.true_poses, again.true_poses)
+
+
+def test_batch_of_several_envs_is_refused(box_model):
+    env = _env()
+    planner = _robust(env, box_model, n_particles=4, n_contacts=20)
+    obs, _ = env.reset(seed=0)
+    action, _ = planner.predict(obs[None], episode_start=np.ones(1, dtype=bool))
+    assert action.shape == (1, 2)
+    with pytest.raises(ValueError, match="one env"):
+        planner.predict(np.stack([obs, obs]), episode_start=np.ones(2, dtype=bool))
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"n_particles": 0}, "n_particles"),
+        ({"lookahead_steps": -1.0}, "lookahead_steps"),
+        ({"orientation_weight": float("nan")}, "orientation_weight"),
+        ({"process_noise": (0.001,)}, "process_noise"),
+    ],
+)
+def test_bad_settings_raise_naming_the_value(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        ParticleSettings(**kwargs)
+
+
+def test_world_clone_predicts_what_the_world_does():
+    box = make_shape("box")
+    params = WorldParams()
+    clone = WorldCloneModel(box, params)
+    pose = np.array([0.4, -0.2, 0.3])
+    contact, normal = np.array([0.1, -0.35]), np.array([0.0, 1.0])
+    predicted = clone.predict(pose, contact, normal, 0.12)
+    world = PushWorld(box, params)
+    world.set_pose(pose)
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    rot = np.array([[c, -s], [s, c]])
+    start = pose[:2] + rot @ contact - rot @ normal * (params.pusher_radius + params.approach_gap)
+    world.push(start, rot @ normal, 0.12)
+    np.testing.assert_allclose(predicted, world.pose, atol=1e-6)
+
+
+def test_closed_loop_collapses_the_particles(box_model):
+    env = _env(observation="true")
+    planner = _robust(env, box_model, n_particles=8, n_contacts=40)
+    obs, _ = env.reset(seed=0)
+    planner.predict(obs, episode_start=np.ones(1, dtype=bool))
+    assert np.ptp(planner.particles, axis=0).max() == 0.0
+
+
+def test_use_belief_model_rejects_non_models():
+    with pytest.raises(ValueError, match="predict"):
+        use_belief_model(_env(), object())
+
+
+def test_calibrate_command_reports_before_and_after(capsys):
+    assert (
+        main(
+            [
+                "calibrate",
+                "--shape",
+                "triangle",
+                "--pushes",
+                "40",
+                "--held-out",
+                "20",
+                "--no-residual",
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "disc, uncalibrated" in out and "disc, fitted" in out
+    assert robust.__name__ == "baselines.robust"
