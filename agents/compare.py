@@ -94,6 +94,15 @@ def stats(values: Sequence[float]) -> dict[str, float]:
     return {"mean": float(v.mean()), "lo": float(v.mean() - half), "hi": float(v.mean() + half)}
 
 
+def wilson(successes: Sequence[float], z: float = 1.96) -> dict[str, float]:
+    """Success rate and its Wilson 95% interval (stays inside [0, 1], unlike the normal one)."""
+    n = len(successes)
+    p = float(np.mean(successes))
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return {"mean": p, "lo": float(max(centre - half, 0.0)), "hi": float(min(centre + half, 1.0))}
+
+
 def run_cell(
     task: Task,
     observation: str,
@@ -111,7 +120,9 @@ def run_cell(
     if spec is None:
         return None
     label, make_policy, policy_env = spec
-    env = gym.make(push_env.ENV_ID, shape=task.shape, observation=observation, **policy_env)
+    env = gym.make(
+        push_env.ENV_ID, **{"shape": task.shape, "observation": observation, **policy_env}
+    )
     pol = make_policy(env)
     t0 = time.perf_counter()
     results = [
@@ -138,7 +149,7 @@ def run_cell(
         "episodes": episodes,
         "seeds": [seed, seed + episodes - 1],
         "wall_s": time.perf_counter() - t0,
-        "summary": {k: stats(v) for k, v in per.items()},
+        "summary": {k: (wilson(v) if k == "success" else stats(v)) for k, v in per.items()},
         "per_episode": per,
         "example": {
             "seed": first.seed,
@@ -172,7 +183,8 @@ def compare(
 
 
 def format_table(rows: Sequence[dict[str, Any]]) -> str:
-    """The comparison as a Markdown table: mean [95% interval] over episodes."""
+    """The comparison as a Markdown table: mean [95% interval] over episodes (Wilson interval
+    for the success rate)."""
 
     def cell(s: dict[str, float], fmt: str, scale: float = 1.0) -> str:
         return f"{s['mean'] * scale:{fmt}} [{s['lo'] * scale:{fmt}}, {s['hi'] * scale:{fmt}}]"
@@ -226,13 +238,14 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
                 hi.append(s["hi"] - s["mean"])
             ax.bar(xs, ys, width, yerr=[lo, hi], capsize=2, label=p, color=colours.get(p))
         ax.set_xticks(range(len(groups)))
-        ax.set_xticklabels([f"{t}\n{o}" for t, o in groups], fontsize=8)
+        ax.set_xticklabels([f"{t}\n{o}" for t, o in groups], fontsize=7)
         ax.set_yscale("log")
-        ax.set_ylabel(f"{metric.replace('_m', '')} [m] (log)")
-        ax.set_title(f"{metric.replace('_', ' ')}: mean and 95% interval")
+        what = metric.removesuffix("_m").replace("_", " ")
+        ax.set_ylabel(f"{what} [m] (log scale)")
+        ax.set_title(f"{what}: mean and 95% interval, {rows[0]['episodes']} episodes")
         ax.grid(axis="y", alpha=0.3)
         if col == 0:
-            ax.legend(fontsize=8)
+            fig.legend(*ax.get_legend_handles_labels(), loc="upper center", ncol=len(pols))
     path = P.make_path("s_curve").waypoints
     for col, obs in enumerate(OBSERVATIONS):
         ax = fig.add_subplot(grid[1, col])
@@ -256,7 +269,7 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
             f"default task, observation={obs}: true CoM, episode seed {rows[0]['seeds'][0]}"
         )
         ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return out

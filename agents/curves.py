@@ -35,8 +35,9 @@ def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:
 
 
 def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | None = None) -> Path:
-    """Final error (and mean lateral error) of each run's periodic evaluation against steps,
-    with the analytic planner's on the same seeds as a dashed line."""
+    """Final error of each run's periodic evaluation against training steps, one panel per
+    observation mode: colour = task (shape), line style = run; dotted = analytic planner on
+    the same seeds."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -44,26 +45,35 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), sharey=True)
+    panels = {"belief": axes[0], "true": axes[1]}
+    colours = {"box": "C0", "triangle": "C1", "z_shape": "C2"}
+    styles = ["-", "--", "-.", (0, (5, 1, 1, 1))]
+    count = {"belief": 0, "true": 0}
     for i, run in enumerate(runs):
-        cfg_path = Path(run) / "config.yml"
-        cfg = yaml.safe_load(cfg_path.read_text()) if cfg_path.exists() else {}
-        name = labels[i] if labels else f"{cfg.get('algo', '?')} {Path(run).name}"
+        cfg = yaml.safe_load((Path(run) / "config.yml").read_text())
+        obs = cfg["task"]["observation"]
+        ax = panels[obs]
+        style = styles[count[obs] % len(styles)]
+        count[obs] += 1
+        name = labels[i] if labels else Path(run).name
+        wall = cfg.get("training", {}).get("wall_s")
         for task, c in read_curve(run).items():
-            colour = f"C{i}"
-            tag = name if len(read_curve(run)) == 1 else f"{name} / {task}"
-            axes[0].plot(c["timesteps"], c["final_error_m"], "o-", ms=3, color=colour, label=tag)
+            colour = colours.get(task, "C7")
+            tag = f"{name} ({cfg['algo'].upper()}, {wall / 60:.0f} min) / {task}" if wall else name
+            ax.plot(c["timesteps"], c["final_error_m"], ls=style, marker="o", ms=3,
+                    color=colour, label=tag)  # fmt: skip
             ref = float(c["analytic_final_error_m"])
             if np.isfinite(ref):
-                axes[0].axhline(ref, ls="--", color=colour, alpha=0.6, lw=1)
-            axes[1].plot(c["timesteps"], c["mean_lateral_error_m"], "o-", ms=3, color=colour)
-    axes[0].set_ylabel("final error [m] (dashed: analytic planner, same seeds)")
-    axes[1].set_ylabel("mean lateral error [m]")
-    for ax in axes:
+                ax.axhline(ref, ls=":", color=colour, lw=1.2)
+    for obs, ax in panels.items():
+        ax.set_title(f"observation={obs}  (dotted: analytic planner, same seeds)")
         ax.set_xlabel("training pushes (env steps)")
         ax.set_yscale("log")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
+        if ax.lines:
+            ax.legend(fontsize=7)
+    axes[0].set_ylabel("final error [m], mean of the periodic evaluation")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)

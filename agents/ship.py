@@ -49,6 +49,13 @@ def ship(run: str | Path, name: str, model: str = "best_model.zip") -> Path:
                     }
                 )
     cfg["evaluations"] = curve
+    if model == "best_model.zip":  # the evaluation that saved it: lowest mean final error
+        by_step: dict[int, list[float]] = {}
+        for e in curve:
+            if e["policy"] == "learned":
+                by_step.setdefault(e["timesteps"], []).append(e["final_error_m"])
+        if by_step:
+            cfg["shipped_timesteps"] = min(by_step, key=lambda t: sum(by_step[t]) / len(by_step[t]))
     dst = PRETRAINED_DIR / f"{stem}.zip"
     shutil.copyfile(src, dst)
     with open(dst.with_suffix(".yml"), "w") as f:

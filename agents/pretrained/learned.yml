@@ -165,3 +165,4 @@ evaluations:
   final_error_m: 0.26957
   mean_lateral_error_m: 0.07672
   pushes: 32.6
+shipped_timesteps: 200000

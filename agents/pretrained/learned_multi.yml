@@ -428,3 +428,4 @@ evaluations:
   final_error_m: 0.95671
   mean_lateral_error_m: 0.23698
   pushes: 43.0
+shipped_timesteps: 220000

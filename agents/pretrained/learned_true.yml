@@ -165,3 +165,4 @@ evaluations:
   final_error_m: 0.04079
   mean_lateral_error_m: 0.00763
   pushes: 22.7
+shipped_timesteps: 180000
