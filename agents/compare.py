@@ -153,6 +153,7 @@ def run_cell(
         "per_episode": per,
         "example": {
             "seed": first.seed,
+            "final_error_m": first.final_error_m,
             "true_xy": first.true_poses[:, :2].tolist(),
             "belief_xy": first.belief_poses[:, :2].tolist(),
         },
@@ -260,7 +261,7 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
                 ".-",
                 ms=3,
                 color=colours.get(r["policy"]),
-                label=f"{r['agent']} (final {r['summary']['final_error_m']['mean']:.2f} m)",
+                label=f"{r['agent']} (this episode: final {r['example']['final_error_m']:.2f} m)",
             )
         ax.set_aspect("equal")
         ax.set_xlim(path[:, 0].min() - 1.5, path[:, 0].max() + 1.5)
