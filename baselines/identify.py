@@ -48,11 +48,6 @@ CACHE_ENV = "SENSORLESS_PUSH_CACHE"  # folder for residual tables; "off" disable
 _TABLE_VERSION = "3"  # bump when world.push or the table layout changes
 
 
-def world_params_of(env: Any) -> WorldParams:
-    """The task's world parameters (what a robot could be told), from the env's config."""
-    return env.unwrapped.world_params
-
-
 def world_key(shape: Any, params: WorldParams) -> str:
     """Calibration-file key of a task: shape name and the world parameters that matter."""
     name = shape if isinstance(shape, str) else "custom"

@@ -65,14 +65,8 @@ __all__ = [
 
 
 def use_belief_model(env: gym.Env, model: Any) -> None:
-    """Make ``env`` believe with ``model`` (its observation and termination follow it).
-
-    A stand-in for an env option (``belief_model`` takes only the two built-in names): the
-    env's belief update calls ``model.predict(belief, contact, normal, length)``.
-    """
-    if not hasattr(model, "predict"):
-        raise ValueError(f"model must have a predict method, got {model!r}")
-    env.unwrapped.model = model
+    """Make ``env`` believe with ``model`` (its observation and termination follow it)."""
+    env.unwrapped.set_belief_model(model)
 
 
 # ------------------------------------------------------------------------------ world clone

@@ -53,6 +53,7 @@ __all__ = [
     "load_params",
     "pose_errors",
     "save_params",
+    "task_key",
 ]
 
 APPROACH_GAP = 0.02  # [m] the env's pusher starts this far outside the planned contact (world)
@@ -93,7 +94,7 @@ class CalibrationParams:
 
 
 class _Outline:
-    """The polygon's edges for vectorized distance, first-touch and line-entry queries."""
+    """The polygon's edges, for vectorized nearest-point, first-touch and overlap queries."""
 
     def __init__(self, polygon: Polygon, pusher_radius: float) -> None:
         a = np.asarray(polygon.edge_starts, dtype=float)
@@ -102,7 +103,6 @@ class _Outline:
         u = e / ln[:, None]
         self.a, self.u, self.ln = a, u, ln
         self.out = np.stack([u[:, 1], -u[:, 0]], axis=1)  # outward normal of a CCW edge
-        self.cum = np.concatenate([[0.0], np.cumsum(ln)])
         self.radius = float(pusher_radius)
 
     def closest(

@@ -124,6 +124,16 @@ class SensorlessPushEnv(gym.Env):
         self._render_bounds: tuple[float, float, float, float] | None = None
         self._pusher_xy: np.ndarray | None = None
 
+    def set_belief_model(self, model: PushModel) -> None:
+        """Believe with ``model`` (anything with ``predict(pose, contact, direction, length)``)
+        instead of the built-in ``belief_model``: a planner with its own model (a calibrated
+        one, say) needs the env to place pushes and end the episode on the same belief."""
+        if not callable(getattr(model, "predict", None)):
+            raise ValueError(
+                f"model must have a predict(pose, contact, direction, length), got {model!r}"
+            )
+        self.model = model
+
     # ------------------------------------------------------------------ helpers
     def contact_of(self, action: Any) -> tuple[float, float]:
         """(perimeter fraction s, push length) of an action; ValueError on a bad action."""

@@ -252,3 +252,18 @@ def test_bad_actions_raise_a_clear_value_error(action):
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
         env.step(np.array(action, np.float32))
+
+
+def test_set_belief_model_replaces_the_belief_update():
+    class Frozen:
+        def predict(self, pose, contact, direction, length):
+            return np.asarray(pose, dtype=float)
+
+    env = make(start_noise=(0.0, 0.0))
+    env.unwrapped.set_belief_model(Frozen())
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([0.75], np.float32))
+    np.testing.assert_array_equal(info["belief_pose"], [0.0, 0.0, 0.0])
+    assert info["true_pose"][0] > 0.15  # the world moved, the belief did not
+    with pytest.raises(ValueError, match="predict"):
+        env.unwrapped.set_belief_model(object())

@@ -25,10 +25,13 @@ def test_predict_follows_sb3_signature_single_and_batched():
 def test_evaluate_policy_runs_the_planner_unchanged():
     evaluation = pytest.importorskip("stable_baselines3.common.evaluation")
     env = gym.make(ENV_ID)
+    env.reset(seed=0)  # evaluate_policy resets without a seed: fix the start poses it draws
     planner = SamplingPlanner.from_env(env)
     mean, _ = evaluation.evaluate_policy(planner, env, n_eval_episodes=2)
+    random_env = gym.make(ENV_ID, max_pushes=50)
+    random_env.reset(seed=0)
     random_mean, _ = evaluation.evaluate_policy(
-        RandomPolicy.from_env(env, seed=0), gym.make(ENV_ID, max_pushes=50), n_eval_episodes=2
+        RandomPolicy.from_env(env, seed=0), random_env, n_eval_episodes=2
     )
     # measured: planner about -0.2 (4 m of progress, ~0.16 m lateral error on 23 pushes),
     # random contacts about -40 in 50 pushes (little progress, drifting off the path)
