@@ -106,7 +106,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    from baselines.evaluation import evaluate, summarize
+    from baselines.evaluation import METRICS, evaluate, summarize
 
     make_policy, policy_env = policy_factory(args.policy)
     task = {**_task_kwargs(args), **policy_env}
@@ -118,21 +118,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         progress=not args.json,
         desc=f"{args.policy}",
     )
-    episodes = [
-        {
-            k: r.metrics()[k]
-            for k in (
-                "seed",
-                "pushes",
-                "final_error_m",
-                "mean_lateral_error_m",
-                "max_lateral_error_m",
-                "terminated",
-                "wall_s",
-            )
-        }
-        for r in results
-    ]
+    episodes = [{k: r.metrics()[k] for k in ("seed", *METRICS)} for r in results]
     summary = summarize(results)
     if args.json:
         json.dump(
