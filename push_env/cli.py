@@ -41,13 +41,22 @@ def policy_factory(name: str) -> tuple[Callable[[Any], Any], dict[str, Any]]:
 
 
 def _optional_module(name: str) -> Any | None:
-    """Import a module of a later floor if it exists; a real error inside it still raises."""
-    import importlib
-    import importlib.util
+    """Import a module of a later floor if it and its extra's dependencies are installed.
 
-    if importlib.util.find_spec(name) is None:
-        return None
-    return importlib.import_module(name)
+    A module that is absent, or that needs an extra that is not installed (``rl``: torch,
+    stable-baselines3), is skipped; any other error inside it still raises.
+    """
+    import importlib
+
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:
+        if exc.name is not None and (
+            name.startswith(exc.name)
+            or exc.name.split(".")[0] in {"torch", "stable_baselines3", "sb3_contrib", "yaml"}
+        ):
+            return None
+        raise
 
 
 def _extra_policies() -> dict[str, Callable[[], tuple[Callable[[Any], Any], dict[str, Any]]]]:
