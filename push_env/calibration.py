@@ -62,6 +62,18 @@ TOUCH_TOLERANCE = 2e-3  # [m] a concave table cell serves a line if they touch t
 _EPS = 1e-12
 
 
+def _line_inputs(
+    cx: ArrayLike, cy: ArrayLike, dx: ArrayLike, dy: ArrayLike, length: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pusher lines as flat float arrays, the direction normalized, the length broadcast."""
+    cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
+    length = np.broadcast_to(np.asarray(length, dtype=float), cx.shape)
+    dn = np.hypot(dx, dy)
+    if np.any(dn < _EPS):
+        raise ValueError("direction must be a non-zero vector")
+    return cx, cy, dx / dn, dy / dn, length
+
+
 @dataclass(frozen=True)
 class CalibrationParams:
     """Parameters of :class:`DiscPushModel` (SI units). Defaults are the uncalibrated values."""
@@ -212,12 +224,7 @@ class _LineModel:
         ``length`` past first touch; a start overlapping the object backs off and strokes to
         the planned end; a line that touches nothing within the stroke leaves the object.
         """
-        cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
-        length = np.broadcast_to(np.asarray(length, dtype=float), cx.shape)
-        dn = np.hypot(dx, dy)
-        if np.any(dn < _EPS):
-            raise ValueError("direction must be a non-zero vector")
-        dx, dy = dx / dn, dy / dn
+        cx, cy, dx, dy, length = _line_inputs(cx, cy, dx, dy, length)
         t0, stroke = self._stroke(cx, cy, dx, dy, length)
         t0 = np.where(stroke > 0, t0, 0.0)
         rel = self._after_touch(cx + t0 * dx, cy + t0 * dy, dx, dy, stroke)
@@ -502,12 +509,7 @@ class TabulatedModel(_LineModel):
         self, cx: ArrayLike, cy: ArrayLike, dx: ArrayLike, dy: ArrayLike, length: ArrayLike
     ) -> np.ndarray:
         """As :meth:`_LineModel.displacement`, with the first touch read from the table."""
-        cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
-        length = np.broadcast_to(np.asarray(length, dtype=float), cx.shape)
-        dn = np.hypot(dx, dy)
-        if np.any(dn < _EPS):
-            raise ValueError("direction must be a non-zero vector")
-        dx, dy = dx / dn, dy / dn
+        cx, cy, dx, dy, length = _line_inputs(cx, cy, dx, dy, length)
         n = len(cx)
         edge, t_cross, fi, psi = self._locate(cx, cy, dx, dy)
         ok = edge >= 0

@@ -14,6 +14,7 @@ import shapely
 from numpy.typing import ArrayLike
 
 from push_env.constants import CONTROLLER_GAINS, ROBOT_MAX_SPEED, ROBOT_MAX_TURN_RATE
+from push_env.geometry import wrap_angle  # re-exported: one definition for the package
 
 __all__ = [
     "UnicycleParams",
@@ -28,12 +29,6 @@ __all__ = [
 # [m] a segment may graze the obstacle's boundary this deep without "entering" it: numerical slack
 # for segments that run along an edge or touch a vertex (well below any physical length here).
 _INSIDE_TOL = 1e-7
-
-
-def wrap_angle(angle: ArrayLike) -> np.ndarray | float:
-    """Wrap angle(s) to [-pi, pi)."""
-    wrapped = (np.asarray(angle, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
-    return float(wrapped) if wrapped.ndim == 0 else wrapped
 
 
 # --------------------------------------------------------------------------------------------
