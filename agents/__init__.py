@@ -7,9 +7,9 @@
 - ``agents.training``: the loop behind ``train.py``.
 - ``agents.policy``: :func:`load_policy`, a trained model as a policy with SB3's ``predict``.
 - ``agents.pretrained``: the shipped agents (``--policy learned``).
-- ``agents.compare``: ``sensorless-push compare``.
+- ``experiments.compare``: ``sensorless-push compare``.
 
-Importing ``agents`` (or ``agents.pretrained``, ``agents.compare``) does not import torch;
+Importing ``agents`` (or ``agents.pretrained``, ``experiments.compare``) does not import torch;
 loading or training a model does.
 """
 

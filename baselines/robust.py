@@ -3,7 +3,7 @@
 Every planner here is a policy with SB3's ``predict`` and is sensorless: it reads the task
 (polygon, path, config, world parameters) and its observations, never the simulated pose or
 the env's world. Models that come from world pushes are identified in a PushWorld the planner
-builds itself (:mod:`baselines.identify`).
+builds itself (:mod:`calibrate.identify`).
 
 Policies (``sensorless-push evaluate --policy NAME``):
 
@@ -18,7 +18,7 @@ Policies (``sensorless-push evaluate --policy NAME``):
 | ``world-model`` | particles (8) | half a step ahead | cloned pymunk worlds |
 
 "calibrated" is the disc-pusher model with fitted parameters plus a residual table of what
-the world does beyond it (:class:`baselines.identify.TaskModels`).
+the world does beyond it (:class:`calibrate.identify.TaskModels`).
 
 The env's own belief (its observation and its termination test) must come from the same
 model as the planner's, or the pushes it executes drift from those planned: the policy
@@ -48,11 +48,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from baselines.identify import TaskModels, error_summary, identify, residual_file, world_key
 from baselines.sampling import SamplingPlanner, decode_pose
-from push_env.calibration import save_params
-from push_env.geometry import Polygon, make_shape
-from push_env.paths import Path
+from calibrate.identify import TaskModels, error_summary, identify, residual_file, world_key
+from calibrate.storage import save_params
+from push_env.mechanics.geometry import Polygon, make_shape
+from push_env.mechanics.paths import Path
 from push_env.world import PushWorld, WorldParams
 
 __all__ = [
@@ -75,7 +75,7 @@ class WorldCloneModel:
 
     The world is the planner's own, built from the task's parameters; each push is made from
     rest with the object at the origin (a uniform floor makes that exact). Same interface as
-    :class:`push_env.calibration.DiscPushModel`.
+    :class:`push_env.mechanics.models.disc.DiscPushModel`.
     """
 
     name = "world"
@@ -497,7 +497,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     from pathlib import Path as FsPath
 
     import push_env
-    from push_env.models import make_model
+    from push_env.mechanics.models import make_model
 
     polygon = make_shape(args.shape)
     params = WorldParams()
@@ -573,7 +573,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 class _PointModel:
-    """A point-contact model of push_env.models seen through the disc models' interface (for
+    """A point-contact model of push_env.mechanics.models seen through the disc models'
+    interface (for
     the error report): the planned contact is the contact, its edge gives the normal."""
 
     def __init__(self, model: Any, polygon: Polygon) -> None:
@@ -619,6 +620,6 @@ def add_parser(subparsers: Any) -> None:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    from push_env.cli import main
+    from sensorless_push.cli import main
 
     sys.exit(main(["calibrate", *sys.argv[1:]]))

@@ -8,9 +8,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from push_env.geometry import Polygon
-from push_env.models import PushModel, make_model
-from push_env.paths import Path
+from push_env.mechanics.geometry import Polygon
+from push_env.mechanics.models import PushModel, make_model
+from push_env.mechanics.paths import Path
 
 CRITERIA = ("lookahead", "path_distance")
 

@@ -19,7 +19,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout, no install
 
 from push_env.constants import N_CANDIDATES, STEP_SIZE  # noqa: E402
-from push_env.models import (  # noqa: E402
+from push_env.mechanics.models import (  # noqa: E402
     LimitSurfaceModel,
     PaperModel,
     PushModel,

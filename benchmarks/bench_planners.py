@@ -2,7 +2,7 @@
 
 Run: ``python benchmarks/bench_planners.py`` (``--policies robust analytic`` for a subset,
 ``--episodes 2`` for more decisions). Each policy is built as ``sensorless-push evaluate``
-builds it (``push_env.cli.policy_factory``); the one-off set-up (loading or building the
+builds it (``sensorless_push.cli.policy_factory``); the one-off set-up (loading or building the
 calibrated model's tables) is timed apart. Then one episode per seed is run and every
 ``predict`` call is timed. Target (issue 6): a decision of ``robust`` under 50 ms.
 """
@@ -20,7 +20,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout, no install
 
 import push_env  # noqa: E402
-from push_env.cli import policy_factory  # noqa: E402
+from sensorless_push.cli import policy_factory  # noqa: E402
 
 POLICIES = (
     "analytic",

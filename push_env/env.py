@@ -10,10 +10,10 @@ import numpy as np
 from gymnasium import spaces
 
 from push_env.config import PushTaskConfig
-from push_env.geometry import Polygon, make_shape, rotate_vectors, to_local, to_world
-from push_env.models import PushModel, make_model
-from push_env.paths import Path, make_path
-from push_env.transit import UnicycleParams, reference_trajectory, shortest_path_around
+from push_env.mechanics.geometry import Polygon, make_shape, rotate_vectors, to_local, to_world
+from push_env.mechanics.models import PushModel, make_model
+from push_env.mechanics.paths import Path, make_path
+from push_env.mechanics.transit import UnicycleParams, reference_trajectory, shortest_path_around
 from push_env.world import PushResult, PushWorld, WorldParams
 
 OBS_POSITION_BOUND = 50.0  # [m] observation clip for positions (far beyond any task)

@@ -21,8 +21,8 @@ import pymunk
 from pymunk._chipmunk import lib as _cp_lib
 
 from push_env import constants as C
-from push_env.geometry import Polygon, wrap_angle
-from push_env.transit import UnicycleParams, outer_loop_control
+from push_env.mechanics.geometry import Polygon, wrap_angle
+from push_env.mechanics.transit import UnicycleParams, outer_loop_control
 
 _cp_step = _cp_lib.cpSpaceStep
 _OBJECT_TYPE, _PUSHER_TYPE = 1, 2  # pymunk collision types

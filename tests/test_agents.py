@@ -20,8 +20,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_cli_and_packages_do_not_import_torch():
     code = (
-        "import sys, push_env, baselines, agents, agents.pretrained, agents.compare, "
-        "agents.tasks, push_env.cli; push_env.cli.build_parser(); "
+        "import sys, push_env, baselines, agents, agents.pretrained, experiments.compare, "
+        "agents.tasks, sensorless_push.cli; sensorless_push.cli.build_parser(); "
         "assert 'torch' not in sys.modules and 'stable_baselines3' not in sys.modules"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
@@ -193,7 +193,7 @@ def test_shipped_agent_is_documented_and_registered_in_the_cli():
     assert cfg["task"]["observation"] == "belief" and cfg["task"]["step_size"] == 0.18
     assert "train.py" in cfg["command"] and cfg["training"]["wall_s"] > 0
     assert pretrained.model_path("learned").stat().st_size < 1_000_000
-    from push_env.cli import policy_factory
+    from sensorless_push.cli import policy_factory
 
     _, env_kwargs = policy_factory("learned")
     assert env_kwargs == {}
@@ -202,7 +202,7 @@ def test_shipped_agent_is_documented_and_registered_in_the_cli():
 def test_shipped_agent_beats_random_by_a_wide_margin():
     from agents import pretrained
     from baselines import RandomPolicy
-    from baselines.evaluation import evaluate, summarize
+    from experiments.evaluation import evaluate, summarize
 
     make, kw = pretrained.CLI_POLICIES["learned"]()
     learned = summarize(evaluate(make, kw, episodes=5, seed=0, progress=False))
@@ -223,7 +223,7 @@ def test_cli_evaluate_learned_json():
     import json
 
     out = subprocess.run(
-        [sys.executable, "-m", "push_env.cli", "evaluate", "--policy", "learned",
+        [sys.executable, "-m", "sensorless_push.cli", "evaluate", "--policy", "learned",
          "--episodes", "1", "--json"],
         check=True, capture_output=True, text=True, cwd=ROOT,
     )  # fmt: skip
@@ -234,7 +234,7 @@ def test_cli_evaluate_learned_json():
 
 # ---------------------------------------------------------------------------- compare
 def test_compare_table_json_and_plot(tmp_path):
-    from agents import compare as C
+    from experiments import compare as C
 
     rows = C.compare(["default"], ["belief"], ["analytic", "learned"], episodes=2, progress=False)
     assert [r["policy"] for r in rows] == ["analytic", "learned"]
@@ -250,13 +250,13 @@ def test_compare_table_json_and_plot(tmp_path):
 def test_compare_cli_json(tmp_path):
     import json
 
-    from push_env.cli import main
+    from sensorless_push.cli import main
 
     out = tmp_path / "c.png"
     argv = ["compare", "--episodes", "1", "--tasks", "random-start", "--policies",
             "analytic,random", "--json", "--out", str(out)]  # fmt: skip
     proc = subprocess.run(
-        [sys.executable, "-m", "push_env.cli", *argv],
+        [sys.executable, "-m", "sensorless_push.cli", *argv],
         check=True, capture_output=True, text=True, cwd=ROOT,
     )  # fmt: skip
     data = json.loads(proc.stdout)

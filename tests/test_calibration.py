@@ -1,4 +1,4 @@
-"""The calibrated push model (push_env/calibration.py) and its identification from world pushes."""
+"""The calibrated push model (mechanics/models/disc.py, calibrate/) and its identification."""
 
 import math
 import subprocess
@@ -7,18 +7,16 @@ import sys
 import numpy as np
 import pytest
 
-from baselines.identify import TaskModels, collect, error_summary, identify, uncalibrated_model
-from push_env.calibration import (
+from calibrate.fit import PushData, fit, pose_errors
+from calibrate.identify import TaskModels, collect, error_summary, identify, uncalibrated_model
+from calibrate.storage import load_params
+from push_env.mechanics.geometry import make_shape
+from push_env.mechanics.models.disc import (
     CalibrationParams,
     DiscPushModel,
     NoMotion,
-    PushData,
     TabulatedModel,
-    fit,
-    load_params,
-    pose_errors,
 )
-from push_env.geometry import make_shape
 from push_env.world import WorldParams
 
 BOX = make_shape("box")
@@ -36,7 +34,7 @@ def _face_push(model, offset, length=0.18):
 
 
 def test_calibration_module_does_not_import_pymunk():
-    code = "import sys, push_env.calibration; assert 'pymunk' not in sys.modules"
+    code = "import sys, push_env.mechanics.models.disc; assert 'pymunk' not in sys.modules"
     subprocess.run([sys.executable, "-c", code], check=True)
 
 

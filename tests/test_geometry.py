@@ -1,4 +1,4 @@
-"""Tests for push_env.geometry: frames, polygon mass properties, contacts, decompositions."""
+"""Tests for push_env.mechanics.geometry: frames, polygon mass properties, contacts."""
 
 import math
 import pickle
@@ -8,7 +8,7 @@ import pytest
 import shapely
 
 from push_env.constants import PUSHER_RADIUS
-from push_env.geometry import (
+from push_env.mechanics.geometry import (
     SHAPES,
     Polygon,
     make_shape,

@@ -10,7 +10,7 @@ import pytest
 from numpy.typing import ArrayLike
 
 from push_env.constants import CONTACT_FRICTION, STEP_SIZE
-from push_env.models import (
+from push_env.mechanics.models import (
     MODEL_NAMES,
     LimitSurfaceModel,
     PaperModel,

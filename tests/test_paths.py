@@ -1,4 +1,4 @@
-"""Tests for push_env.paths: arc-length parametrisation and projection onto polylines."""
+"""Tests for push_env.mechanics.paths: arc-length parametrisation and projection onto polylines."""
 
 import math
 import pickle
@@ -6,7 +6,7 @@ import pickle
 import numpy as np
 import pytest
 
-from push_env.paths import PATHS, Path, make_path
+from push_env.mechanics.paths import PATHS, Path, make_path
 
 
 def test_named_path_lengths():

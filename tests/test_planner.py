@@ -6,7 +6,7 @@ import pytest
 
 import push_env
 from baselines import RandomPolicy, SamplingPlanner
-from baselines.evaluation import evaluate, run_episode, summarize
+from experiments.evaluation import evaluate, run_episode, summarize
 
 ENV_ID = push_env.ENV_ID
 

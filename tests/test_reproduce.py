@@ -10,8 +10,8 @@ import matplotlib
 import numpy as np
 import pytest
 
-from baselines import reproduce as R
-from push_env.paths import make_path
+from experiments import reproduce as R
+from push_env.mechanics.paths import make_path
 
 
 @pytest.fixture(autouse=True)
@@ -156,7 +156,7 @@ def test_tables_figures_and_document_from_tiny_inputs(tmp_path):
 
 
 def test_cli_registers_reproduce():
-    from push_env.cli import build_parser
+    from sensorless_push.cli import build_parser
 
     args = build_parser().parse_args(["reproduce", "--quick", "--out", "x", "--episodes", "2"])
     assert args.func is R.cmd_reproduce
@@ -173,7 +173,7 @@ def test_bad_arguments_raise():
 @pytest.mark.slow
 def test_quick_run_writes_results_and_figures(tmp_path, capsys):
     # about 25 s on the 2-core dev machine with 2 workers
-    from push_env.cli import main
+    from sensorless_push.cli import main
 
     out = tmp_path / "repro"
     assert main(["reproduce", "--quick", "--out", str(out), "--no-progress"]) == 0

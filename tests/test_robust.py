@@ -6,8 +6,6 @@ import pytest
 
 import push_env
 from baselines import robust
-from baselines.evaluation import run_episode
-from baselines.identify import TaskModels
 from baselines.robust import (
     CLI_POLICIES,
     ParticlePlanner,
@@ -15,9 +13,11 @@ from baselines.robust import (
     WorldCloneModel,
     use_belief_model,
 )
-from push_env.cli import main, policy_factory
-from push_env.geometry import make_shape
+from calibrate.identify import TaskModels
+from experiments.evaluation import run_episode
+from push_env.mechanics.geometry import make_shape
 from push_env.world import PushWorld, WorldParams
+from sensorless_push.cli import main, policy_factory
 
 
 def _env(**kwargs):

@@ -1,4 +1,4 @@
-"""Tests of push_env.transit: visibility-graph path round the safety polygon, unicycle tracking."""
+"""Tests of push_env.mechanics.transit: visibility-graph path round the safety polygon, unicycle."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 import shapely
 
 from push_env.constants import CONTROLLER_GAINS, ROBOT_MAX_SPEED, ROBOT_MAX_TURN_RATE
-from push_env.transit import (
+from push_env.mechanics.transit import (
     UnicycleParams,
     approach_point,
     outer_loop_control,

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from push_env.geometry import make_shape
+from push_env.mechanics.geometry import make_shape
 from push_env.world import PushWorld, WorldParams
 
 BOX = make_shape("box")

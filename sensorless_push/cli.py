@@ -84,8 +84,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     import push_env
     from baselines import SamplingPlanner
-    from baselines.evaluation import run_episode
+    from experiments.evaluation import run_episode
     from push_env import render
+    from push_env.mechanics.geometry import to_world
 
     out = FsPath(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -93,7 +94,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     planner = SamplingPlanner.from_env(env, model="paper")
     res = run_episode(env, planner, seed=args.seed)
     base = env.unwrapped
-    outlines = [push_env.geometry.to_world(p, base.polygon.vertices) for p in res.true_poses]
+    outlines = [to_world(p, base.polygon.vertices) for p in res.true_poses]
     png = out / "demo.png"
     render.plot_episode(
         path=base.path.waypoints,
@@ -115,7 +116,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    from baselines.evaluation import METRICS, evaluate, summarize
+    from experiments.evaluation import METRICS, evaluate, summarize
 
     make_policy, policy_env = policy_factory(args.policy)
     task = {**_task_kwargs(args), **policy_env}
@@ -192,7 +193,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _extra_commands() -> list[Callable[[Any], None]]:
     """Sub-commands of later issues (reproduce, calibrate, compare), if their modules exist."""
     found = []
-    for name in ("baselines.reproduce", "baselines.robust", "agents.compare"):
+    for name in ("experiments.reproduce", "baselines.robust", "experiments.compare"):
         module = _optional_module(name)
         if module is not None and hasattr(module, "add_parser"):
             found.append(module.add_parser)

@@ -1,13 +1,15 @@
 """Identification of the robust planners' push models from pushes in a PushWorld of the task.
 
-The models and their fitting are pure numpy (:mod:`push_env.calibration`); this module is the
+The models and their fitting are pure numpy (:mod:`push_env.mechanics.models.disc`,
+:mod:`calibrate.fit`); this module is the
 part that drives pymunk. It always builds its OWN world from the task's parameters (shape,
 floor and contact friction, mass, pusher), never the env's instance, and pushes it from rest:
 
 - :func:`collect`: random pushes (contact, angle to the normal, stroke) and their outcomes,
   the data the calibrated model is fitted on and tested on (held out, another seed);
 - :func:`world_touch_fn`: pushes on a grid of pusher lines, for a table of what the world
-  does beyond the fitted model (the residual, a :class:`~push_env.calibration.TabulatedModel`);
+  does beyond the fitted model (the residual, a
+  :class:`~push_env.mechanics.models.disc.TabulatedModel`);
 - :class:`TaskModels`: the models of one task, built once per process and cached on disk.
 """
 
@@ -23,19 +25,15 @@ from typing import Any
 
 import numpy as np
 
-from push_env.calibration import (
+from calibrate.fit import PushData, fit, pose_errors
+from calibrate.storage import data_path, load_params, task_key
+from push_env.mechanics.geometry import Polygon, rotate_vectors
+from push_env.mechanics.models.disc import (
     CalibrationParams,
     DiscPushModel,
     NoMotion,
-    PushData,
     TabulatedModel,
-    data_path,
-    fit,
-    load_params,
-    pose_errors,
-    task_key,
 )
-from push_env.geometry import Polygon, rotate_vectors
 from push_env.world import PushWorld, WorldParams
 
 MAX_ANGLE = math.radians(8.0)  # [rad] identification pushes within this of the inward normal

@@ -238,7 +238,7 @@ class _TransitContacts(gym.Wrapper):
 
 def run_spec(spec: EpisodeSpec) -> Outcome:
     """Run one episode (module level, so worker processes can run it)."""
-    from baselines.evaluation import run_episode
+    from experiments.evaluation import run_episode
 
     env, planner = _env_and_planner(spec)
     res = run_episode(env, planner, spec.seed)
@@ -334,7 +334,7 @@ class Plan:
 # ---------------------------------------------------------------------------- statistics
 def stat(values: Sequence[float]) -> dict[str, Any]:
     """Mean and normal-approximation 95% CI of the mean."""
-    from baselines.evaluation import ci95
+    from experiments.evaluation import ci95
 
     v = np.asarray(values, dtype=float)
     lo, hi = ci95(v)
@@ -372,7 +372,7 @@ def build_report(
     def s(name: str, model: str) -> dict[str, Any]:
         return summarize_group([results[spec] for spec in groups[f"{name}/{model}"]])
 
-    from push_env.paths import make_path
+    from push_env.mechanics.paths import make_path
 
     length = make_path("s_curve").length
     rep: dict[str, Any] = {"path_length_m": length}
@@ -641,8 +641,8 @@ def _new_figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure
 
 def episode_panel(ax: Axes, outcome: Outcome, shape: str, title: str) -> None:
     """One Fig.-7-like panel: desired path, outline at every push, true and believed CoM."""
-    from push_env.geometry import make_shape, to_world
-    from push_env.paths import make_path
+    from push_env.mechanics.geometry import make_shape, to_world
+    from push_env.mechanics.paths import make_path
     from push_env.render import plot_episode
 
     poly = make_shape(shape)

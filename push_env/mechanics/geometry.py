@@ -16,7 +16,7 @@ import shapely
 from numpy.typing import ArrayLike
 from shapely.geometry.polygon import orient
 
-from .constants import MIN_FRICTION_CELLS
+from push_env.constants import MIN_FRICTION_CELLS
 
 __all__ = [
     "SHAPES",

@@ -14,7 +14,7 @@ import shapely
 from numpy.typing import ArrayLike
 
 from push_env.constants import CONTROLLER_GAINS, ROBOT_MAX_SPEED, ROBOT_MAX_TURN_RATE
-from push_env.geometry import wrap_angle  # re-exported: one definition for the package
+from push_env.mechanics.geometry import wrap_angle  # re-exported: one definition for the package
 
 __all__ = [
     "UnicycleParams",

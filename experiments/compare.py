@@ -24,7 +24,7 @@ from agents.tasks import RANDOM_START, StartPoses
 POLICIES = ("analytic", "analytic-ls", "learned", "random")
 OBSERVATIONS = ("belief", "true")
 METRICS = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes", "success")
-SUCCESS_M = 0.1  # [m] final error counted as a success (as in baselines.evaluation.summarize)
+SUCCESS_M = 0.1  # [m] final error counted as a success (as in experiments.evaluation.summarize)
 
 
 @dataclass(frozen=True)
@@ -114,7 +114,7 @@ def run_cell(
     import gymnasium as gym
 
     import push_env
-    from baselines.evaluation import run_episode
+    from experiments.evaluation import run_episode
 
     spec = policy_spec(policy, task.shape, observation)
     if spec is None:
@@ -214,7 +214,7 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    import push_env.paths as P
+    import push_env.mechanics.paths as P
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
