@@ -193,7 +193,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _extra_commands() -> list[Callable[[Any], None]]:
     """Sub-commands of later issues (reproduce, calibrate, compare), if their modules exist."""
     found = []
-    for name in ("experiments.reproduce", "baselines.robust", "experiments.compare"):
+    for name in ("experiments.reproduce", "calibrate.report", "experiments.compare"):
         module = _optional_module(name)
         if module is not None and hasattr(module, "add_parser"):
             found.append(module.add_parser)
