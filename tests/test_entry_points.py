@@ -1,4 +1,4 @@
-"""The README's commands as a new user types them, in subprocesses (issue 10's fresh-install defects).
+"""The README's commands as a new user types them, in subprocesses (issue 10: fresh install).
 
 Every other training test passes ``--no-progress``; here ``train.py`` runs with its progress bar
 on, as in the README, so a missing dependency of the bar (SB3's needs tqdm and rich) fails CI.
@@ -29,7 +29,8 @@ def test_train_py_runs_with_its_progress_bar(tmp_path: Path) -> None:
     pytest.importorskip("stable_baselines3")
     out = tmp_path / "run"
     cmd = [sys.executable, str(ROOT / "train.py"), "--algo", "ppo", "--timesteps", "128",
-           "--n-envs", "1", "--eval-freq", "0", "--out", str(out), "-params", *SMALL_PPO]  # fmt: skip
+           "--n-envs", "1", "--eval-freq", "0", "--out", str(out),
+           "-params", *SMALL_PPO]  # fmt: skip
     res = _run(cmd, ROOT)
     assert res.returncode == 0, res.stderr[-3000:]
     assert (out / "model.zip").exists()
