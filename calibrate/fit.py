@@ -1,4 +1,4 @@
-"""Fitting the calibrated disc model to recorded pushes (pure numpy)."""
+"""Fitting the calibrated disc model to recorded pushes (numpy and scipy.optimize)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,19 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from scipy.optimize import least_squares
 
 from push_env.mechanics.models.disc import DiscPushModel
+
+ANGLE_SCALE = 0.35  # [m/rad] weight of angle errors: about the box's half side (1 deg ~ 6 mm)
+# bounds of (friction radius c [m], contact mu [-], slide [m], slide rotation [m]): c and mu
+# must stay positive for the model; the slides are a few mm in every world measured
+LOWER = np.array([1e-3, 0.0, -0.05, -0.05])
+UPPER = np.array([2.0, 5.0, 0.05, 0.05])
+# forward-difference steps [m, -, m, m]: the disc model integrates in substeps, so steps much
+# below these see its round-off rather than its slope
+JACOBIAN_STEPS = np.array([1e-4, 1e-4, 1e-5, 1e-5])
+MIN_PUSHES = 8  # fewer pushes than this cannot pin four parameters robustly
 
 
 @dataclass(frozen=True)
@@ -50,30 +61,31 @@ class PushData:
         )
 
 
-def pose_errors(model: Any, data: PushData) -> tuple[np.ndarray, np.ndarray]:
-    """Per-push prediction errors of any model with ``displacement``: position [m] and
-    |angle| [rad], (N,) each."""
-    rel = model.displacement(
+def predict(model: Any, data: PushData) -> np.ndarray:
+    """(N, 3) pose changes that ``model`` (anything with ``displacement``) predicts for the
+    pushes of ``data``, in the frame of the pose before each push."""
+    return model.displacement(
         data.contact[:, 0],
         data.contact[:, 1],
         data.direction[:, 0],
         data.direction[:, 1],
         data.length,
     )
+
+
+def pose_errors(model: Any, data: PushData) -> tuple[np.ndarray, np.ndarray]:
+    """Per-push prediction errors of any model with ``displacement``: position [m] and
+    |angle| [rad], (N,) each."""
+    rel = predict(model, data)
     pos = np.hypot(rel[:, 0] - data.outcome[:, 0], rel[:, 1] - data.outcome[:, 1])
     ang = np.abs(np.angle(np.exp(1j * (rel[:, 2] - data.outcome[:, 2]))))
     return pos, ang
 
 
-def _residuals(model: DiscPushModel, data: PushData, angle_scale: float) -> np.ndarray:
-    rel = model.displacement(
-        data.contact[:, 0],
-        data.contact[:, 1],
-        data.direction[:, 0],
-        data.direction[:, 1],
-        data.length,
-    )
-    e = rel - data.outcome
+def residuals(model: DiscPushModel, data: PushData, angle_scale: float = ANGLE_SCALE) -> np.ndarray:
+    """(3N,) prediction errors of ``model`` on ``data``: dx, dy [m] and the wrapped angle
+    error times ``angle_scale`` [m/rad], push by push."""
+    e = predict(model, data) - data.outcome
     e[:, 2] = np.angle(np.exp(1j * e[:, 2])) * angle_scale
     return e.ravel()
 
@@ -82,50 +94,37 @@ def fit(
     model: DiscPushModel,
     data: PushData,
     *,
-    angle_scale: float = 0.35,
-    iterations: int = 30,
+    angle_scale: float = ANGLE_SCALE,
+    max_evaluations: int = 200,
 ) -> DiscPushModel:
     """Identify the model's four physical parameters from ``data`` by least squares.
 
-    Levenberg-Marquardt with forward-difference Jacobians; angle errors are weighted by
-    ``angle_scale`` metres per radian (about the box's half side), so a degree counts like
-    6 mm at the object's edge.
+    :func:`scipy.optimize.least_squares` (trust-region reflective, within ``LOWER``..``UPPER``)
+    on :func:`residuals`, starting from ``model``'s parameters, with forward-difference
+    Jacobians of steps ``JACOBIAN_STEPS``; at most ``max_evaluations`` residual evaluations.
     """
-    if len(data) < 8:
-        raise ValueError(f"need at least 8 pushes to fit, got {len(data)}")
+    if len(data) < MIN_PUSHES:
+        raise ValueError(f"need at least {MIN_PUSHES} pushes to fit, got {len(data)}")
     if not (math.isfinite(angle_scale) and angle_scale > 0):
         raise ValueError(f"angle_scale must be positive, got {angle_scale!r}")
     base = model.params
-    x = base.physical.copy()
-    lo = np.array([1e-3, 0.0, -0.05, -0.05])
-    hi = np.array([2.0, 5.0, 0.05, 0.05])
 
-    def res(xv: np.ndarray) -> np.ndarray:
-        return _residuals(model.with_params(base.with_physical(xv)), data, angle_scale)
+    last: dict[bytes, np.ndarray] = {}  # the latest residual, reused by the Jacobian
 
-    r = res(x)
-    cost = float(r @ r)
-    damping = 1e-3
-    steps = np.array([1e-4, 1e-4, 1e-5, 1e-5])
-    for _ in range(iterations):
-        jac = np.stack(
-            [(res(x + steps[i] * e) - r) / steps[i] for i, e in enumerate(np.eye(4))], axis=1
-        )
-        g = jac.T @ r
-        a = jac.T @ jac
-        dx = np.zeros(4)
-        improved = False
-        for _ in range(10):
-            dx = np.linalg.solve(a + damping * np.diag(np.diag(a) + 1e-12), -g)
-            xn = np.clip(x + dx, lo, hi)
-            rn = res(xn)
-            cn = float(rn @ rn)
-            if cn < cost:
-                x, r, cost = xn, rn, cn
-                damping = max(damping / 3, 1e-9)
-                improved = True
-                break
-            damping *= 4
-        if not improved or np.max(np.abs(dx) / (np.abs(x) + 1e-6)) < 1e-7:
-            break
-    return model.with_params(base.with_physical(x))
+    def res(x: np.ndarray) -> np.ndarray:
+        r = residuals(model.with_params(base.with_physical(x)), data, angle_scale)
+        last.clear()
+        last[x.tobytes()] = r
+        return r
+
+    def jac(x: np.ndarray) -> np.ndarray:
+        r = last.get(x.tobytes())
+        r = res(x) if r is None else r
+        steps = zip(JACOBIAN_STEPS, np.eye(4), strict=True)
+        return np.stack([(res(x + h * e) - r) / h for h, e in steps], axis=1)
+
+    x0 = np.clip(base.physical, LOWER, UPPER)
+    sol = least_squares(
+        res, x0, jac=jac, bounds=(LOWER, UPPER), method="trf", max_nfev=max_evaluations
+    )
+    return model.with_params(base.with_physical(sol.x))
