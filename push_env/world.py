@@ -21,7 +21,8 @@ import pymunk
 from pymunk._chipmunk import lib as _cp_lib
 
 from push_env import constants as C
-from push_env.mechanics.geometry import Polygon, wrap_angle
+from push_env.mechanics.frames import wrap_angle_mod
+from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.transit import UnicycleParams, outer_loop_control
 
 _cp_step = _cp_lib.cpSpaceStep
@@ -175,7 +176,7 @@ class PushWorld:
         """True pose [x, y, theta] of the object's frame (its polygon's centroid)."""
         b = self.body
         pos = b.local_to_world((0.0, 0.0))
-        return np.array([pos[0], pos[1], wrap_angle(b.angle)], dtype=float)
+        return np.array([pos[0], pos[1], wrap_angle_mod(b.angle)], dtype=float)
 
     def set_pose(self, pose: np.ndarray) -> None:
         """Place the object at rest at ``pose``."""

@@ -1,4 +1,4 @@
-"""Tests for push_env.mechanics.geometry: frames, polygon mass properties, contacts."""
+"""Tests for push_env.mechanics.geometry: polygon mass properties, contacts."""
 
 import math
 import pickle
@@ -8,16 +8,8 @@ import pytest
 import shapely
 
 from push_env.constants import PUSHER_RADIUS
-from push_env.mechanics.geometry import (
-    SHAPES,
-    Polygon,
-    make_shape,
-    rotate_vectors,
-    rotation,
-    to_local,
-    to_world,
-    wrap_angle,
-)
+from push_env.mechanics.frames import to_world
+from push_env.mechanics.geometry import SHAPES, Polygon, make_shape
 
 A = 0.7  # box side
 M0 = (math.sqrt(2) + math.log(1 + math.sqrt(2))) / 6  # mean distance over a unit square
@@ -37,54 +29,6 @@ def grid_mean_distance(poly: Polygon, n: int) -> float:
     x, y = np.meshgrid(*(lo[i] + (np.arange(n) + 0.5) / n * (hi[i] - lo[i]) for i in range(2)))
     inside = poly.contains(np.stack([x, y], axis=-1))
     return float(np.hypot(x, y)[inside].mean())
-
-
-# --- frames -------------------------------------------------------------------------------
-def test_rotation_and_wrap():
-    np.testing.assert_allclose(rotation(np.pi / 2) @ [1.0, 0.0], [0.0, 1.0], atol=1e-15)
-    assert rotation(np.zeros((4, 3))).shape == (4, 3, 2, 2)
-    np.testing.assert_allclose(wrap_angle([np.pi, -np.pi, 3 * np.pi, 0.5, -7.0]),
-                               [-np.pi, -np.pi, -np.pi, 0.5, -7.0 + 2 * np.pi])  # fmt: skip
-    w = wrap_angle(np.linspace(-20, 20, 1001))
-    assert np.all((w >= -np.pi) & (w < np.pi))
-    assert isinstance(wrap_angle(4.0), float)
-
-
-def test_to_world_values_and_shapes():
-    pose = [1.0, 2.0, np.pi / 2]
-    np.testing.assert_allclose(to_world(pose, [1.0, 0.0]), [1.0, 3.0], atol=1e-15)
-    np.testing.assert_allclose(to_local(pose, [1.0, 3.0]), [1.0, 0.0], atol=1e-15)
-    np.testing.assert_allclose(rotate_vectors(np.pi / 2, [[1.0, 0.0]]), [[0.0, 1.0]], atol=1e-15)
-    rng = np.random.default_rng(0)
-    poses, pts_n, pts_k = rng.normal(size=(5, 3)), rng.normal(size=(5, 2)), rng.normal(size=(3, 2))
-    assert to_world(poses[0], pts_k).shape == (3, 2)
-    assert to_world(poses, pts_n).shape == (5, 2)
-    assert to_world(poses, pts_k).shape == (5, 3, 2)
-    assert to_world(poses, pts_k[0]).shape == (5, 2)
-    assert rotate_vectors(poses[:, 2], pts_k).shape == (5, 3, 2)
-    nk = to_world(poses, pts_k)
-    for i in range(5):
-        np.testing.assert_allclose(nk[i], to_world(poses[i], pts_k))
-        np.testing.assert_allclose(to_world(poses, pts_n)[i], to_world(poses[i], pts_n[i]))
-        np.testing.assert_allclose(
-            rotate_vectors(poses[:, 2], pts_n)[i], to_world([0, 0, poses[i, 2]], pts_n[i])
-        )
-
-
-def test_to_local_inverts_to_world():
-    rng = np.random.default_rng(1)
-    poses, pts_n, pts_k = rng.normal(size=(5, 3)), rng.normal(size=(5, 2)), rng.normal(size=(3, 2))
-    np.testing.assert_allclose(to_local(poses[0], to_world(poses[0], pts_k)), pts_k)
-    np.testing.assert_allclose(to_local(poses, to_world(poses, pts_n)), pts_n)
-    np.testing.assert_allclose(to_local(poses, to_world(poses, pts_k)), np.tile(pts_k, (5, 1, 1)))
-    np.testing.assert_allclose(to_world(poses, to_local(poses, pts_n)), pts_n)
-
-
-def test_frames_bad_shapes():
-    with pytest.raises(ValueError, match=r"\(2,\)"):
-        to_world([1.0, 2.0], [0.0, 0.0])
-    with pytest.raises(ValueError, match=r"\(4, 3\)"):
-        to_world([0.0, 0.0, 0.0], np.zeros((4, 3)))
 
 
 # --- construction -------------------------------------------------------------------------

@@ -9,6 +9,7 @@ import pytest
 import shapely
 
 from push_env.constants import CONTROLLER_GAINS, ROBOT_MAX_SPEED, ROBOT_MAX_TURN_RATE
+from push_env.mechanics.frames import wrap_angle
 from push_env.mechanics.transit import (
     UnicycleParams,
     approach_point,
@@ -16,7 +17,6 @@ from push_env.mechanics.transit import (
     reference_trajectory,
     shortest_path_around,
     simulate_unicycle,
-    wrap_angle,
 )
 
 SQUARE = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])

@@ -1,8 +1,8 @@
-"""Planar frames and polygonal objects: exact mass properties, perimeter parametrisation,
+"""Polygonal objects: exact mass properties, perimeter parametrisation,
 reachability of contact points by a disc pusher, convex decomposition and friction cells.
 
-Pure numpy + shapely. Poses are ``[x, y, theta]``; the body frame has its origin at the
-centre of mass of a uniform-density polygon.
+Pure numpy + shapely. Frames and poses are in :mod:`push_env.mechanics.frames`; the body
+frame has its origin at the centre of mass of a uniform-density polygon.
 """
 
 from __future__ import annotations
@@ -17,6 +17,14 @@ from numpy.typing import ArrayLike
 from shapely.geometry.polygon import orient
 
 from push_env.constants import MIN_FRICTION_CELLS
+from push_env.mechanics.frames import (  # re-exported for callers not yet moved to frames
+    _as_points,
+    rotate_vectors,
+    rotation,
+    to_local,
+    to_world,
+    wrap_angle,
+)
 
 __all__ = [
     "SHAPES",
@@ -28,78 +36,6 @@ __all__ = [
     "to_world",
     "wrap_angle",
 ]
-
-
-# --- Frames -------------------------------------------------------------------------------
-def _as_points(points: ArrayLike) -> np.ndarray:
-    pts = np.asarray(points, dtype=float)
-    if pts.ndim == 0 or pts.shape[-1] != 2:
-        raise ValueError(f"points must have shape (..., 2), got {pts.shape}")
-    return pts
-
-
-def rotation(theta: float | np.ndarray) -> np.ndarray:
-    """Rotation matrices: scalar theta -> (2, 2), theta of shape (...) -> (..., 2, 2)."""
-    theta = np.asarray(theta, dtype=float)
-    c, s = np.cos(theta), np.sin(theta)
-    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
-
-
-def wrap_angle(a: ArrayLike) -> float | np.ndarray:
-    """Wrap angles to [-pi, pi); same shape as the input (a float for scalar input)."""
-    r = np.mod(np.asarray(a, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
-    r = np.where(r >= np.pi, r - 2.0 * np.pi, r)  # mod may round up to exactly 2 pi
-    return float(r) if r.ndim == 0 else r
-
-
-def _transform(theta: np.ndarray, xy: np.ndarray, pts: np.ndarray, inverse: bool) -> np.ndarray:
-    """Apply R(theta) p + xy (or R^T (p - xy)) with the broadcasting rules of `to_world`."""
-    if theta.ndim == 0:  # one pose, any number of points
-        rot = rotation(theta)
-        return (pts - xy) @ rot if inverse else pts @ rot.T + xy
-    n = theta.shape[0]
-    if pts.ndim == 1:  # one point in each of N frames -> (N, 2)
-        pts = np.broadcast_to(pts, (n, 2))
-    elif pts.ndim == 2 and pts.shape[0] != n:  # K points in each of N frames -> (N, K, 2)
-        pts = np.broadcast_to(pts, (n,) + pts.shape)
-    elif pts.ndim > 3 or pts.shape[0] != n:
-        raise ValueError(f"points of shape {pts.shape} do not broadcast with {n} poses")
-    shift = xy if pts.ndim == 2 else xy[:, None, :]
-    rot = rotation(theta)
-    if inverse:
-        return np.einsum("nji,n...j->n...i", rot, pts - shift)
-    return np.einsum("nij,n...j->n...i", rot, pts) + shift
-
-
-def _split_pose(pose: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    pose = np.asarray(pose, dtype=float)
-    if pose.ndim not in (1, 2) or pose.shape[-1] != 3:
-        raise ValueError(f"pose must have shape (3,) or (N, 3), got {pose.shape}")
-    return pose[..., 2], pose[..., :2]
-
-
-def to_world(pose: ArrayLike, local_points: ArrayLike) -> np.ndarray:
-    """Body-frame points -> world points.
-
-    pose (3,) with points (K, 2) or (2,) -> same shape; poses (N, 3) with points (N, 2)
-    -> (N, 2) (paired); poses (N, 3) with points (K, 2), K != N -> (N, K, 2); poses (N, 3)
-    with one point (2,) -> (N, 2).
-    """
-    theta, xy = _split_pose(pose)
-    return _transform(theta, xy, _as_points(local_points), inverse=False)
-
-
-def to_local(pose: ArrayLike, world_points: ArrayLike) -> np.ndarray:
-    """World points -> body-frame points; inverse of `to_world`, same broadcasting."""
-    theta, xy = _split_pose(pose)
-    return _transform(theta, xy, _as_points(world_points), inverse=True)
-
-
-def rotate_vectors(theta: float | ArrayLike, vectors: ArrayLike) -> np.ndarray:
-    """Rotate direction vectors by theta (scalar or (N,)); broadcasting as in `to_world`."""
-    theta = np.asarray(theta, dtype=float)
-    xy = np.zeros(theta.shape + (2,))
-    return _transform(theta, xy, _as_points(vectors), inverse=False)
 
 
 # --- Polygon ------------------------------------------------------------------------------

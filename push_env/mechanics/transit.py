@@ -14,7 +14,7 @@ import shapely
 from numpy.typing import ArrayLike
 
 from push_env.constants import CONTROLLER_GAINS, ROBOT_MAX_SPEED, ROBOT_MAX_TURN_RATE
-from push_env.mechanics.geometry import wrap_angle  # re-exported: one definition for the package
+from push_env.mechanics.frames import wrap_angle_mod as _wrap  # the world's (pinned bits)
 
 __all__ = [
     "UnicycleParams",
@@ -23,7 +23,6 @@ __all__ = [
     "reference_trajectory",
     "shortest_path_around",
     "simulate_unicycle",
-    "wrap_angle",
 ]
 
 # [m] a segment may graze the obstacle's boundary this deep without "entering" it: numerical slack
@@ -215,7 +214,7 @@ def reference_trajectory(
 
     def turn_to(target: float) -> None:
         nonlocal theta
-        delta = float(wrap_angle(target - theta))
+        delta = float(_wrap(target - theta))
         if abs(delta) > 1e-12:
             n = max(1, math.ceil(abs(delta) / (turn_rate * dt) - 1e-9))
             phases.append((n, 0.0, delta / (n * dt)))
@@ -273,7 +272,7 @@ def outer_loop_control(
     dx, dy = x_r - x, y_r - y
     e_x = c * dx + s * dy
     e_y = -s * dx + c * dy
-    e_th = float(wrap_angle(th_r - th))
+    e_th = float(_wrap(th_r - th))
     sinc = math.sin(e_th) / e_th if abs(e_th) > 1e-9 else 1.0
     v_d = v_r * math.cos(e_th) + params.k1 * e_x
     w_d = w_r + params.k2 * v_r * sinc * e_y + params.k3 * e_th

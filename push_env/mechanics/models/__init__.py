@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from push_env.constants import CONTACT_FRICTION
+from push_env.mechanics.frames import wrap_angle
 
 __all__ = [
     "PushModel",
@@ -56,19 +57,6 @@ def square_friction_radius(side: float) -> float:
     Source: mechanics.md section 2, c = a/6 (sqrt(2) + ln(1 + sqrt(2))) = 0.38260 a.
     """
     return side / 6.0 * (math.sqrt(2.0) + math.log1p(math.sqrt(2.0)))
-
-
-def wrap_angle(theta: ArrayLike) -> np.ndarray:
-    """Wrap angles to [-pi, pi); angles already in range are returned bit-for-bit unchanged."""
-    th = np.asarray(theta, dtype=float)
-    w = th - _TWO_PI * np.floor((th + _PI) / _TWO_PI)
-    return np.where(w >= _PI, w - _TWO_PI, w)
-
-
-def _wrap_scalar(theta: float) -> float:
-    """Scalar twin of :func:`wrap_angle` (same arithmetic, same order)."""
-    w = theta - _TWO_PI * math.floor((theta + _PI) / _TWO_PI)
-    return w - _TWO_PI if w >= _PI else w
 
 
 @runtime_checkable
@@ -361,7 +349,7 @@ class PaperModel:
     ) -> tuple[float, float, float]:
         """The scalar path (unit direction)."""
         if ln == 0.0:
-            return x, y, _wrap_scalar(th)
+            return x, y, wrap_angle(th)
         k = int(self.substeps)
         h = ln / k if k > 1 else ln
         rd = rx * dx + ry * dy
@@ -393,7 +381,7 @@ class PaperModel:
                 rot += alpha
                 ca, sa = math.cos(rot), math.sin(rot)
         c0, s0 = math.cos(th), math.sin(th)
-        return x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by), _wrap_scalar(th + rot)
+        return x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by), wrap_angle(th + rot)
 
 
 def _paper_piece(
@@ -646,7 +634,7 @@ class LimitSurfaceModel:
             cp0 = dx * nx + dy * ny
             sp0 = dy * nx - dx * ny
         if not (cp0 > 0.0 and ln > 0.0):
-            return x, y, _wrap_scalar(th)
+            return x, y, wrap_angle(th)
         hv = ln / k
         cp, sp = cp0, sp0
         kk = a * a + c2
@@ -681,7 +669,7 @@ class LimitSurfaceModel:
         bx = rx + lp * dx - (cr * rfx - sr * rfy)
         by = ry + lp * dy - (sr * rfx + cr * rfy)
         c0, s0 = math.cos(th), math.sin(th)
-        return x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by), _wrap_scalar(th + rot)
+        return x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by), wrap_angle(th + rot)
 
 
 # ------------------------------------------------------------------------------ factory
