@@ -58,6 +58,8 @@ _EPS_SPEED = 1e-12  # [-] regularization of |v_i| (per unit pusher speed) in the
 _TOL = 1e-12  # [-] relative residual of the moment balance, sticking solve (1-D, cheap)
 _TOL_SLIDE = 1e-8  # [-] residual of the wrench balance (per mu m g), sliding solve (2-D):
 # near a cell's kink the rounding floor of the Newton iteration is ~1e-9
+_TOL_KINK = 1e-6  # [-] accepted after _MAX_NEWTON sliding iterations; beyond it (the minimum on
+# a cell's kink, coarse grids) the slower slip-rate root `_slide_by_slip` takes over
 _MAX_NEWTON = 100  # [-] Newton iterations before a solve is declared failed
 _CONTACT_TOL = 1e-9  # [m] a disc this close to the outline is touching it
 
@@ -237,16 +239,15 @@ def _stick_rate(cells: FrictionGrid, contact: np.ndarray, u: np.ndarray, w0: flo
     rpx = contact[1] - cells.y  # rho^perp = (-rho_y, rho_x)
     rpy = cells.x - contact[0]
     a = rpx * u[0] + rpy * u[1]  # v_i . rho_perp_i = a_i + w b_i
-    b = rpx * rpx + rpy * rpy
-    uu = float(u @ u) + _EPS_SPEED**2  # |v_i|^2 = uu + 2 w a_i + w^2 b_i
+    b = np.maximum(rpx * rpx + rpy * rpy, 1e-300)
+    c2 = (u[0] * rpy - u[1] * rpx) ** 2  # (v_i x rho_perp_i)^2, the same for every w
     scale = float(weights @ np.sqrt(b))  # |dD/dw| as w -> +-inf
 
     def g_and_dg(w: float) -> tuple[float, float]:
-        s2 = uu + w * (2.0 * a + w * b)
-        inv = 1.0 / np.sqrt(s2)
         dot = a + w * b
-        pw = weights * inv
-        return float(pw @ dot), float(pw @ ((b * s2 - dot * dot) / s2))
+        s2 = (dot * dot + c2) / b + _EPS_SPEED**2  # |v_i|^2 as a sum of squares: no cancellation
+        pw = weights / np.sqrt(s2)
+        return float(pw @ dot), float(pw @ ((c2 + _EPS_SPEED**2 * b) / s2))
 
     w = w0
     g, dg = g_and_dg(w)
@@ -272,8 +273,9 @@ def _stick_rate(cells: FrictionGrid, contact: np.ndarray, u: np.ndarray, w0: flo
     raise RuntimeError(f"sticking solve did not converge (residual {g:.3g} of {scale:.3g})")
 
 
-def _slide_twist(cells: FrictionGrid, wrench: np.ndarray, v_init: np.ndarray) -> np.ndarray:
-    """Minimize D(V) on the plane wrench . V = 1 by damped Newton (V = (vx, vy, L w))."""
+def _slide_twist(cells: FrictionGrid, wrench: np.ndarray, v_init: np.ndarray) -> np.ndarray | None:
+    """Minimize D(V) on the plane wrench . V = 1 by damped Newton (V = (vx, vy, L w)); None
+    if it stalls (the minimum near a cell's kink, where the smoothed Newton step crawls)."""
     weights = cells.weights
     length = float(np.sqrt(weights @ (cells.x**2 + cells.y**2)))  # rotation scale [m]
     x = cells.x / length
@@ -316,18 +318,67 @@ def _slide_twist(cells: FrictionGrid, wrench: np.ndarray, v_init: np.ndarray) ->
             if f_new <= f + 1e-4 * t * (grad @ dz):
                 break
             t *= 0.5
-            if t < 1e-10:  # no descent left: the minimum sits on a cell's kink (the ICR is
-                # on a cell, whose force can be anywhere in its disc): the residual is at
-                # most that cell's share
-                if np.linalg.norm(grad) <= 2.0 * float(weights.max()):
-                    vv = v0 + e @ z
-                    return np.array([vv[0], vv[1], vv[2] / length])
-                raise RuntimeError(f"sliding solve stalled (gradient {np.linalg.norm(grad):.3g})")
+            if t < 1e-10:  # no descent left: near a cell's kink (coarse grids)
+                return None
         z, f, grad, hess = z + t * dz, f_new, g_new, h_new
-    if np.linalg.norm(grad) > _TOL_SLIDE:
-        raise RuntimeError(f"sliding solve did not converge (gradient {np.linalg.norm(grad):.3g})")
+    if np.linalg.norm(grad) > _TOL_KINK:
+        return None
     vv = v0 + e @ z
     return np.array([vv[0], vv[1], vv[2] / length])
+
+
+def _slide_by_slip(
+    cells: FrictionGrid,
+    contact: np.ndarray,
+    n: np.ndarray,
+    u: np.ndarray,
+    contact_friction: float,
+    side: float,
+    w0: float,
+) -> tuple[np.ndarray, float]:
+    """Sliding twist as a root in the slip rate ``sigma``: the contact point moves with
+    ``u + sigma t``, the sticking solve gives its force, whose angle from ``n`` grows
+    monotonically with ``sigma`` (the force is the gradient of the convex, homogeneous
+    dissipation minimized over twists with that contact velocity); the root puts the force
+    on the cone edge. Robust where the 2-D Newton solve crawls (coarse grids, kinks)."""
+    t = np.array([-n[1], n[0]])
+    half = math.atan(contact_friction)
+    state = {"w": w0}
+
+    def angle(sigma: float) -> float:
+        vc = u + sigma * t
+        w = _stick_rate(cells, contact, vc, state["w"])
+        state["w"] = w
+        f = _friction_force(cells, np.array([vc[0] + w * contact[1], vc[1] - w * contact[0], w]))
+        return math.atan2(float(f @ t), float(f @ n)) - side * half
+
+    step = -side * float(u @ n)
+    lo, f_lo = 0.0, angle(0.0)  # beyond the edge on ``side`` (the sticking force)
+    hi, f_hi = step, angle(step)
+    while f_hi * f_lo > 0:
+        lo, f_lo = hi, f_hi
+        step *= 2.0
+        hi = lo + step
+        f_hi = angle(hi)
+        if abs(step) > 1e12:
+            raise RuntimeError("sliding solve: no slip rate puts the force on the cone edge")
+    for _ in range(200):  # bisection with the secant (Illinois) update: robust at kinks
+        mid = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        if not min(lo, hi) < mid < max(lo, hi):
+            mid = 0.5 * (lo + hi)
+        f_mid = angle(mid)
+        if abs(f_mid) < 1e-13 or abs(hi - lo) < 1e-14 * max(1.0, abs(mid)):
+            lo = hi = mid
+            break
+        if f_mid * f_hi < 0:
+            lo, f_lo = hi, f_hi
+        else:
+            f_lo *= 0.5
+        hi, f_hi = mid, f_mid
+    sigma = hi
+    vc = u + sigma * t
+    w = _stick_rate(cells, contact, vc, state["w"])
+    return np.array([vc[0] + w * contact[1], vc[1] - w * contact[0], w]), sigma
 
 
 def solve_contact(
@@ -363,6 +414,8 @@ def solve_contact(
     wrench = np.array([edge[0], edge[1], contact[0] * edge[1] - contact[1] * edge[0]])
     start = twist if warm is None else np.asarray(warm, dtype=float)
     tw = _slide_twist(cells, wrench, start)
+    if tw is None:
+        tw = _slide_by_slip(cells, contact, n, u, contact_friction, side, w)[0]
     v_contact = tw[:2] + tw[2] * np.array([-contact[1], contact[0]])
     tw = tw * (u @ n) / (v_contact @ n)
     v_contact = tw[:2] + tw[2] * np.array([-contact[1], contact[0]])
