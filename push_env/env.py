@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from push_env.config import PushTaskConfig
+from push_env.mechanics.actions import ActionCodec
 from push_env.mechanics.geometry import Polygon, make_shape, rotate_vectors, to_local, to_world
 from push_env.mechanics.models import PushModel, make_model
 from push_env.mechanics.paths import Path, make_path
@@ -137,23 +138,15 @@ class SensorlessPushEnv(gym.Env):
     # ------------------------------------------------------------------ helpers
     def contact_of(self, action: Any) -> tuple[float, float]:
         """(perimeter fraction s, push length) of an action; ValueError on a bad action."""
-        cfg = self.config
-        if cfg.action_type == "discrete":
-            k = int(np.asarray(action).reshape(-1)[0]) if np.ndim(action) else int(action)
-            if not 0 <= k < cfg.n_actions:
-                raise ValueError(f"action must be in [0, {cfg.n_actions}), got {action!r}")
-            return (k + 0.5) / cfg.n_actions, cfg.step_size
-        a = np.asarray(action, dtype=float).reshape(-1)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {action!r}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {action!r}")
-        a = np.clip(a, -1.0, 1.0)
-        s = float((a[0] + 1.0) / 2.0) % 1.0
-        length = cfg.step_size
-        if cfg.push_length_action:
-            length = max(cfg.step_size * float(a[1] + 1.0) / 2.0, 1e-3)
-        return s, length
+        codec = self.__dict__.get("_action_codec")
+        if codec is None:  # the one codec (push_env.mechanics.actions), built once per env
+            cfg = self.config
+            discrete = cfg.action_type == "discrete"
+            codec = ActionCodec(
+                cfg.step_size, cfg.push_length_action, cfg.n_actions if discrete else None
+            )
+            self._action_codec = codec
+        return codec.decode(action)
 
     def _is_reachable(self, s: float) -> bool:
         if self.polygon.is_convex:
