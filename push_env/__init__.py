@@ -9,7 +9,7 @@ import gymnasium
 
 from push_env.config import PushTaskConfig
 
-__all__ = ["PushTaskConfig", "SensorlessPushEnv", "ENV_ID"]
+__all__ = ["PushTaskConfig", "SensorlessPushEnv", "Task", "ENV_ID"]
 __version__ = "0.1.0"
 
 ENV_ID = "SensorlessPush-v0"
@@ -23,4 +23,8 @@ def __getattr__(name: str):
         from push_env.env import SensorlessPushEnv
 
         return SensorlessPushEnv
+    if name == "Task":
+        from push_env.tasks import Task
+
+        return Task
     raise AttributeError(name)

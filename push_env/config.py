@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -108,7 +108,7 @@ class PushTaskConfig:
     max_pushes: int = C.MAX_PUSHES
     start_noise: tuple[float, float] = C.START_NOISE  # [m, rad] std of the true start pose error
     observation: str = "belief"
-    belief_model: str = "paper"
+    belief_model: Any = "paper"  # a name of BELIEF_MODELS, or a model with predict(...)
     transit: str = "teleport"
     safety_margin: float = C.SAFETY_MARGIN  # [m]
     push_length_action: bool = False
@@ -163,7 +163,13 @@ class PushTaskConfig:
             ),
         )
         _choice("observation", self.observation, OBSERVATIONS)
-        _choice("belief_model", self.belief_model, BELIEF_MODELS)
+        if isinstance(self.belief_model, str):
+            _choice("belief_model", self.belief_model, BELIEF_MODELS)
+        elif not callable(getattr(self.belief_model, "predict", None)):
+            raise ValueError(
+                f"belief_model must be one of {list(BELIEF_MODELS)} or a model with "
+                f"predict(pose, contact, direction, length), got {self.belief_model!r}"
+            )
         _choice("transit", self.transit, TRANSITS)
         _choice("action_type", self.action_type, ACTION_TYPES)
         set_(self, "safety_margin", _positive("safety_margin", self.safety_margin, allow_zero=True))
@@ -195,8 +201,11 @@ class PushTaskConfig:
         return self.step_size / 2 if self.goal_tolerance is None else self.goal_tolerance
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-data form (JSON/YAML friendly)."""
-        d = asdict(self)
+        """Plain-data form (JSON/YAML friendly); a model object as its ``name``."""
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        if not isinstance(d["belief_model"], str):
+            model = d["belief_model"]
+            d["belief_model"] = str(getattr(model, "name", type(model).__name__))
         for key in ("shape", "path"):
             if not isinstance(d[key], str):
                 d[key] = [list(p) for p in d[key]]

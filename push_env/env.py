@@ -7,17 +7,16 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 
 from push_env.config import PushTaskConfig
 from push_env.mechanics.actions import ActionCodec
-from push_env.mechanics.geometry import Polygon, make_shape, rotate_vectors, to_local, to_world
-from push_env.mechanics.models import PushModel, make_model
-from push_env.mechanics.paths import Path, make_path
+from push_env.mechanics.geometry import Polygon, rotate_vectors, to_local, to_world
+from push_env.mechanics.models import PushModel
+from push_env.mechanics.paths import Path
 from push_env.mechanics.transit import UnicycleParams, reference_trajectory, shortest_path_around
+from push_env.tasks import Task
 from push_env.world import PushResult, PushWorld, WorldParams
 
-OBS_POSITION_BOUND = 50.0  # [m] observation clip for positions (far beyond any task)
 RENDER_PAD = 0.8  # [m] margin around the path in rendered frames
 
 
@@ -75,7 +74,14 @@ class SensorlessPushEnv(gym.Env):
 
     ## Arguments
     All fields of :class:`push_env.config.PushTaskConfig`, plus ``render_mode``
-    (``"rgb_array"`` or ``"human"``).
+    (``"rgb_array"`` or ``"human"``). ``belief_model`` is a model name or any object with
+    ``predict(pose, contact, direction, length)`` (a calibrated model, say): a planner with its
+    own model runs on an env made with it, so that the env places pushes and ends the episode
+    on the belief the planner plans from.
+
+    What the robot knows of the task (shape, path, step, pusher, start noise, the nominal
+    world) is the frozen :class:`push_env.tasks.Task` ``env.unwrapped.task``: policies are
+    built from it, never from the env's other attributes.
 
     ## Version History
     - v0: initial release.
@@ -91,29 +97,17 @@ class SensorlessPushEnv(gym.Env):
             )
         self.config = cfg = PushTaskConfig(**kwargs)
         self.render_mode = render_mode
-        self.polygon: Polygon = make_shape(cfg.shape)
-        self.path: Path = make_path(cfg.path)
         self.world_params = WorldParams(
             floor_friction=cfg.floor_friction,
             contact_friction=cfg.contact_friction,
             mass=cfg.mass,
         )
-        self.model: PushModel = make_model(
-            cfg.belief_model,
-            friction_radius=self.polygon.friction_radius,
-            contact_friction=cfg.contact_friction,
-        )
-        if cfg.action_type == "discrete":
-            self.action_space = spaces.Discrete(cfg.n_actions)
-        else:
-            n = 2 if cfg.push_length_action else 1
-            self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
-        k = len(cfg.lookahead)
-        b = OBS_POSITION_BOUND
-        high = np.array([b, b, 1, 1] + [b] * (2 * k) + [1, 1, 1, 1], dtype=np.float32)
-        low = -high
-        low[-2:] = 0.0
-        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.task = Task.from_config(cfg, pusher_radius=self.world_params.pusher_radius)
+        self.polygon: Polygon = self.task.polygon
+        self.path: Path = self.task.path
+        self.model: PushModel = self.task.belief()
+        self.action_space = self.task.action_space
+        self.observation_space = self.task.observation_space
         self._lookahead = np.asarray(cfg.lookahead, dtype=float)
         self._bound_radius = float(np.max(np.hypot(*self.polygon.vertices.T)))
         r = self.world_params.pusher_radius
@@ -126,9 +120,7 @@ class SensorlessPushEnv(gym.Env):
         self._pusher_xy: np.ndarray | None = None
 
     def set_belief_model(self, model: PushModel) -> None:
-        """Believe with ``model`` (anything with ``predict(pose, contact, direction, length)``)
-        instead of the built-in ``belief_model``: a planner with its own model (a calibrated
-        one, say) needs the env to place pushes and end the episode on the same belief."""
+        """Deprecated (removed with the policy registry): pass ``belief_model=`` to make()."""
         if not callable(getattr(model, "predict", None)):
             raise ValueError(
                 f"model must have a predict(pose, contact, direction, length), got {model!r}"
@@ -196,14 +188,16 @@ class SensorlessPushEnv(gym.Env):
         ok = np.flatnonzero(dist >= need - 1e-6)
         return candidates[ok[0] if len(ok) else -1] + 1e-6 * outward
 
-    def _unicycle_push(self, contact: np.ndarray, normal: np.ndarray, length: float) -> PushResult:
+    def _unicycle_push(
+        self, contact: np.ndarray, normal: np.ndarray, length: float, predicted: np.ndarray
+    ) -> PushResult:
         """Transit around the believed safety margin, approach along the normal, push, back off.
 
         The robot plans with its belief: the safety polygon is the believed outline grown by
         the pusher radius plus ``safety_margin``; the shortest path around it (a visibility
         graph) leads to where the contact's normal line leaves the margin. Then it pushes along
         the normal until ``length`` past first contact (its bumper), and backs off until clear
-        of the margin around the pose its model predicts.
+        of the margin around ``predicted``, the pose its model predicts after the push.
         """
         world, p, _cfg = self.world, self.world_params, self.config
         belief = self.belief_pose
@@ -226,7 +220,6 @@ class SensorlessPushEnv(gym.Env):
             np.array([start[:2], end]), p.push_speed, p.dt, initial_heading=heading
         )
         push_states, _ = world.drive(ref, self._unicycle)
-        predicted = self.model.predict(belief, *self._last_contact_local, length)
         back_to = self._clear_point(predicted, world.robot_state[:2], -normal)
         ref = _reverse_reference(world.robot_state[:2], back_to, heading, p.push_speed, p.dt)
         back_states, _ = world.drive(ref, self._unicycle)
@@ -367,7 +360,6 @@ class SensorlessPushEnv(gym.Env):
         if cfg.observation == "true":  # closed loop: the robot senses the pose before each push
             self.belief_pose = self.true_pose
         point, normal, _ = self.polygon.point_at(s)
-        self._last_contact_local = (point, normal)
         belief = self.belief_pose
         contact_world = to_world(belief, point)
         reachable = self._is_reachable(s)
@@ -384,11 +376,12 @@ class SensorlessPushEnv(gym.Env):
             start = contact_exec - n_world * (
                 self.world_params.pusher_radius + self.world_params.approach_gap
             )
+            predicted = np.asarray(self.model.predict(belief, point, normal, length))
             if cfg.transit == "unicycle":
-                result = self._unicycle_push(contact_exec, n_world, length)
+                result = self._unicycle_push(contact_exec, n_world, length, predicted)
             else:
                 result = self.world.push(start, n_world, length)
-            self.belief_pose = np.asarray(self.model.predict(belief, point, normal, length))
+            self.belief_pose = predicted
             self._update_floor()
         self._pushes += 1
         true = self.true_pose

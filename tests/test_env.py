@@ -254,16 +254,24 @@ def test_bad_actions_raise_a_clear_value_error(action):
         env.step(np.array(action, np.float32))
 
 
-def test_set_belief_model_replaces_the_belief_update():
+def test_belief_model_option_takes_a_model_object():
     class Frozen:
+        name = "frozen"
+
         def predict(self, pose, contact, direction, length):
             return np.asarray(pose, dtype=float)
 
-    env = make(start_noise=(0.0, 0.0))
-    env.unwrapped.set_belief_model(Frozen())
+    model = Frozen()
+    env = make(start_noise=(0.0, 0.0), belief_model=model)
+    assert env.unwrapped.task.belief_model is model
+    assert env.unwrapped.config.to_dict()["belief_model"] == "frozen"
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.array([0.75], np.float32))
     np.testing.assert_array_equal(info["belief_pose"], [0.0, 0.0, 0.0])
     assert info["true_pose"][0] > 0.15  # the world moved, the belief did not
-    with pytest.raises(ValueError, match="predict"):
-        env.unwrapped.set_belief_model(object())
+
+
+@pytest.mark.parametrize("bad", [object(), "papr", 3])
+def test_bad_belief_model_raises_naming_it(bad):
+    with pytest.raises(ValueError, match="belief_model"):
+        make(belief_model=bad)
