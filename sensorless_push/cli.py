@@ -10,6 +10,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path as FsPath
 from typing import Any
 
+from sensorless_push.commands import reproduce
+
 # Which belief model each named policy plans with: a planner plans from the belief its own
 # model produces, so the env's belief_model follows the policy.
 POLICY_BELIEF = {"analytic": "paper", "analytic-ls": "limit_surface"}
@@ -185,6 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
     task_args(ev)
     ev.set_defaults(func=cmd_evaluate)
 
+    reproduce.add_parser(sub)
     for extra in _extra_commands():
         extra(sub)
     return parser
@@ -193,7 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _extra_commands() -> list[Callable[[Any], None]]:
     """Sub-commands of later issues (reproduce, calibrate, compare), if their modules exist."""
     found = []
-    for name in ("experiments.reproduce", "calibrate.report", "experiments.compare"):
+    for name in ("calibrate.report", "experiments.compare"):
         module = _optional_module(name)
         if module is not None and hasattr(module, "add_parser"):
             found.append(module.add_parser)
