@@ -28,7 +28,9 @@ STEP_SIZE = 0.18  # [m] constant push length: paper III.B
 N_CANDIDATES = 1000  # [-] contact points sampled on the perimeter: paper III.A
 SAFETY_MARGIN = 0.1  # [m] clearance beyond the pusher radius around the object: issue 3 default
 MIN_PUSH_LENGTH = 1e-3  # [m] shortest push an action can ask for (a push-length action of -1)
-APPROACH_GAP = 0.02  # [m] the pusher starts this far outside the planned contact, in the world
+# [m] the pusher starts this far outside the planned contact (world and disc models); a project
+# choice since the first world (ba53598): clear of the object, short enough to reach it
+APPROACH_GAP = 0.02
 
 # --- Episode ------------------------------------------------------------------------------
 MAX_PUSHES = 300  # [-] truncation; the paper needs 91 pushes at 0.18 m (IV.A)

@@ -44,7 +44,7 @@ class WorldParams:
     dt: float = C.DT
     iterations: int = C.SOLVER_ITERATIONS
     min_friction_cells: int = C.MIN_FRICTION_CELLS
-    approach_gap: float = 0.02  # [m] the pusher starts this far outside the planned contact
+    approach_gap: float = C.APPROACH_GAP  # [m] pusher start outside the planned contact
     backoff: float = 0.05  # [m] the pusher backs off this far after a push (unicycle mode)
 
 

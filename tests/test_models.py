@@ -1,4 +1,4 @@
-"""Tests of the push motion models (push_env/models.py) against analytic values."""
+"""Tests of the push motion models (push_env/mechanics/models/) against analytic values."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import pytest
 from numpy.typing import ArrayLike
 
 from push_env.constants import CONTACT_FRICTION, STEP_SIZE
+from push_env.mechanics.frames import wrap_angle
 from push_env.mechanics.models import (
     MODEL_NAMES,
     LimitSurfaceModel,
@@ -18,7 +19,6 @@ from push_env.mechanics.models import (
     make_model,
     predict_loop,
     square_friction_radius,
-    wrap_angle,
 )
 
 SIDE = 0.7  # [m] the paper's box

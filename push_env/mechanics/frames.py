@@ -8,6 +8,8 @@ axes rotated by theta).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -19,6 +21,7 @@ __all__ = [
     "to_local",
     "to_world",
     "wrap_angle",
+    "wrap_angle_atan2",
     "wrap_angle_mod",
 ]
 
@@ -59,6 +62,16 @@ def wrap_angle_mod(theta: ArrayLike) -> float | np.ndarray:
     w = np.mod(np.asarray(theta, dtype=float) + _PI, _TWO_PI) - _PI
     w = np.where(w >= _PI, w - _TWO_PI, w)  # mod may round up to exactly 2 pi
     return float(w) if w.ndim == 0 else w
+
+
+def wrap_angle_atan2(theta: ArrayLike) -> np.ndarray:
+    """:func:`wrap_angle` as ``angle(exp(i theta))``, in (-pi, pi] (within 1 ulp of it).
+
+    Kept, like :func:`wrap_angle_mod`, for its bits: the calibrated disc model's poses (and
+    the calibration fit) have always been wrapped this way, and the robust planner's rollouts
+    change in the last bits with either other form (measured on seeds 0-2, issue 9).
+    """
+    return np.angle(np.exp(1j * np.asarray(theta, dtype=float)))
 
 
 def rotation(theta: float | np.ndarray) -> np.ndarray:
@@ -125,11 +138,14 @@ def rotate_vectors(theta: float | ArrayLike, vectors: ArrayLike) -> np.ndarray:
     return _transform(theta, xy, _as_points(vectors), inverse=False)
 
 
-def compose(pose: ArrayLike, rel: ArrayLike) -> np.ndarray:
+def compose(
+    pose: ArrayLike, rel: ArrayLike, wrap: Callable[[np.ndarray], Any] = wrap_angle
+) -> np.ndarray:
     """World pose(s) after the body-frame displacement(s) ``rel`` = [dx, dy, dtheta] from ``pose``.
 
     ``pose`` and ``rel`` are (3,) or (N, 3) and broadcast; the result is (N, 3), or (3,) when
-    both are (3,). ``x' = x + R(theta) (dx, dy)``, ``theta' = wrap_angle(theta + dtheta)``.
+    both are (3,). ``x' = x + R(theta) (dx, dy)``, ``theta' = wrap(theta + dtheta)``
+    (``wrap``: one of this module's wraps; the default is the convention).
     """
     p = np.asarray(pose, dtype=float)
     r = np.asarray(rel, dtype=float)
@@ -141,5 +157,5 @@ def compose(pose: ArrayLike, rel: ArrayLike) -> np.ndarray:
     out = np.empty(np.broadcast_shapes(p2.shape, r2.shape))
     out[:, 0] = p2[:, 0] + c * r2[:, 0] - s * r2[:, 1]
     out[:, 1] = p2[:, 1] + s * r2[:, 0] + c * r2[:, 1]
-    out[:, 2] = wrap_angle(p2[:, 2] + r2[:, 2])
+    out[:, 2] = wrap(p2[:, 2] + r2[:, 2])
     return out[0] if single else out
