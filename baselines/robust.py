@@ -18,7 +18,7 @@ Policies (``sensorless-push evaluate --policy NAME``):
 | ``world-model`` | particles (8) | half a step ahead | cloned pymunk worlds |
 
 "calibrated" is the disc-pusher model with fitted parameters plus a residual table of what
-the world does beyond it (:class:`calibrate.identify.TaskModels`).
+the world does beyond it (:class:`calibrate.task_models.TaskModels`).
 
 The env's own belief (its observation and its termination test) must come from the same
 model as the planner's, or the pushes it executes drift from those planned: the policy
@@ -46,7 +46,7 @@ import gymnasium as gym
 import numpy as np
 
 from baselines.sampling import SamplingPlanner, decode_pose
-from calibrate.identify import TaskModels
+from calibrate.task_models import TaskModels
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.paths import Path
 from push_env.world import PushWorld, WorldParams

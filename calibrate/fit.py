@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
+from push_env.mechanics.frames import wrap_angle
 from push_env.mechanics.models.disc import DiscPushModel
 
 ANGLE_SCALE = 0.35  # [m/rad] weight of angle errors: about the box's half side (1 deg ~ 6 mm)
@@ -78,15 +79,26 @@ def pose_errors(model: Any, data: PushData) -> tuple[np.ndarray, np.ndarray]:
     |angle| [rad], (N,) each."""
     rel = predict(model, data)
     pos = np.hypot(rel[:, 0] - data.outcome[:, 0], rel[:, 1] - data.outcome[:, 1])
-    ang = np.abs(np.angle(np.exp(1j * (rel[:, 2] - data.outcome[:, 2]))))
+    ang = np.abs(wrap_angle(rel[:, 2] - data.outcome[:, 2]))
     return pos, ang
+
+
+def error_summary(model: Any, data: PushData) -> dict[str, float]:
+    """Mean and 90th percentile of a model's one-push errors on ``data`` (mm and deg)."""
+    pos, ang = pose_errors(model, data)
+    return {
+        "pos_mean_mm": 1e3 * float(pos.mean()),
+        "pos_p90_mm": 1e3 * float(np.percentile(pos, 90)),
+        "ang_mean_deg": math.degrees(float(ang.mean())),
+        "ang_p90_deg": math.degrees(float(np.percentile(ang, 90))),
+    }
 
 
 def residuals(model: DiscPushModel, data: PushData, angle_scale: float = ANGLE_SCALE) -> np.ndarray:
     """(3N,) prediction errors of ``model`` on ``data``: dx, dy [m] and the wrapped angle
     error times ``angle_scale`` [m/rad], push by push."""
     e = predict(model, data) - data.outcome
-    e[:, 2] = np.angle(np.exp(1j * e[:, 2])) * angle_scale
+    e[:, 2] = wrap_angle(e[:, 2]) * angle_scale
     return e.ravel()
 
 

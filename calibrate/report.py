@@ -1,8 +1,11 @@
 """The ``calibrate`` report: identify a task's calibrated model and measure held-out errors.
 
 :func:`calibration_report` returns the data (models, timings, error rows);
-:func:`cmd_calibrate` prints it and, with ``--save``, stores the parameters and the residual
-table. :func:`add_parser` is the thin argparse part (to move to the CLI floor).
+:func:`format_report` renders it; :func:`cmd_calibrate` prints it and, with ``--save``,
+stores the parameters and the residual table in the USER CACHE
+(:func:`calibrate.storage.cache_dir`), where the planners find them before the shipped data.
+The package's shipped data is written by :mod:`calibrate.ship` only. :func:`add_parser` is
+the thin argparse part (to move to the CLI floor).
 """
 
 from __future__ import annotations
@@ -10,64 +13,88 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from calibrate.identify import TaskModels, error_summary, identify, residual_file, world_key
-from calibrate.storage import save_params
-from push_env.mechanics.geometry import Polygon, make_shape
+from calibrate.fit import PushData, error_summary
+from calibrate.identify import HELD_OUT_SEED_OFFSET, identify
+from calibrate.storage import CACHE_ENV, cache_dir, save_calibration
+from calibrate.task_models import TaskModels
+from push_env.mechanics.geometry import SHAPES, Polygon, make_shape
+from push_env.mechanics.models import make_model
+from push_env.mechanics.models.disc import DiscPushModel, TabulatedModel
 from push_env.world import WorldParams
 
-__all__ = ["PointModel", "add_parser", "cmd_calibrate"]
+__all__ = [
+    "CalibrationReport",
+    "PointModel",
+    "add_parser",
+    "calibration_report",
+    "cmd_calibrate",
+    "format_report",
+    "save_report",
+]
+
+POINT_MODELS = ("paper", "limit_surface")  # point-contact models the report compares against
 
 
-def cmd_calibrate(args: argparse.Namespace) -> int:
-    """Identify the calibrated model of a task and report held-out one-push errors."""
-    from pathlib import Path as FsPath
+@dataclass
+class CalibrationReport:
+    """What :func:`calibration_report` measured. ``rows``: (model name, :func:`error_summary`
+    on the held-out pushes); times [s] of the fit (pushes included) and of the residual."""
 
-    import push_env
-    from push_env.mechanics.models import make_model
+    shape: str
+    polygon: Polygon
+    world: WorldParams
+    seed: int
+    fitted: DiscPushModel
+    train: PushData
+    test: PushData
+    models: TaskModels
+    residual: TabulatedModel | None
+    fit_seconds: float
+    residual_seconds: float
+    rows: list[tuple[str, dict[str, float]]] = field(default_factory=list)
 
-    polygon = make_shape(args.shape)
-    params = WorldParams()
+    @property
+    def best(self) -> dict[str, float]:
+        """Held-out errors of the best model identified (the last row)."""
+        return self.rows[-1][1]
+
+
+def calibration_report(
+    shape: str,
+    *,
+    pushes: int = 400,
+    held_out: int = 200,
+    step_size: float = 0.18,
+    seed: int = 0,
+    residual: bool = True,
+    world: WorldParams | None = None,
+) -> CalibrationReport:
+    """Identify ``shape``'s calibrated model in a fresh world (``pushes`` random pushes, plus
+    the residual table when ``residual``) and measure every model on ``held_out`` others."""
+    polygon = make_shape(shape)
+    params = WorldParams() if world is None else world
     t0 = time.perf_counter()
     base, fitted, train, test = identify(
-        polygon,
-        params,
-        n_fit=args.pushes,
-        n_test=args.held_out,
-        seed=args.seed,
-        step_size=args.step_size,
+        polygon, params, n_fit=pushes, n_test=held_out, seed=seed, step_size=step_size
     )
     t_fit = time.perf_counter() - t0
-    tm = TaskModels(polygon, params, args.step_size, args.shape)
-    tm._cache["parametric"] = fitted
+    tm = TaskModels(polygon, params, step_size, shape)
+    tm.use(fitted)
     t0 = time.perf_counter()
-    residual = calibrated = None
-    if args.residual:
-        residual = tm.build_residual()
-        tm._cache["residual"] = residual
+    table = calibrated = None
+    if residual:
+        table = tm.build_residual()
+        tm.use(fitted, table)
         calibrated = tm.calibrated
     t_res = time.perf_counter() - t0
-    p = fitted.params
-    print(
-        f"calibrate {args.shape}: fitted on {len(train)} random world pushes ({t_fit:.1f} s), "
-        + (
-            f"residual from {np.isfinite(residual.touch).sum() * (len(residual.lengths) - 1)} "
-            f"grid pushes ({t_res:.1f} s); "
-            if residual is not None
-            else "no residual; "
-        )
-        + f"{len(test)} held-out pushes (seed {args.seed + 10_000})"
-    )
-    print(
-        f"  friction radius c {p.friction_radius:.4f} m (uniform footprint "
-        f"{polygon.friction_radius:.4f}), contact mu {p.contact_friction:.3f}, "
-        f"slide {1e3 * p.slide:.2f} mm, slide rotation {1e3 * p.slide_rotation:.2f} mm"
-    )
     rows: list[tuple[str, dict[str, float]]] = []
-    for name in ("paper", "limit_surface"):
+    for name in POINT_MODELS:
         model = make_model(
             name, friction_radius=polygon.friction_radius, contact_friction=params.contact_friction
         )
@@ -76,29 +103,65 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     rows.append(("disc, fitted (parametric)", error_summary(fitted, test)))
     if calibrated is not None:
         rows.append(("calibrated (+ residual)", error_summary(calibrated, test)))
-    print(
-        f"  {'held-out one-push error':<28} {'pos mean':>9} {'pos p90':>8} "
-        f"{'ang mean':>9} {'ang p90':>8}"
+    return CalibrationReport(
+        shape, polygon, params, seed, fitted, train, test, tm, table, t_fit, t_res, rows
     )
-    for name, e in rows:
-        print(
+
+
+def format_report(r: CalibrationReport) -> str:
+    """The report as printed by ``sensorless-push calibrate``."""
+    p = r.fitted.params
+    grid = ""
+    if r.residual is not None:
+        n_grid = int(np.isfinite(r.residual.touch).sum()) * (len(r.residual.lengths) - 1)
+        grid = f"residual from {n_grid} grid pushes ({r.residual_seconds:.1f} s); "
+    lines = [
+        f"calibrate {r.shape}: fitted on {len(r.train)} random world pushes "
+        f"({r.fit_seconds:.1f} s), {grid or 'no residual; '}"
+        f"{len(r.test)} held-out pushes (seed {r.seed + HELD_OUT_SEED_OFFSET})",
+        f"  friction radius c {p.friction_radius:.4f} m (uniform footprint "
+        f"{r.polygon.friction_radius:.4f}), contact mu {p.contact_friction:.3f}, "
+        f"slide {1e3 * p.slide:.2f} mm, slide rotation {1e3 * p.slide_rotation:.2f} mm",
+        f"  {'held-out one-push error':<28} {'pos mean':>9} {'pos p90':>8} "
+        f"{'ang mean':>9} {'ang p90':>8}",
+    ]
+    for name, e in r.rows:
+        lines.append(
             f"  {name:<28} {e['pos_mean_mm']:>6.2f} mm {e['pos_p90_mm']:>5.2f} mm "
             f"{e['ang_mean_deg']:>5.2f} deg {e['ang_p90_deg']:>4.2f} deg"
         )
+    return "\n".join(lines)
+
+
+def save_report(r: CalibrationReport, folder: Path) -> list[Path]:
+    """Store the report's parameters and residual table (if any) in ``folder``."""
+    summary = {k: round(v, 4) for k, v in r.best.items()}
+    digest = r.models.residual_digest if r.residual is not None else None
+    return save_calibration(
+        folder, r.shape, r.world, r.fitted.params, r.residual, digest, {"held_out": summary}
+    )
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """Identify the calibrated model of a task and report held-out one-push errors."""
+    report = calibration_report(
+        args.shape,
+        pushes=args.pushes,
+        held_out=args.held_out,
+        step_size=args.step_size,
+        seed=args.seed,
+        residual=args.residual,
+    )
+    print(format_report(report))
     if args.save:
-        folder = FsPath(push_env.__file__).parent / "data"
-        folder.mkdir(exist_ok=True)
-        best = fitted if calibrated is None else calibrated
-        summary = {k: round(v, 4) for k, v in error_summary(best, test).items()}
-        key = world_key(args.shape, params)
-        save_params(key, p, str(folder / "calibration.json"), {"held_out": summary})
-        print(f"  saved {folder / 'calibration.json'}")
-        if residual is not None:
-            name = residual_file(args.shape, tm.residual_digest)
-            for old in folder.glob(f"residual_{args.shape}_*.npz"):
-                old.unlink()
-            residual.save(str(folder / name), dtype=np.float16, key=key)
-            print(f"  saved {folder / name}")
+        folder = cache_dir()
+        if folder is None:
+            print(
+                f"sensorless-push: error: --save needs a cache ({CACHE_ENV}=off)", file=sys.stderr
+            )
+            return 2
+        for path in save_report(report, folder):
+            print(f"  saved {path}")
     return 0
 
 
@@ -131,7 +194,7 @@ def add_parser(subparsers: Any) -> None:
         "calibrate",
         help="identify the calibrated push model from world pushes; held-out errors",
     )
-    p.add_argument("--shape", default="box", choices=["box", "triangle", "z_shape"])
+    p.add_argument("--shape", default="box", choices=list(SHAPES))
     p.add_argument("--pushes", type=int, default=400, help="pushes to fit on (400)")
     p.add_argument("--held-out", type=int, default=200, help="held-out pushes (200)")
     p.add_argument("--step-size", type=float, default=0.18, help="push length [m] (0.18)")
@@ -145,7 +208,8 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--save",
         action="store_true",
-        help="store the fitted parameters and the residual table in push_env/data",
+        help=f"store the parameters and residual table in the user cache (${CACHE_ENV}, "
+        "default ~/.cache/sensorless-push), where planners look before the shipped data",
     )
     p.set_defaults(func=cmd_calibrate)
 

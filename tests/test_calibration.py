@@ -1,16 +1,33 @@
 """The calibrated push model (mechanics/models/disc.py, calibrate/) and its identification."""
 
+import hashlib
+import json
 import math
 import subprocess
 import sys
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from calibrate.fit import PushData, fit, pose_errors
-from calibrate.identify import TaskModels, collect, error_summary, identify, uncalibrated_model
-from calibrate.storage import load_params
+import push_env
+from calibrate.fit import PushData, error_summary, fit, pose_errors, residuals
+from calibrate.identify import identify, uncalibrated_model
+from calibrate.pushes import push_lines, random_lines
+from calibrate.report import PointModel
+from calibrate.storage import (
+    CACHE_ENV,
+    load_params,
+    residual_file,
+    save_calibration,
+    world_digest,
+    world_key,
+)
+from calibrate.task_models import TaskModels
+from push_env.mechanics.frames import rotate_vectors
 from push_env.mechanics.geometry import make_shape
+from push_env.mechanics.models import make_model
 from push_env.mechanics.models.disc import (
     CalibrationParams,
     DiscPushModel,
@@ -18,12 +35,27 @@ from push_env.mechanics.models.disc import (
     TabulatedModel,
 )
 from push_env.world import WorldParams
+from sensorless_push.cli import main
 
 BOX = make_shape("box")
 R = WorldParams().pusher_radius
 PARAMS = CalibrationParams(
     friction_radius=0.19, contact_friction=0.35, slide=0.006, slide_rotation=0.006
 )
+BOX_KEY = "box;contact_friction=0.35;floor_friction=0.35;mass=5;push_speed=0.2;pusher_radius=0.177"
+DATA = Path(push_env.__file__).parent / "data"
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """An empty user cache: what is loaded comes from it or from the shipped data."""
+    folder = tmp_path / "cache"
+    monkeypatch.setenv(CACHE_ENV, str(folder))
+    return folder
+
+
+def _digests(folder):
+    return {p.name: hashlib.sha1(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
 
 
 def _face_push(model, offset, length=0.18):
@@ -160,22 +192,126 @@ def test_calibrated_held_out_error_is_below_the_uncalibrated_one():
     assert after["pos_mean_mm"] < 3.0 and after["ang_mean_deg"] < 0.5  # the issue's target
 
 
-def test_stored_calibrated_model_meets_the_one_push_target_on_fresh_pushes():
-    """The shipped model (fitted parameters + residual table): 3 mm / 0.5 deg on the box."""
+def _off_grid_lines(table, n, seed, step):
+    """Random pusher lines of the box that sit mid-cell of ``table``'s grid in all three axes
+    (position along the edge, angle to the normal, stroke), at angles up to 18 deg (the fit's
+    pushes stay within 8 deg) and strokes of 0.1-1 steps."""
+    c, d, length = random_lines(
+        BOX, R, n, seed=seed, step_size=step, max_angle=math.radians(18.0), short_fraction=1.0
+    )
+    edge, _, node, psi = table._locate(c[:, 0], c[:, 1], d[:, 0], d[:, 1])
+    angle = (psi + table.max_angle) / (2 * table.max_angle) * (table.touch.shape[1] - 1)
+    stroke = length / table.lengths[1]
+    keep = edge >= 0
+    for x in (node, angle, stroke):
+        frac = x - np.floor(x)
+        keep &= (frac > 0.25) & (frac < 0.75)  # at least a quarter cell from every node
+    return c[keep], d[keep], length[keep]
+
+
+def test_calibrated_model_beats_the_plain_models_on_pushes_off_its_table_grid(cache):
+    """Issue 10: the shipped model (fitted parameters + residual table) on world pushes that
+    are none of its table's nodes (another seed, other angles, mid-cell contacts and strokes):
+    the one-push target of 1 mm / 0.1 deg, and far better than the uncalibrated disc model and
+    the paper's point model."""
     params = WorldParams()
     models = TaskModels(BOX, params, 0.18, "box")
-    assert (
-        load_params(
-            "box;contact_friction=0.35;floor_friction=0.35;mass=5;push_speed=0.2;"
-            "pusher_radius=0.177"
-        )
-        is not None
-    )
-    test = collect(BOX, params, 60, seed=123)
+    assert load_params(BOX_KEY, params) is not None
+    lines = _off_grid_lines(models.residual, 800, seed=2024, step=0.18)
+    assert len(lines[2]) >= 60
+    test = push_lines(BOX, params, *lines)
     e = error_summary(models.calibrated, test)
     assert e["pos_mean_mm"] < 1.0 and e["ang_mean_deg"] < 0.1
     raw = error_summary(uncalibrated_model(BOX, params), test)
     assert e["pos_mean_mm"] < 0.2 * raw["pos_mean_mm"]
+    assert e["ang_mean_deg"] < 0.2 * raw["ang_mean_deg"]
+    paper = make_model("paper", friction_radius=BOX.friction_radius, contact_friction=0.35)
+    point = error_summary(PointModel(paper, BOX), test)
+    assert e["pos_mean_mm"] < 0.1 * point["pos_mean_mm"]
+    assert e["ang_mean_deg"] < 0.1 * point["ang_mean_deg"]
+    # the residual table is what makes the difference there, not the fitted parameters alone
+    assert e["pos_mean_mm"] < 0.5 * error_summary(models.parametric, test)["pos_mean_mm"]
+
+
+def test_least_squares_recovers_parameters_from_noisy_model_pushes():
+    """Pushes made by the model itself at known parameters, with 0.3 mm / 0.05 deg noise on
+    the outcomes: the fit lands near the truth and at least as low as the truth's cost."""
+    truth = DiscPushModel(BOX, PARAMS, substeps=8)
+    rng = np.random.default_rng(7)
+    n = 200
+    point, normal, _ = BOX.point_at(rng.uniform(size=n))
+    d = rotate_vectors(rng.uniform(-math.radians(8), math.radians(8), size=n), normal)
+    length = rng.uniform(0.05, 0.18, size=n)
+    out = truth.displacement(point[:, 0], point[:, 1], d[:, 0], d[:, 1], length)
+    noise = np.column_stack([rng.normal(0, 3e-4, (n, 2)), rng.normal(0, math.radians(0.05), n)])
+    data = PushData(point, d, length, out + noise)
+    start = DiscPushModel(BOX, CalibrationParams(friction_radius=0.27), substeps=8)
+    fitted = fit(start, data)
+    got, want = fitted.params.physical, PARAMS.physical
+    np.testing.assert_allclose(got[:2], want[:2], rtol=0.02)  # c [m], mu
+    np.testing.assert_allclose(got[2:], want[2:], atol=3e-4)  # slides [m]
+    cost = residuals(fitted, data) @ residuals(fitted, data)
+    assert cost <= residuals(truth, data) @ residuals(truth, data)
+
+
+def test_fit_stays_within_the_parameter_bounds():
+    """A start outside the bounds is clipped into them and the fit keeps mu >= 0."""
+    truth = DiscPushModel(BOX, replace(PARAMS, contact_friction=0.0), substeps=8)
+    s = np.linspace(0.0, 1.0, 40, endpoint=False)
+    point, normal, _ = BOX.point_at(s)
+    length = np.full(40, 0.12)
+    out = truth.displacement(point[:, 0], point[:, 1], normal[:, 0], normal[:, 1], length)
+    start = DiscPushModel(BOX, CalibrationParams(friction_radius=0.27, slide=0.2), substeps=8)
+    fitted = fit(start, PushData(point, normal, length, out))
+    assert fitted.params.contact_friction >= 0.0 and abs(fitted.params.slide) <= 0.05
+
+
+def test_calibrate_save_writes_to_the_user_cache_not_the_package(cache):
+    shipped = _digests(DATA)
+    argv = ["calibrate", "--shape", "triangle", "--pushes", "40", "--held-out", "20"]
+    assert main([*argv, "--no-residual", "--save"]) == 0
+    assert _digests(DATA) == shipped  # the installed package is untouched
+    stored = json.loads((cache / "calibration.json").read_text())
+    world = WorldParams()
+    key = world_key("triangle", world)
+    assert set(stored) == {key} and stored[key]["world"] == world_digest(world)
+    # the loader prefers the user's identification to the shipped one, in the same world only
+    mine = load_params(key, world)
+    assert mine is not None and mine != load_params(key, path=str(DATA / "calibration.json"))
+    assert mine.friction_radius == stored[key]["friction_radius"]
+    other = replace(world, dt=world.dt / 2)  # same key, another world: the shipped entry
+    assert load_params(key, other) == load_params(key, path=str(DATA / "calibration.json"))
+
+
+def test_save_without_a_cache_refuses(monkeypatch, capsys):
+    monkeypatch.setenv(CACHE_ENV, "off")
+    shipped = _digests(DATA)
+    argv = ["calibrate", "--shape", "triangle", "--pushes", "20", "--held-out", "10"]
+    assert main([*argv, "--no-residual", "--save"]) == 2
+    assert "cache" in capsys.readouterr().err
+    assert _digests(DATA) == shipped
+
+
+def test_cached_residual_is_used_only_for_its_own_world_and_grid(cache):
+    world = WorldParams()
+    models = TaskModels(BOX, world, 0.18, "box")
+    models.use(uncalibrated_model(BOX, world))  # parameters no shipped table was built for
+    grid = models.table_kwargs(fine=False)
+    ones = TabulatedModel.build(BOX, lambda *a: np.ones((len(a[0]), 3)), **grid)
+    save_calibration(cache, "box", world, models.parametric.params, ones, models.residual_digest)
+    assert (cache / residual_file("box", models.residual_digest)).exists()
+    again = TaskModels(BOX, world, 0.18, "box")
+    again.use(models.parametric)
+    np.testing.assert_array_equal(again.load_residual().table, ones.table.astype(np.float16))
+    # another world (the digest names every world parameter): not found
+    far = TaskModels(BOX, replace(world, floor_friction=0.5), 0.18, "box")
+    far.use(models.parametric)
+    assert far.residual_digest != models.residual_digest and far.load_residual() is None
+    # a table of another layout under the right name: rejected
+    coarse = dict(grid, n_angles=5)
+    wrong = TabulatedModel.build(BOX, lambda *a: np.ones((len(a[0]), 3)), **coarse)
+    wrong.save(str(cache / residual_file("box", models.residual_digest)))
+    assert again.load_residual() is None
 
 
 def test_push_data_validates_and_splits():
@@ -186,3 +322,14 @@ def test_push_data_validates_and_splits():
     assert (len(a), len(b)) == (7, 3)
     with pytest.raises(ValueError, match="fraction"):
         data.split(1.5)
+
+
+def test_ship_writes_the_shipped_layout_where_it_is_told(tmp_path, cache):
+    from calibrate.ship import ship
+
+    shipped = _digests(DATA)
+    written = ship(["triangle"], tmp_path / "data", residual=False)
+    assert written == [tmp_path / "data" / "calibration.json"]
+    assert _digests(DATA) == shipped and not cache.exists()
+    key = world_key("triangle", WorldParams())
+    assert load_params(key, path=str(written[0])) is not None

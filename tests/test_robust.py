@@ -13,7 +13,7 @@ from baselines.robust import (
     WorldCloneModel,
     use_belief_model,
 )
-from calibrate.identify import TaskModels
+from calibrate.task_models import TaskModels
 from experiments.evaluation import run_episode
 from push_env.mechanics.geometry import make_shape
 from push_env.world import PushWorld, WorldParams
