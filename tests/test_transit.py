@@ -71,6 +71,29 @@ def test_points_on_the_boundary_are_allowed() -> None:
     assert len(path) == 2
 
 
+def test_start_on_a_vertex_uses_the_zero_length_edge() -> None:
+    """The start coincides with an obstacle vertex: a zero-length graph edge must still count."""
+    path = shortest_path_around(SQUARE, SQUARE[0], [1.5, 1.5])
+    assert np.array_equal(path[0], SQUARE[0]) and np.array_equal(path[-1], [1.5, 1.5])
+    assert path_length(path) == pytest.approx(2.0 + np.hypot(0.5, 2.5))
+    assert_never_enters(SQUARE, path)
+
+
+def test_matches_a_brute_force_over_vertex_orders() -> None:
+    """Shortest among all free routes through up to two square corners (the graph's optimum)."""
+    rng = np.random.default_rng(5)
+    core = shapely.Polygon(SQUARE).buffer(-1e-7)
+    for _ in range(40):
+        a, b = rng.uniform(-3, 3, (2, 2))
+        if core.contains(shapely.Point(a)) or core.contains(shapely.Point(b)):
+            continue
+        routes = [[a, b]] + [[a, SQUARE[k], b] for k in range(4)]
+        routes += [[a, SQUARE[k], SQUARE[m], b] for k in range(4) for m in range(4) if k != m]
+        free = [np.array(r) for r in routes if not core.intersects(shapely.LineString(r))]
+        best = min(path_length(r) for r in free)
+        assert path_length(shortest_path_around(SQUARE, a, b)) == pytest.approx(best, abs=1e-12)
+
+
 def test_closed_ring_and_clockwise_are_accepted() -> None:
     closed_cw = np.vstack([SQUARE[::-1], SQUARE[-1:]])
     path = shortest_path_around(closed_cw, [-2.0, 0.5], [2.0, 0.5])

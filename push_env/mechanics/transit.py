@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 from numpy.typing import ArrayLike
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
 
 from push_env.constants import CONTROLLER_GAINS, ROBOT_MAX_SPEED, ROBOT_MAX_TURN_RATE
 from push_env.mechanics.frames import wrap_angle_mod as _wrap  # the world's (pinned bits)
@@ -53,26 +55,23 @@ def _as_point(p: ArrayLike, name: str) -> np.ndarray:
     return point
 
 
-def _dijkstra(dist: np.ndarray, source: int, target: int) -> list[int]:
-    """Shortest node sequence on a dense graph; ``dist[i, j] = inf`` means no edge."""
-    n = len(dist)
-    best = np.full(n, np.inf)
-    best[source] = 0.0
-    prev = np.full(n, -1, dtype=int)
-    done = np.zeros(n, dtype=bool)
-    for _ in range(n):
-        node = int(np.argmin(np.where(done, np.inf, best)))
-        if not np.isfinite(best[node]) or node == target:
-            break
-        done[node] = True
-        cand = best[node] + dist[node]
-        better = (cand < best) & ~done
-        best[better] = cand[better]
-        prev[better] = node
-    if not np.isfinite(best[target]):
+def _shortest_route(
+    nodes: np.ndarray, i: np.ndarray, j: np.ndarray, length: np.ndarray
+) -> list[int]:
+    """Node sequence from node 0 to node 1 over the undirected edges (i, j) of ``length``.
+
+    scipy's Dijkstra on a sparse graph (explicit zero-length edges count, e.g. a start on a
+    vertex); RuntimeError if the goal is unreachable. Between routes of exactly equal length
+    (mirror-symmetric start and goal) it may pick the other side than the hand-written
+    Dijkstra it replaced (issue 9: 5 of 759 random and symmetric cases, all exact ties).
+    """
+    n = len(nodes)
+    graph = csr_array((length, (i, j)), shape=(n, n))
+    dist, prev = dijkstra(graph, directed=False, indices=0, return_predecessors=True)
+    if not np.isfinite(dist[1]):
         raise RuntimeError("no collision-free path between start and goal")
-    order = [target]
-    while order[-1] != source:
+    order = [1]
+    while order[-1] != 0:
         order.append(int(prev[order[-1]]))
     return order[::-1]
 
@@ -82,7 +81,8 @@ def shortest_path_around(obstacle: ArrayLike, start: ArrayLike, goal: ArrayLike)
 
     ``obstacle`` is the safety polygon (object outline grown by pusher radius + margin), a
     ``(V, 2)`` ring that may be concave. ``start`` and ``goal`` must lie outside it or on its
-    boundary. Visibility graph over start, goal and the obstacle's vertices, then Dijkstra. A convex
+    boundary. Visibility graph over start, goal and the obstacle's vertices, then Dijkstra
+    (scipy.sparse.csgraph). A convex
     obstacle gives the paper's first case (round the margin the short way); a concave one whose
     straight start-goal line stays outside gives its second case (drive straight).
 
@@ -114,11 +114,8 @@ def shortest_path_around(obstacle: ArrayLike, start: ArrayLike, goal: ArrayLike)
     todo = np.flatnonzero(free)
     segments = shapely.linestrings(np.stack([nodes[i[todo]], nodes[j[todo]]], axis=1))
     free[todo] = ~shapely.intersects(segments, core)
-    dist = np.full((n, n), np.inf)
     lengths = np.linalg.norm(nodes[j] - nodes[i], axis=1)
-    dist[i[free], j[free]] = lengths[free]
-    dist[j[free], i[free]] = lengths[free]
-    order = _dijkstra(dist, source=0, target=1)
+    order = _shortest_route(nodes, i[free], j[free], lengths[free])
     return nodes[order].copy()
 
 
