@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
-from push_env.mechanics.frames import wrap_angle
+from push_env.mechanics.frames import wrap_angle_atan2
 from push_env.mechanics.models.disc import DiscPushModel
 
 ANGLE_SCALE = 0.35  # [m/rad] weight of angle errors: about the box's half side (1 deg ~ 6 mm)
@@ -79,7 +79,7 @@ def pose_errors(model: Any, data: PushData) -> tuple[np.ndarray, np.ndarray]:
     |angle| [rad], (N,) each."""
     rel = predict(model, data)
     pos = np.hypot(rel[:, 0] - data.outcome[:, 0], rel[:, 1] - data.outcome[:, 1])
-    ang = np.abs(wrap_angle(rel[:, 2] - data.outcome[:, 2]))
+    ang = np.abs(wrap_angle_atan2(rel[:, 2] - data.outcome[:, 2]))
     return pos, ang
 
 
@@ -98,7 +98,7 @@ def residuals(model: DiscPushModel, data: PushData, angle_scale: float = ANGLE_S
     """(3N,) prediction errors of ``model`` on ``data``: dx, dy [m] and the wrapped angle
     error times ``angle_scale`` [m/rad], push by push."""
     e = predict(model, data) - data.outcome
-    e[:, 2] = wrap_angle(e[:, 2]) * angle_scale
+    e[:, 2] = wrap_angle_atan2(e[:, 2]) * angle_scale
     return e.ravel()
 
 

@@ -25,7 +25,8 @@ from calibrate.storage import CACHE_ENV, cache_dir, save_calibration
 from calibrate.task_models import TaskModels
 from push_env.mechanics.geometry import SHAPES, Polygon, make_shape
 from push_env.mechanics.models import make_model
-from push_env.mechanics.models.disc import DiscPushModel, TabulatedModel
+from push_env.mechanics.models.disc import DiscPushModel
+from push_env.mechanics.models.table import TabulatedModel
 from push_env.world import WorldParams
 
 __all__ = [

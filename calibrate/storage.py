@@ -25,7 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from push_env.mechanics.models.disc import CalibrationParams, TabulatedModel
+from push_env.mechanics.models.disc import CalibrationParams
+from push_env.mechanics.models.table import TabulatedModel
 from push_env.world import WorldParams
 
 CACHE_ENV = "SENSORLESS_PUSH_CACHE"  # folder of the user cache; "off" disables it

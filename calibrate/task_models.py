@@ -40,7 +40,8 @@ from calibrate.storage import (
     world_key,
 )
 from push_env.mechanics.geometry import Polygon
-from push_env.mechanics.models.disc import DiscPushModel, NoMotion, TabulatedModel
+from push_env.mechanics.models.disc import DiscPushModel, NoMotion
+from push_env.mechanics.models.table import TabulatedModel
 from push_env.world import WorldParams
 
 RESIDUAL_SPACING = 0.025  # [m] residual-table nodes along each edge

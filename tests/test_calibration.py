@@ -1,4 +1,5 @@
-"""The calibrated push model (mechanics/models/disc.py, calibrate/) and its identification."""
+"""The calibrated push model (mechanics/models/disc.py, table.py; calibrate/) and its
+identification."""
 
 import hashlib
 import json
@@ -28,12 +29,8 @@ from calibrate.task_models import TaskModels
 from push_env.mechanics.frames import rotate_vectors
 from push_env.mechanics.geometry import make_shape
 from push_env.mechanics.models import make_model
-from push_env.mechanics.models.disc import (
-    CalibrationParams,
-    DiscPushModel,
-    NoMotion,
-    TabulatedModel,
-)
+from push_env.mechanics.models.disc import CalibrationParams, DiscPushModel, NoMotion
+from push_env.mechanics.models.table import TabulatedModel
 from push_env.world import WorldParams
 from sensorless_push.cli import main
 
