@@ -213,9 +213,3 @@ def add_parser(subparsers: Any) -> None:
         "default ~/.cache/sensorless-push), where planners look before the shipped data",
     )
     p.set_defaults(func=cmd_calibrate)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    from sensorless_push.cli import main
-
-    sys.exit(main(["calibrate", *sys.argv[1:]]))
