@@ -20,11 +20,12 @@ from typing import Any
 import numpy as np
 
 from agents.tasks import RANDOM_START, StartPoses
+from experiments.evaluation import SUCCESS_M, run_episode
+from experiments.stats import mean_ci, proportion_ci
 
 POLICIES = ("analytic", "analytic-ls", "learned", "random")
 OBSERVATIONS = ("belief", "true")
 METRICS = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes", "success")
-SUCCESS_M = 0.1  # [m] final error counted as a success (as in experiments.evaluation.summarize)
 
 
 @dataclass(frozen=True)
@@ -87,20 +88,10 @@ def policy_spec(
     raise ValueError(f"unknown policy {policy!r}; known: {list(POLICIES)}")
 
 
-def stats(values: Sequence[float]) -> dict[str, float]:
-    """Mean and normal-approximation 95% interval over episodes."""
-    v = np.asarray(values, dtype=float)
-    half = 1.96 * v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
-    return {"mean": float(v.mean()), "lo": float(v.mean() - half), "hi": float(v.mean() + half)}
-
-
-def wilson(successes: Sequence[float], z: float = 1.96) -> dict[str, float]:
-    """Success rate and its Wilson 95% interval (stays inside [0, 1], unlike the normal one)."""
-    n = len(successes)
-    p = float(np.mean(successes))
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return {"mean": p, "lo": float(max(centre - half, 0.0)), "hi": float(min(centre + half, 1.0))}
+def interval(values: Sequence[float], proportion: bool = False) -> dict[str, float]:
+    """Mean and 95% interval over episodes (Wilson's for a success rate), as a table cell."""
+    mean, lo, hi = proportion_ci(values) if proportion else mean_ci(values)
+    return {"mean": mean, "lo": lo, "hi": hi}
 
 
 def run_cell(
@@ -114,7 +105,6 @@ def run_cell(
     import gymnasium as gym
 
     import push_env
-    from experiments.evaluation import run_episode
 
     spec = policy_spec(policy, task.shape, observation)
     if spec is None:
@@ -149,7 +139,7 @@ def run_cell(
         "episodes": episodes,
         "seeds": [seed, seed + episodes - 1],
         "wall_s": time.perf_counter() - t0,
-        "summary": {k: (wilson(v) if k == "success" else stats(v)) for k, v in per.items()},
+        "summary": {k: interval(v, proportion=k == "success") for k, v in per.items()},
         "per_episode": per,
         "example": {
             "seed": first.seed,
@@ -184,8 +174,8 @@ def compare(
 
 
 def format_table(rows: Sequence[dict[str, Any]]) -> str:
-    """The comparison as a Markdown table: mean [95% interval] over episodes (Wilson interval
-    for the success rate)."""
+    """The comparison as a Markdown table: mean [95% interval] over episodes (Student t; Wilson
+    interval for the success rate)."""
 
     def cell(s: dict[str, float], fmt: str, scale: float = 1.0) -> str:
         return f"{s['mean'] * scale:{fmt}} [{s['lo'] * scale:{fmt}}, {s['hi'] * scale:{fmt}}]"

@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 
 import push_env  # noqa: F401  (registers the env)
+from experiments.stats import mean_ci
 
 METRICS = (
     "pushes",
@@ -20,6 +21,7 @@ METRICS = (
     "terminated",
     "wall_s",
 )
+SUCCESS_M = 0.1  # [m] final error counted as a success, in every summary, table and printout
 
 
 @dataclass
@@ -110,7 +112,8 @@ def evaluate(
 
 
 def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
-    """Mean of each metric, plus median/90th percentile of the final error and a 95% CI."""
+    """Mean of each metric, plus median/90th percentile of the final error, its 95% interval
+    and the share of successes (final error <= ``SUCCESS_M``)."""
     rows = [r.metrics() for r in results]
     out: dict[str, Any] = {}
     for key in METRICS:
@@ -118,18 +121,9 @@ def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
     final = np.array([r["final_error_m"] for r in rows])
     out["final_error_median_m"] = float(np.median(final))
     out["final_error_p90_m"] = float(np.percentile(final, 90))
-    out["final_error_ci95_m"] = ci95(final)
-    out["success_rate"] = float(np.mean(final <= 0.1))
+    out["final_error_ci95_m"] = mean_ci(final)[1:]
+    out["success_rate"] = float(np.mean(final <= SUCCESS_M))
     out["decision_ms"] = float(
         1e3 * sum(r.decision_s for r in results) / max(sum(r.pushes for r in results), 1)
     )
     return out
-
-
-def ci95(values: np.ndarray) -> tuple[float, float]:
-    """Normal-approximation 95% confidence interval of the mean."""
-    v = np.asarray(values, dtype=float)
-    if len(v) < 2:
-        return (float(v.mean()), float(v.mean()))
-    half = 1.96 * v.std(ddof=1) / np.sqrt(len(v))
-    return (float(v.mean() - half), float(v.mean() + half))

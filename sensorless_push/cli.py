@@ -118,7 +118,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    from experiments.evaluation import METRICS, evaluate, summarize
+    from experiments.evaluation import METRICS, SUCCESS_M, evaluate, summarize
 
     make_policy, policy_env = policy_factory(args.policy)
     task = {**_task_kwargs(args), **policy_env}
@@ -154,7 +154,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     )
     print(
         f"final error median {s['final_error_median_m']:.3f} m, p90 {s['final_error_p90_m']:.3f} m,"
-        f" success (<= 0.1 m) {s['success_rate']:.0%}, {s['decision_ms']:.2f} ms per decision"
+        f" success (<= {SUCCESS_M:g} m) {s['success_rate']:.0%}, "
+        f"{s['decision_ms']:.2f} ms per decision"
     )
     return 0
 

@@ -34,6 +34,7 @@ from experiments.reproduce.figures import write_figures
 from experiments.reproduce.plan import DEFAULT_EPISODES, Plan
 from experiments.reproduce.report import build_report, tables
 from experiments.reproduce.run import run_specs
+from experiments.stats import MEAN_INTERVAL
 
 __all__ = ["DEFAULT_EPISODES", "DEFAULT_OUT", "command_line", "render", "render_file", "reproduce"]
 
@@ -93,6 +94,7 @@ def reproduce(
         "pymunk": pymunk.version,
         "matplotlib": matplotlib.__version__,
         "figures": figures,
+        "interval": MEAN_INTERVAL,
     }
     doc = {"meta": meta, **rep}
     (folder / "results.json").write_text(json.dumps(doc, indent=1) + "\n")

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from experiments.reproduce.plan import (
+    LITERAL_CRITERION,
     OBJECT_STEP,
     OBJECTS,
     PAPER_FIG7,
@@ -154,12 +155,18 @@ def write_figures(
     episode_grid(panels, out / "objects.png", f"Objects at step {OBJECT_STEP:g} m (seed {first})")
     names.append("objects.png")
     panels = [
-        [(ep("literal", m), "box", title(ep("literal", m), "path_distance", m))] for m in PLANNERS
+        [(ep("literal", m), "box", title(ep("literal", m), LITERAL_CRITERION, m))] for m in PLANNERS
     ]
     episode_grid(
         panels, out / "literal_criterion.png", f"The paper's literal criterion (seed {first})"
     )
     names.append("literal_criterion.png")
+    return names + write_sweep_figures(out, rep, plan.episodes)
+
+
+def write_sweep_figures(out: FsPath, rep: dict[str, Any], episodes: int) -> list[str]:
+    """The weak assumptions' figures, from the JSON report alone; returns their file names."""
+    names = []
     sweeps = rep["assumptions"]
     for name, sweep in sweeps.items():
         fig, axes = _new_figure(1, 1, (6.0, 4.2))
@@ -171,7 +178,7 @@ def write_figures(
     for ax, sweep in zip(axes.flat, sweeps.values(), strict=True):
         sweep_panel(ax, sweep)
     _figure_legend(fig, axes[0, 0])
-    fig.suptitle(f"Weak assumptions: final error, mean and 95% CI over {plan.episodes} seeds")
+    fig.suptitle(f"Weak assumptions: final error, mean and 95% CI over {episodes} seeds")
     fig.savefig(out / "assumptions.png", dpi=110)
     names.append("assumptions.png")
     return names

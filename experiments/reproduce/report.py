@@ -30,17 +30,15 @@ from experiments.reproduce.plan import (
     Plan,
 )
 from experiments.reproduce.run import Outcome
+from experiments.stats import mean_ci
 
 WITHIN = f"within {ACCURACY:g} m"  # the column of the share within the paper's accuracy
 
 
 def stat(values: Sequence[float]) -> dict[str, Any]:
-    """Mean and normal-approximation 95% CI of the mean."""
-    from experiments.evaluation import ci95
-
-    v = np.asarray(values, dtype=float)
-    lo, hi = ci95(v)
-    return {"mean": float(v.mean()), "ci95": [lo, hi], "n": int(len(v))}
+    """Mean and 95% interval of the mean (:func:`experiments.stats.mean_ci`), and the count."""
+    mean, lo, hi = mean_ci(values)
+    return {"mean": mean, "ci95": [lo, hi], "n": len(values)}
 
 
 def summarize_group(outcomes: Sequence[Outcome]) -> dict[str, Any]:
