@@ -478,3 +478,29 @@ def test_make_model() -> None:
 def test_square_friction_radius() -> None:
     assert square_friction_radius(SIDE) == pytest.approx(0.2678, abs=5e-5)
     assert square_friction_radius(1.0) == pytest.approx(0.38260, abs=5e-6)
+
+
+def test_paper_model_reuses_the_last_candidates_bit_for_bit():
+    """A planner's repeated call (same pushes, new pose) takes the memo; a change anywhere in
+    the pushes (even in place) recomputes; the memo is not part of equality or pickling."""
+    import pickle
+
+    rng = np.random.default_rng(11)
+    c, d = rng.normal(size=(300, 2)) * 0.3, rng.normal(size=(300, 2))
+    warm = PaperModel()
+    warm.predict([0.0, 0.0, 0.0], c, d, STEP_SIZE)
+    for pose in rng.normal(size=(20, 3)) * [1.0, 1.0, 4.0]:
+        np.testing.assert_array_equal(
+            warm.predict(pose, c, d, STEP_SIZE), PaperModel().predict(pose, c, d, STEP_SIZE)
+        )
+    c[7] += 0.01  # in place: same object, other bytes
+    np.testing.assert_array_equal(
+        warm.predict([1.0, 2.0, 0.3], c, d, STEP_SIZE),
+        PaperModel().predict([1.0, 2.0, 0.3], c, d, STEP_SIZE),
+    )
+    np.testing.assert_array_equal(  # another length
+        warm.predict([1.0, 2.0, 0.3], c, d, 0.1), PaperModel().predict([1.0, 2.0, 0.3], c, d, 0.1)
+    )
+    assert warm == PaperModel() and "_memo" not in pickle.loads(pickle.dumps(warm)).__dict__
+    with pytest.raises(ValueError, match="pose"):
+        warm.predict([np.nan, 0.0, 0.0], c, d, 0.1)

@@ -113,3 +113,30 @@ def test_paths_are_immutable_and_picklable():
         PATHS["straight"][0, 0] = 1.0
     again = pickle.loads(pickle.dumps(path))
     assert again.length == path.length
+
+
+@pytest.mark.parametrize("name", sorted(PATHS))
+def test_one_point_projection_and_lookup_are_the_batched_ones_bit_for_bit(name):
+    """The single-point fast paths (planner and env) against the vectorized reference."""
+    path = make_path(name)
+    rng = np.random.default_rng(7)
+    w = path.waypoints
+    pts = np.concatenate(
+        [
+            rng.uniform(-1.0, 5.0, (400, 2)),  # anywhere
+            w,  # on a vertex: two segments tie
+            w + rng.normal(size=w.shape) * 1e-9,  # within rounding of a tie
+            0.5 * (w[:-1] + w[1:]),  # on the path
+        ]
+    )
+    progress, lateral, closest = path.project(pts)
+    for i, p in enumerate(pts):
+        s, d, c = path.project(p)
+        assert (s, d) == (progress[i], lateral[i]) and np.array_equal(c, closest[i])
+        assert isinstance(s, float) and isinstance(d, float) and c.shape == (2,)
+    arc = rng.uniform(-1.0, path.length + 1.0, 300)
+    batch = path.point_at(arc)
+    for i, a in enumerate(arc):
+        assert np.array_equal(path.point_at(float(a)), batch[i])
+    s, d, c = path.project([np.nan, 0.0])  # no fast path for a non-finite point
+    assert math.isnan(s) and math.isnan(d)

@@ -27,6 +27,7 @@ __all__ = [
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
+_SAFE = 3.14  # [rad] |theta| below this: (theta + pi) / 2 pi is in (0, 1) after rounding
 
 
 def wrap_angle(theta: ArrayLike) -> float | np.ndarray:
@@ -42,6 +43,8 @@ def wrap_angle(theta: ArrayLike) -> float | np.ndarray:
         w = theta - _TWO_PI * math.floor((theta + _PI) / _TWO_PI)
         return w - _TWO_PI if w >= _PI else float(w)
     th = np.asarray(theta, dtype=float)
+    if th.size and th.ndim and th.min() > -_SAFE and th.max() < _SAFE:
+        return th.copy()  # floor(...) is exactly 0 there: the same bits, 2 passes instead of 7
     w = th - _TWO_PI * np.floor((th + _PI) / _TWO_PI)
     w = np.where(w >= _PI, w - _TWO_PI, w)  # rounding may land exactly on pi
     return float(w) if w.ndim == 0 else w

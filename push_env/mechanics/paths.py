@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import bisect
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -10,6 +11,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 __all__ = ["PATHS", "Path", "make_path"]
+
+_ZERO, _ONE = np.zeros(()), np.ones(())  # 0-d bounds: ufuncs convert a Python float per call
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,6 +82,24 @@ class Path:
     def _lists(self) -> tuple[list[float], list[float], float]:
         return self.cumulative.tolist(), self._seg_len.tolist(), self.length
 
+    @cached_property
+    def _rows(self) -> tuple[list[tuple[float, ...]], np.ndarray, np.ndarray, np.ndarray, float]:
+        """One point's projection, precomputed: per segment (wx, wy, sx, sy, 1/len^2) as
+        floats; ``m`` (2S, 3) so that ``m @ (px, py, 1)`` = (2 r.s, |r|^2 - |p|^2) with
+        r = p - w; ``half_inv`` = 1 / (2 len^2), ``len2`` = len^2 (S,); max |w|^2."""
+        w, sg = self.waypoints[:-1], self._seg
+        rows = list(zip(*(v.tolist() for v in (w[:, 0], w[:, 1], sg[:, 0], sg[:, 1])),
+                        self._inv_len2.tolist(), strict=True))  # fmt: skip
+        ws = w[:, 0] * sg[:, 0] + w[:, 1] * sg[:, 1]
+        ww = w[:, 0] * w[:, 0] + w[:, 1] * w[:, 1]
+        m = np.concatenate(
+            [
+                np.stack([2.0 * sg[:, 0], 2.0 * sg[:, 1], -2.0 * ws], axis=1),
+                np.stack([-2.0 * w[:, 0], -2.0 * w[:, 1], ww], axis=1),
+            ]
+        )
+        return rows, m, 0.5 * self._inv_len2, self._seg_len**2, float(ww.max())
+
     def _locate(self, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and fraction along it for arc lengths s (clamped to [0, length])."""
         if isinstance(s, float | int):  # one arc length: plain Python is 10x faster
@@ -98,6 +119,11 @@ class Path:
 
     def point_at(self, s: ArrayLike) -> np.ndarray:
         """Points at arc length(s) s, clamped to [0, length]: (...) -> (..., 2)."""
+        if isinstance(s, float | int):  # one arc length: plain floats, the same arithmetic
+            i, f = self._locate(s)
+            wx, wy, sx, sy, _ = self._rows[0][int(i)]
+            fr = float(f)
+            return np.array([wx + fr * sx, wy + fr * sy])
         idx, frac = self._locate(s)
         return self.waypoints[idx] + frac[..., None] * self._seg[idx]
 
@@ -117,6 +143,8 @@ class Path:
         pts = np.asarray(points, dtype=float)
         if pts.ndim == 0 or pts.shape[-1] != 2:
             raise ValueError(f"points must have shape (..., 2), got {pts.shape}")
+        if pts.shape == (2,) and math.isfinite(pts[0]) and math.isfinite(pts[1]):
+            return self._project_one(float(pts[0]), float(pts[1]), pts)
         flat = pts.reshape(-1, 2)
         # per component, (N, S) arrays: a few passes over N x S floats, no (N, S, 2) temporaries
         w = self.waypoints[:-1]
@@ -137,6 +165,42 @@ class Path:
         if not shape:
             return float(progress[0]), float(lateral[0]), closest[0]
         return progress.reshape(shape), lateral.reshape(shape), closest.reshape(shape + (2,))
+
+    def _project_one(self, px: float, py: float, pt: np.ndarray) -> tuple[float, float, np.ndarray]:
+        """`project` of one point, bit for bit: the squared distances to all segments from one
+        matrix product (rounded differently), then the exact arithmetic of `project` in floats
+        on the segments within rounding of the nearest (the first of exact ties wins)."""
+        rows, m, half_inv, len2, w2max = self._rows
+        n = len(rows)
+        q = m @ (px, py, 1.0)
+        dot2, rr = q[:n], q[n:]
+        t = np.multiply(dot2, half_inv)  # r.s / len^2, then clipped to [0, 1]
+        np.maximum(t, _ZERO, out=t)
+        np.minimum(t, _ONE, out=t)
+        u = np.multiply(t, len2)
+        np.subtract(dot2, u, out=u)
+        np.multiply(u, t, out=u)
+        np.subtract(rr, u, out=u)  # |r - t s|^2 - |p|^2
+        best = int(u.argmin())
+        # rounding of the expanded form: far below 1e-9 of the magnitudes in the sum
+        within = u <= float(u[best]) + 1e-9 * (1.0 + px * px + py * py + w2max)
+        near = [best] if np.count_nonzero(within) == 1 else within.nonzero()[0].tolist()
+        k_b, t_b, gx_b, gy_b, d2_b = -1, 0.0, 0.0, 0.0, math.inf
+        for k in near:
+            wx, wy, sx, sy, inv = rows[k]
+            rx, ry = px - wx, py - wy
+            tk = min(max((rx * sx + ry * sy) * inv, 0.0), 1.0)
+            gx, gy = rx - tk * sx, ry - tk * sy
+            d2 = gx * gx + gy * gy
+            if d2 < d2_b:
+                k_b, t_b, gx_b, gy_b, d2_b = k, tk, gx, gy, d2
+        sx, sy = rows[k_b][2], rows[k_b][3]
+        cross = sx * gy_b - sy * gx_b
+        side = 1.0 if cross > 0 else (-1.0 if cross < 0 else 0.0)
+        cum, seg_len, _ = self._lists
+        progress = cum[k_b] + t_b * seg_len[k_b]
+        lateral = side * float(np.hypot(gx_b, gy_b))  # numpy's hypot: math.hypot rounds apart
+        return progress, lateral, np.array([pt[0] - gx_b, pt[1] - gy_b])
 
     def resample(self, spacing: float) -> np.ndarray:
         """Points every `spacing` metres from the start, plus the end point (for plotting)."""

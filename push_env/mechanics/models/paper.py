@@ -17,7 +17,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from push_env.mechanics.frames import wrap_angle
-from push_env.mechanics.models._inputs import _prepare, _scalar_inputs, _to_world, _unchanged
+from push_env.mechanics.models._inputs import (
+    _Batch,
+    _prepare,
+    _scalar_inputs,
+    _to_world,
+    _unchanged,
+)
 
 __all__ = ["PaperModel"]
 
@@ -51,13 +57,36 @@ class PaperModel:
         length: ArrayLike,
         normal: ArrayLike | None = None,
     ) -> np.ndarray:
-        """Poses after the pushes; ``normal`` is accepted for a uniform interface and ignored."""
+        """Poses after the pushes; ``normal`` is accepted for a uniform interface and ignored.
+
+        The body-frame motion does not depend on the pose, so a planner's repeated call (the
+        same candidate pushes from a new pose) reuses the last one: it is kept, keyed by the
+        exact bytes of contact, direction and length, and only moved to the new pose.
+        """
+        key = _memo_key(pose, contact, direction, length)
+        memo = self.__dict__.get("_memo")
+        if key is not None and memo is not None and memo[0] == key[0]:
+            px, py, th = key[1]
+            b = _Batch(px, py, th, *memo[1], *memo[1][2:], length, memo[5], True)
+            return _to_world(b, *memo[2:5], None)
         b = _prepare(pose, contact, direction, length)
         if not b.batched:  # one push: the scalar path is faster than numpy on length-1 arrays
             rx, ry, dx, dy = float(b.rx[0]), float(b.ry[0]), float(b.dx[0]), float(b.dy[0])
             return np.array(self._scalar(b.px, b.py, b.th, rx, ry, dx, dy, b.length))
         if isinstance(b.length, float) and b.length == 0.0:
             return _unchanged(b)
+        bx, by, rot = self._body(b)
+        if key is not None:  # frozen dataclass: the memo is not a field (eq, hash, repr)
+            rows = (b.rx, b.ry, b.dx, b.dy)
+            object.__setattr__(self, "_memo", (key[0], rows, bx, by, rot, b.n))
+        moving = None if isinstance(b.length, float) else b.length > 0.0
+        return _to_world(b, bx, by, rot, moving)
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k != "_memo"}
+
+    def _body(self, b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Body-frame displacement (bx, by) and rotation of each push of a batch."""
         rx, ry, dx, dy = b.rx, b.ry, b.dx, b.dy
         k = int(self.substeps)
         h = b.length / k if k > 1 else b.length
@@ -94,8 +123,7 @@ class PaperModel:
                 by += sa * gx + ca * gy
                 rot += alpha
                 ca, sa = np.cos(rot), np.sin(rot)
-        moving = None if isinstance(b.length, float) else b.length > 0.0
-        return _to_world(b, bx, by, rot, moving)
+        return bx, by, rot
 
     def predict_one(
         self,
@@ -147,6 +175,27 @@ class PaperModel:
                 ca, sa = math.cos(rot), math.sin(rot)
         c0, s0 = math.cos(th), math.sin(th)
         return x + (c0 * bx - s0 * by), y + (s0 * bx + c0 * by), wrap_angle(th + rot)
+
+
+def _memo_key(
+    pose: ArrayLike, contact: ArrayLike, direction: ArrayLike, length: ArrayLike
+) -> tuple[tuple[Any, ...], tuple[float, float, float]] | None:
+    """(exact key of the candidate pushes, pose floats) for a planner's call: one finite pose
+    (3,), float64 (N, 2) contacts and directions, one positive finite length; else None."""
+    if not (isinstance(contact, np.ndarray) and isinstance(direction, np.ndarray)):
+        return None
+    if contact.dtype != np.float64 or direction.dtype != np.float64 or contact.ndim != 2:
+        return None
+    if not isinstance(length, float | int) or isinstance(length, bool) or not length > 0:
+        return None
+    p = np.asarray(pose, dtype=float)
+    if p.shape != (3,):
+        return None
+    px, py, th = p.tolist()
+    if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(th) and length < math.inf):
+        return None
+    key = (contact.shape, contact.tobytes(), direction.shape, direction.tobytes(), float(length))
+    return key, (px, py, th)
 
 
 def _paper_piece(
