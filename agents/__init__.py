@@ -6,7 +6,8 @@
 - ``agents.callbacks``: evaluation against the analytic planner, rolling checkpoints.
 - ``agents.training``: the loop behind ``train.py``.
 - ``agents.policy``: :func:`load_policy`, a trained model as a policy with SB3's ``predict``.
-- ``agents.pretrained``: the shipped agents (``--policy learned``).
+- ``agents.pretrained``: the shipped agents (``--policy learned``); importing ``agents``
+  registers them (and ``model.zip`` paths) in :mod:`baselines.registry`.
 - ``experiments.compare``: ``sensorless-push compare``.
 
 Importing ``agents`` (or ``agents.pretrained``, ``experiments.compare``) does not import torch;
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from agents import pretrained  # noqa: F401  (registers the shipped agents' policy names)
 from agents.models import ALGOS
 from agents.tasks import TASKS_ENV_ID, register
 

@@ -42,7 +42,7 @@ class EvalTask:
         return gym.make(push_env.ENV_ID, **self.env_kwargs)
 
     def options(self, env: gym.Env, seed: int) -> dict[str, Any] | None:
-        return self.start.options(seed, env.unwrapped.path.start)
+        return self.start.options(seed, env.unwrapped.task.path.start)
 
 
 def evaluate_policy_on(
@@ -129,7 +129,8 @@ class PlannerEvalCallback(BaseCallback):
         finals = []
         for task, env in zip(self.tasks, self._envs, strict=True):
             base = env.unwrapped
-            index = self.shapes.index(base.config.shape) if base.config.shape in self.shapes else 0
+            shape = base.task.shape
+            index = self.shapes.index(shape) if shape in self.shapes else 0
             policy = LearnedPolicy(
                 self.model, shapes=self.shapes, shape_index=index, action_space=base.action_space
             )

@@ -20,6 +20,8 @@ import yaml
 
 from agents.models import ALGOS, algo_class
 from agents.tasks import shape_features
+from push_env.mechanics.actions import ActionCodec
+from push_env.tasks import Task
 
 
 def resolve(path: str | Path) -> tuple[Path, dict[str, Any]]:
@@ -100,31 +102,37 @@ class LearnedPolicy:
         return convert_action(action, self.model.action_space, self.action_space), state
 
 
+def _contact_codec(space: gym.Space) -> ActionCodec:
+    """The codec of ``space``'s contacts (the step does not matter: lengths are not converted)."""
+    n = int(space.n) if isinstance(space, gym.spaces.Discrete) else None
+    return ActionCodec(1.0, n_actions=n)
+
+
 def convert_action(action: np.ndarray, src: gym.Space, dst: gym.Space) -> np.ndarray:
     """An action of ``src`` as the action of ``dst`` with the same contact (perimeter fraction).
 
-    Discrete k names ``s = (k + 0.5) / n``; continuous a names ``s = (a + 1) / 2``.
+    Discrete k names ``s = (k + 0.5) / n``; continuous a names ``s = (a + 1) / 2``
+    (:class:`push_env.mechanics.actions.ActionCodec`).
     """
     if src == dst:
         return action
-    a = np.asarray(action)
-    if isinstance(src, gym.spaces.Discrete):
-        s = (a.astype(float) + 0.5) / src.n
-    else:
-        s = ((np.clip(a[..., 0], -1.0, 1.0) + 1.0) / 2.0) % 1.0
-    if isinstance(dst, gym.spaces.Discrete):
-        return np.clip(np.floor(s * dst.n), 0, dst.n - 1).astype(np.int64)
-    if not isinstance(dst, gym.spaces.Box) or dst.shape[-1] != 1:
+    is_box = isinstance(dst, gym.spaces.Box)
+    if not isinstance(dst, gym.spaces.Discrete) and not (is_box and dst.shape[-1] == 1):
         raise ValueError(f"cannot convert actions of {src} into {dst}")
-    return (2.0 * s - 1.0)[..., None].astype(dst.dtype)
+    s = _contact_codec(src).fractions(action)
+    out = _contact_codec(dst).encode(s)
+    return out if not is_box else out.astype(dst.dtype)
 
 
-def load_policy(path: str | Path, env: gym.Env | None = None, device: str = "cpu") -> LearnedPolicy:
-    """Load a trained model (run folder or zip) as a policy for ``env`` (SB3's ``predict``).
+def load_policy(
+    path: str | Path, env: Task | gym.Env | None = None, device: str = "cpu"
+) -> LearnedPolicy:
+    """Load a trained model (run folder or zip) as a policy for a task (SB3's ``predict``).
 
-    Warns when ``env``'s task differs from the one the model was trained on in what the
-    model cannot see (observation mode, path); raises if ``env``'s shape is not among a
-    multi-shape model's shapes.
+    ``env`` is the :class:`push_env.tasks.Task` to run on, or an env (its
+    ``unwrapped.task``). Warns when the task differs from the one the model was trained on in
+    what the model cannot see (observation mode, path); raises if the task's shape is not
+    among a multi-shape model's shapes.
     """
     model_zip, config = resolve(path)
     algo = config.get("algo") or guess_algo(model_zip)
@@ -132,27 +140,41 @@ def load_policy(path: str | Path, env: gym.Env | None = None, device: str = "cpu
     shapes = tuple(config.get("tasks", {}).get("shapes", ("box",)))
     index = 0
     action_space = None
-    if env is not None:
-        base = env.unwrapped
-        action_space = base.action_space
-        env_dim = base.observation_space.shape[-1]
+    task = env if isinstance(env, Task) or env is None else env.unwrapped.task
+    if task is not None:
+        action_space = task.action_space
+        env_dim = task.observation_space.shape[-1]
         model_dim = model.observation_space.shape[-1]
-        cfg = getattr(base, "config", None)
         if env_dim != model_dim:
-            if env_dim + len(shapes) != model_dim or cfg is None:
+            if env_dim + len(shapes) != model_dim:
                 raise ValueError(
                     f"{model_zip}: the model observes {model_dim} values, the env {env_dim}"
                 )
-            if cfg.shape not in shapes:
+            if task.shape not in shapes:
                 raise ValueError(
-                    f"{model_zip} was trained on shapes {list(shapes)}, not {cfg.shape!r}"
+                    f"{model_zip} was trained on shapes {list(shapes)}, not {task.shape!r}"
                 )
-            index = shapes.index(cfg.shape)
-        if cfg is not None:
-            _warn_mismatch(model_zip, config.get("task", {}), cfg.to_dict(), shapes)
+            index = shapes.index(task.shape)
+        _warn_mismatch(model_zip, config.get("task", {}), _task_dict(task), shapes)
     return LearnedPolicy(
         model, shapes=shapes, shape_index=index, action_space=action_space, config=config
     )
+
+
+def _task_dict(task: Task) -> dict[str, Any]:
+    """The task's keywords that a model's ``config.yml`` records (as plain data)."""
+
+    def plain(spec: Any) -> Any:
+        return spec if isinstance(spec, str) else [list(p) for p in spec]
+
+    belief = task.belief_model
+    return {
+        "shape": plain(task.shape),
+        "path": plain(task.path_spec),
+        "step_size": task.step_size,
+        "observation": task.observation,
+        "belief_model": belief if isinstance(belief, str) else getattr(belief, "name", None),
+    }
 
 
 def _warn_mismatch(

@@ -8,9 +8,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from push_env.mechanics.actions import ActionCodec, candidate_fractions
+from push_env.mechanics.frames import wrap_angle
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models import PushModel, make_model
 from push_env.mechanics.paths import Path
+from push_env.tasks import Task
 
 CRITERIA = ("lookahead", "path_distance")
 
@@ -84,8 +87,9 @@ class SamplingPlanner:
         self.max_rotation = math.atan(contact_friction)
         self.action_space = action_space
         self.push_length_action = push_length_action
+        self.codec = ActionCodec(self.step_size, push_length_action, n_actions)
         if n_actions is not None:  # discrete env: the candidates are its actions
-            s = (np.arange(n_actions) + 0.5) / n_actions
+            s = candidate_fractions(n_actions)
         else:
             s = polygon.sample_perimeter(int(n_candidates))
         reachable = polygon.reachable(s, pusher_radius)
@@ -93,27 +97,35 @@ class SamplingPlanner:
         self.s = s[reachable]
         self.points, self.normals, _ = polygon.point_at(self.s)
         self.discrete = n_actions is not None
+        # each candidate's action with a full step, encoded once (a per-decision encode
+        # would cost more than the rest of predict outside the model call)
+        self._actions = None if self.discrete else self.codec.encode(self.s).astype(np.float32)
+
+    @classmethod
+    def from_task(
+        cls, task: Task, model: str | PushModel = "paper", n_candidates: int = 1000, **kwargs: Any
+    ) -> SamplingPlanner:
+        """A planner for ``task`` (its shape, path, step, pusher and assumed contact friction)."""
+        return cls(
+            task.polygon,
+            task.path,
+            step_size=task.step_size,
+            model=model,
+            n_candidates=n_candidates,
+            pusher_radius=task.pusher_radius,
+            contact_friction=task.contact_friction,
+            action_space=task.action_space,
+            n_actions=task.discrete_actions,
+            push_length_action=task.push_length_action,
+            **kwargs,
+        )
 
     @classmethod
     def from_env(
         cls, env: gym.Env, model: str | PushModel = "paper", n_candidates: int = 1000, **kwargs: Any
     ) -> SamplingPlanner:
-        """A planner for ``env``'s task (its shape, path and step size; never its world)."""
-        base = env.unwrapped
-        cfg = base.config
-        return cls(
-            base.polygon,
-            base.path,
-            step_size=cfg.step_size,
-            model=model,
-            n_candidates=n_candidates,
-            pusher_radius=base.world_params.pusher_radius,
-            contact_friction=cfg.contact_friction,
-            action_space=base.action_space,
-            n_actions=cfg.n_actions if cfg.action_type == "discrete" else None,
-            push_length_action=cfg.push_length_action,
-            **kwargs,
-        )
+        """:meth:`from_task` of ``env.unwrapped.task`` (never the env's world)."""
+        return cls.from_task(env.unwrapped.task, model, n_candidates, **kwargs)
 
     # ------------------------------------------------------------------ planning
     def plan(self, pose: np.ndarray) -> tuple[int, float]:
@@ -133,7 +145,7 @@ class SamplingPlanner:
             cost = dx * dx + dy * dy
         else:
             cost = np.abs(self.path.project(pred[:, :2])[1])
-        turn = np.remainder(pred[:, 2] - pose[2] + math.pi, 2 * math.pi) - math.pi
+        turn = wrap_angle(pred[:, 2] - pose[2])
         cost[np.abs(turn) > self.max_rotation] += 1e3  # would leave the friction cone
         return int(np.argmin(cost)), length
 
@@ -154,10 +166,10 @@ class SamplingPlanner:
             if self.discrete:
                 actions.append(self._index[i])
                 continue
-            a = [2.0 * self.s[i] - 1.0]
-            if self.push_length_action:
-                a.append(2.0 * length / self.step_size - 1.0)
-            actions.append(a)
+            if length == self.step_size:
+                actions.append(self._actions[i])
+            else:  # a shorter stroke on the final approach (push_length_action)
+                actions.append(self.codec.encode(self.s[i], length))
         dtype = np.int64 if self.discrete else np.float32
         out = np.asarray(actions, dtype=dtype)
         return (out[0] if single else out), state
@@ -171,8 +183,14 @@ class RandomPolicy:
         self._rng = np.random.default_rng(seed)
 
     @classmethod
+    def from_task(cls, task: Task, seed: int | None = None) -> RandomPolicy:
+        """Random contacts in ``task``'s action space."""
+        return cls(task.action_space, seed)
+
+    @classmethod
     def from_env(cls, env: gym.Env, seed: int | None = None) -> RandomPolicy:
-        return cls(env.unwrapped.action_space, seed)
+        """:meth:`from_task` of ``env.unwrapped.task``."""
+        return cls.from_task(env.unwrapped.task, seed)
 
     def predict(
         self,

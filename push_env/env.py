@@ -119,14 +119,6 @@ class SensorlessPushEnv(gym.Env):
         self._render_bounds: tuple[float, float, float, float] | None = None
         self._pusher_xy: np.ndarray | None = None
 
-    def set_belief_model(self, model: PushModel) -> None:
-        """Deprecated (removed with the policy registry): pass ``belief_model=`` to make()."""
-        if not callable(getattr(model, "predict", None)):
-            raise ValueError(
-                f"model must have a predict(pose, contact, direction, length), got {model!r}"
-            )
-        self.model = model
-
     # ------------------------------------------------------------------ helpers
     def contact_of(self, action: Any) -> tuple[float, float]:
         """(perimeter fraction s, push length) of an action; ValueError on a bad action."""

@@ -193,19 +193,25 @@ def test_shipped_agent_is_documented_and_registered_in_the_cli():
     assert cfg["task"]["observation"] == "belief" and cfg["task"]["step_size"] == 0.18
     assert "train.py" in cfg["command"] and cfg["training"]["wall_s"] > 0
     assert pretrained.model_path("learned").stat().st_size < 1_000_000
-    from sensorless_push.cli import policy_factory
+    from baselines import registry
 
-    _, env_kwargs = policy_factory("learned")
-    assert env_kwargs == {}
+    spec = registry.make("learned")
+    assert spec.extra == "rl" and spec.env_kwargs() == {}
+    assert registry.make("learned-true").env_kwargs(shape="box") == {
+        "shape": "box",
+        "observation": "true",
+    }
 
 
 def test_shipped_agent_beats_random_by_a_wide_margin():
     from agents import pretrained
-    from baselines import RandomPolicy
+    from baselines import RandomPolicy, registry
     from experiments.evaluation import evaluate, summarize
 
-    make, kw = pretrained.CLI_POLICIES["learned"]()
-    learned = summarize(evaluate(make, kw, episodes=5, seed=0, progress=False))
+    spec = registry.make("learned")
+    make = lambda env: spec.build(env.unwrapped.task)  # noqa: E731
+    learned = summarize(evaluate(make, spec.env_kwargs(), episodes=5, seed=0, progress=False))
+    assert "learned" in pretrained.available()
     rand = summarize(
         evaluate(lambda e: RandomPolicy.from_env(e, seed=0), {}, episodes=5, progress=False)
     )

@@ -275,3 +275,7 @@ def test_belief_model_option_takes_a_model_object():
 def test_bad_belief_model_raises_naming_it(bad):
     with pytest.raises(ValueError, match="belief_model"):
         make(belief_model=bad)
+
+
+def test_a_policy_cannot_change_the_env_belief_model():
+    assert not hasattr(make().unwrapped, "set_belief_model")

@@ -1,50 +1,48 @@
-"""Robust sensorless planners (baselines/robust.py): particles, calibrated model, world model."""
+"""Robust sensorless planners (baselines/particles.py, world_model.py): particles, calibrated
+model, world model."""
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
 import push_env
-from baselines import robust
-from baselines.robust import (
-    CLI_POLICIES,
-    ParticlePlanner,
-    ParticleSettings,
-    WorldCloneModel,
-    use_belief_model,
-)
+from baselines import registry
+from baselines.particles import ParticlePlanner, ParticleSettings
+from baselines.world_model import WorldCloneModel
 from calibrate.task_models import TaskModels
 from experiments.evaluation import run_episode
 from push_env.mechanics.geometry import make_shape
+from push_env.tasks import Task
 from push_env.world import PushWorld, WorldParams
-from sensorless_push.cli import main, policy_factory
-
-
-def _env(**kwargs):
-    return gym.make(push_env.ENV_ID, push_length_action=True, **kwargs)
+from sensorless_push.cli import main
 
 
 @pytest.fixture(scope="module")
 def box_model():
-    env = _env()
-    return TaskModels.of_env(env).calibrated
+    return TaskModels.of_task(Task.make(push_length_action=True)).calibrated
+
+
+def _env(model=None, **kwargs):
+    """The task's env, believing with ``model`` (the planner's) when given."""
+    if model is not None:
+        kwargs["belief_model"] = model
+    return gym.make(push_env.ENV_ID, push_length_action=True, **kwargs)
 
 
 def _robust(env, model, **settings):
-    use_belief_model(env, model)
-    return ParticlePlanner.from_env(env, model, ParticleSettings(**settings))
+    return ParticlePlanner.from_task(env.unwrapped.task, model, ParticleSettings(**settings))
 
 
-def test_cli_exposes_the_planners():
-    for name in ("robust", "calibrated", "particles", "world-model", "robust-point"):
-        make, env_kwargs = policy_factory(name)
-        assert callable(make) and isinstance(env_kwargs, dict)
-    assert set(CLI_POLICIES) >= {"robust", "calibrated", "particles", "world-model"}
+def test_the_registry_names_the_planners_with_the_calibrated_belief(box_model):
+    for name in ("robust", "calibrated", "particles", "particles-point", "robust-point"):
+        spec = registry.make(name)
+        assert spec.env_kwargs(push_length_action=True)["belief_model"] is box_model
+    assert set(registry.names()) >= {"robust", "calibrated", "particles", "world-model"}
 
 
 def test_robust_reaches_the_end_of_the_s_curve(box_model):
     """A regression floor: the default task, seed 0, sensorless, within 5 cm."""
-    env = _env()
+    env = _env(box_model)
     res = run_episode(env, _robust(env, box_model), seed=0)
     assert res.terminated
     assert res.final_error_m < 0.05, res.final_error_m
@@ -54,7 +52,7 @@ def test_robust_reaches_the_end_of_the_s_curve(box_model):
 
 def test_particle_mean_tracks_the_truth_better_than_the_point_belief(box_model):
     """Issue 6: same seeds, same pushes (the planner's), the same model for both beliefs."""
-    env = _env()
+    env = _env(box_model)
     planner = _robust(env, box_model)
     err_mean, err_point = [], []
     for seed in range(5):
@@ -74,7 +72,7 @@ def test_particle_mean_tracks_the_truth_better_than_the_point_belief(box_model):
 
 def test_planner_never_reads_the_world(box_model, monkeypatch):
     """Sensorless: during predict the env's world and true pose are out of reach."""
-    env = _env()
+    env = _env(box_model)
     planner = _robust(env, box_model, n_particles=8, n_contacts=40)
     base = env.unwrapped
     obs, _ = env.reset(seed=0)
@@ -96,7 +94,7 @@ def test_planner_never_reads_the_world(box_model, monkeypatch):
 
 
 def test_planner_is_deterministic_and_resets_on_episode_start(box_model):
-    env = _env()
+    env = _env(box_model)
     planner = _robust(env, box_model, n_particles=16, n_contacts=60)
     first = run_episode(env, planner, seed=1)
     again = run_episode(env, planner, seed=1)
@@ -104,7 +102,7 @@ def test_planner_is_deterministic_and_resets_on_episode_start(box_model):
 
 
 def test_batch_of_several_envs_is_refused(box_model):
-    env = _env()
+    env = _env(box_model)
     planner = _robust(env, box_model, n_particles=4, n_contacts=20)
     obs, _ = env.reset(seed=0)
     action, _ = planner.predict(obs[None], episode_start=np.ones(1, dtype=bool))
@@ -144,16 +142,24 @@ def test_world_clone_predicts_what_the_world_does():
 
 
 def test_closed_loop_collapses_the_particles(box_model):
-    env = _env(observation="true")
+    env = _env(box_model, observation="true")
     planner = _robust(env, box_model, n_particles=8, n_contacts=40)
     obs, _ = env.reset(seed=0)
     planner.predict(obs, episode_start=np.ones(1, dtype=bool))
     assert np.ptp(planner.particles, axis=0).max() == 0.0
 
 
-def test_use_belief_model_rejects_non_models():
+def test_a_belief_model_without_predict_is_rejected():
     with pytest.raises(ValueError, match="predict"):
-        use_belief_model(_env(), object())
+        _env(object())
+
+
+def test_particle_planner_foresees_the_end_with_the_env_belief(box_model):
+    """The planner's termination test uses the env's belief model, read from the task."""
+    env = _env(box_model)
+    assert _robust(env, box_model).belief_model is box_model
+    plain = _env()
+    assert type(_robust(plain, box_model).belief_model).__name__ == "PaperModel"
 
 
 def test_calibrate_command_reports_before_and_after(capsys):
@@ -174,4 +180,3 @@ def test_calibrate_command_reports_before_and_after(capsys):
     )
     out = capsys.readouterr().out
     assert "disc, uncalibrated" in out and "disc, fitted" in out
-    assert robust.__name__ == "baselines.robust"

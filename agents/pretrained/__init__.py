@@ -1,8 +1,9 @@
 """Agents shipped with the package: ``<name>.zip`` (SB3 model) beside ``<name>.yml`` (how it
 was made: algorithm, task, hyperparameters, command line, training time).
 
-``CLI_POLICIES`` gives ``sensorless-push evaluate --policy NAME`` each shipped agent. Nothing
-here imports torch until a policy is built.
+Importing this module registers each shipped agent (``learned``, ``learned-true``,
+``learned-multi``, ``learned-multi-true``) and any ``model.zip`` path in
+:mod:`baselines.registry` (``extra="rl"``). Nothing here imports torch until a policy is built.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from baselines import registry
 
 PRETRAINED_DIR = Path(__file__).parent
 
@@ -53,22 +56,36 @@ def trained_for(name: str) -> tuple[tuple[str, ...], str]:
     return tuple(cfg["tasks"]["shapes"]), cfg["task"]["observation"]
 
 
-def factory(name: str) -> Callable[[], tuple[Callable[[Any], Any], dict[str, Any]]]:
-    """Zero-argument callable: (make_policy(env), env keywords) for shipped agent ``name``."""
+def _loader(path: str | Path) -> Callable[[Any], Any]:
+    """build(task) of a trained model at ``path`` (torch is imported when it is called)."""
 
-    def build() -> tuple[Callable[[Any], Any], dict[str, Any]]:
-        path = model_path(name)
+    def build(task: Any) -> Any:
+        from agents.policy import load_policy
 
-        def make_policy(env: Any) -> Any:
-            from agents.policy import load_policy
-
-            return load_policy(path, env)
-
-        return make_policy, dict(AGENTS[name][1])
+        return load_policy(path, task)
 
     return build
 
 
-CLI_POLICIES: dict[str, Callable[[], tuple[Callable[[Any], Any], dict[str, Any]]]] = {
-    name: factory(name) for name in available()
-}
+def spec_of(name: str) -> registry.PolicySpec:
+    """The registry entry of shipped agent ``name``."""
+    stem, env = AGENTS[name]
+    return registry.PolicySpec(
+        name,
+        f"shipped agent {stem}.zip (its training: {stem}.yml)",
+        build=_loader(PRETRAINED_DIR / f"{stem}.zip"),
+        env=env,
+        extra="rl",
+    )
+
+
+def resolve_path(name: str) -> registry.PolicySpec | None:
+    """A registry entry for a trained model's path (a run folder or a ``.zip``), or None."""
+    if not (Path(name).exists() or name.endswith(".zip")):
+        return None
+    return registry.PolicySpec(name, f"trained model {name}", build=_loader(name), extra="rl")
+
+
+for _name in available():
+    registry.register(spec_of(_name), replace=True)
+registry.register_resolver(resolve_path)

@@ -1,28 +1,4 @@
-"""Robust sensorless planners (issue 6): a calibrated model and a belief over poses.
-
-Every planner here is a policy with SB3's ``predict`` and is sensorless: it reads the task
-(polygon, path, config, world parameters) and its observations, never the simulated pose or
-the env's world. Models that come from world pushes are identified in a PushWorld the planner
-builds itself (:mod:`calibrate.identify`).
-
-Policies (``sensorless-push evaluate --policy NAME``):
-
-| name | belief | target | model |
-|---|---|---|---|
-| ``calibrated`` | point (the paper's Algorithm 1) | one step ahead | calibrated |
-| ``particles`` | particles over the start pose | one step ahead | calibrated |
-| ``particles-point`` | point | one step ahead | calibrated |
-| ``robust`` | particles over the start pose | half a step ahead | calibrated |
-| ``robust-point`` | point | half a step ahead | calibrated |
-| ``robust-parametric`` | particles | half a step ahead | fitted disc model only |
-| ``world-model`` | particles (8) | half a step ahead | cloned pymunk worlds |
-
-"calibrated" is the disc-pusher model with fitted parameters plus a residual table of what
-the world does beyond it (:class:`calibrate.task_models.TaskModels`).
-
-The env's own belief (its observation and its termination test) must come from the same
-model as the planner's, or the pushes it executes drift from those planned: the policy
-factories install the planner's model as the env's belief model (:func:`use_belief_model`).
+"""The particle planner: pushes planned over a particle belief of the object's pose.
 
 The particle planner (:class:`ParticlePlanner`) keeps particles of the true pose, drawn at
 the start from the task's ``start_noise`` around the believed start. Each decision it
@@ -33,101 +9,30 @@ the spread of orientations; pushes whose outcome depends on the unknown pose err
 It ends the episode (the env stops when its belief reaches the end) with the push that brings
 the particles closest to the path's end, choosing the stroke too when the env has
 ``push_length_action``.
+
+It is sensorless: it reads its task (:class:`push_env.tasks.Task`) and its observations, never
+the simulated pose or the env's world.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from baselines.sampling import SamplingPlanner, decode_pose
-from calibrate.task_models import TaskModels
+from baselines.sampling import decode_pose
+from push_env.mechanics.actions import ActionCodec, candidate_fractions
+from push_env.mechanics.frames import wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.paths import Path
-from push_env.world import PushWorld, WorldParams
+from push_env.tasks import Task
 
-__all__ = [
-    "CLI_POLICIES",
-    "ParticlePlanner",
-    "WorldCloneModel",
-    "use_belief_model",
-]
+__all__ = ["ParticlePlanner", "ParticleSettings"]
 
 
-def use_belief_model(env: gym.Env, model: Any) -> None:
-    """Make ``env`` believe with ``model`` (its observation and termination follow it)."""
-    env.unwrapped.set_belief_model(model)
-
-
-# ------------------------------------------------------------------------------ world clone
-class WorldCloneModel:
-    """Predict pushes by making them in a PushWorld of the task (the world as the model).
-
-    The world is the planner's own, built from the task's parameters; each push is made from
-    rest with the object at the origin (a uniform floor makes that exact). Same interface as
-    :class:`push_env.mechanics.models.disc.DiscPushModel`.
-    """
-
-    name = "world"
-
-    def __init__(self, polygon: Polygon, params: WorldParams) -> None:
-        self.polygon = polygon
-        self.params = params
-        self.world = PushWorld(polygon, params)
-        self.pushes = 0
-
-    def displacement(self, cx: Any, cy: Any, dx: Any, dy: Any, length: Any) -> np.ndarray:
-        """Pose after each push in the object's frame before it, (N, 3)."""
-        cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
-        length = np.broadcast_to(np.asarray(length, dtype=float), cx.shape)
-        back = self.params.pusher_radius + self.params.approach_gap
-        out = np.zeros((len(cx), 3))
-        zero = np.zeros(3)
-        for i in range(len(cx)):
-            if length[i] <= 0:
-                continue
-            d = np.array([dx[i], dy[i]]) / math.hypot(dx[i], dy[i])
-            self.world.set_pose(zero)
-            res = self.world.push(np.array([cx[i], cy[i]]) - back * d, d, float(length[i]))
-            out[i] = res.pose_after
-        self.pushes += len(cx)
-        return out
-
-    def predict(
-        self, pose: Any, contact: Any, direction: Any, length: Any, normal: Any = None
-    ) -> np.ndarray:
-        """World poses after the pushes, like :meth:`DiscPushModel.predict`."""
-        p = np.atleast_2d(np.asarray(pose, dtype=float))
-        c = np.atleast_2d(np.asarray(contact, dtype=float))
-        d = np.atleast_2d(np.asarray(direction, dtype=float))
-        ln = np.atleast_1d(np.asarray(length, dtype=float))
-        n = max(len(p), len(c), len(d), len(ln))
-        p, c, d = (np.broadcast_to(a, (n, a.shape[1])) for a in (p, c, d))
-        rel = self.displacement(c[:, 0], c[:, 1], d[:, 0], d[:, 1], np.broadcast_to(ln, (n,)))
-        out = _compose(p, rel)
-        batched = any(np.ndim(a) == 2 for a in (pose, contact, direction)) or np.ndim(length)
-        return out if batched else out[0]
-
-
-def _compose(pose: np.ndarray, rel: np.ndarray) -> np.ndarray:
-    c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
-    out = np.empty_like(rel)
-    out[:, 0] = pose[:, 0] + c * rel[:, 0] - s * rel[:, 1]
-    out[:, 1] = pose[:, 1] + s * rel[:, 0] + c * rel[:, 1]
-    out[:, 2] = _wrap(pose[:, 2] + rel[:, 2])
-    return out
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
-# ------------------------------------------------------------------------------ particles
 @dataclass(frozen=True)
 class ParticleSettings:
     """Tuning of :class:`ParticlePlanner` (SI units)."""
@@ -205,8 +110,9 @@ class ParticlePlanner:
         self.closed_loop = bool(closed_loop)
         self.lookahead = self.step_size * st.lookahead_steps
         self.gyration2 = float(polygon.moment_per_mass)  # [m^2]
+        self.codec = ActionCodec(self.step_size, self.push_length_action, n_actions)
         if n_actions is not None:
-            s = (np.arange(n_actions) + 0.5) / n_actions
+            s = candidate_fractions(n_actions)
         else:
             s = polygon.sample_perimeter(st.n_contacts)
         keep = polygon.reachable(s, pusher_radius)
@@ -229,28 +135,34 @@ class ParticlePlanner:
         self.decisions = 0
 
     @classmethod
+    def from_task(
+        cls, task: Task, model: Any, settings: ParticleSettings | None = None
+    ) -> ParticlePlanner:
+        """A planner for ``task`` (shape, path, step, start noise, pusher) predicting with
+        ``model``; it foresees the episode's end with the task's belief model (the env's)."""
+        if task.transit != "teleport":
+            raise ValueError(f"ParticlePlanner supports transit='teleport', got {task.transit!r}")
+        return cls(
+            task.polygon,
+            task.path,
+            model,
+            step_size=task.step_size,
+            start_noise=task.start_noise,
+            tolerance=task.tolerance,
+            pusher_radius=task.pusher_radius,
+            settings=settings,
+            push_length_action=task.push_length_action,
+            n_actions=task.discrete_actions,
+            closed_loop=task.closed_loop,
+            belief_model=task.belief(),
+        )
+
+    @classmethod
     def from_env(
         cls, env: gym.Env, model: Any, settings: ParticleSettings | None = None
     ) -> ParticlePlanner:
-        """A planner for ``env``'s task (shape, path, step, start noise; never its world)."""
-        base = env.unwrapped
-        cfg = base.config
-        if cfg.transit != "teleport":
-            raise ValueError(f"ParticlePlanner supports transit='teleport', got {cfg.transit!r}")
-        return cls(
-            base.polygon,
-            base.path,
-            model,
-            step_size=cfg.step_size,
-            start_noise=cfg.start_noise,
-            tolerance=cfg.tolerance,
-            pusher_radius=base.world_params.pusher_radius,
-            settings=settings,
-            push_length_action=cfg.push_length_action,
-            n_actions=cfg.n_actions if cfg.action_type == "discrete" else None,
-            closed_loop=cfg.observation == "true",
-            belief_model=base.model,
-        )
+        """:meth:`from_task` of ``env.unwrapped.task`` (never the env's world)."""
+        return cls.from_task(env.unwrapped.task, model, settings)
 
     # ------------------------------------------------------------------ belief
     def reset(self, belief: np.ndarray) -> None:
@@ -268,7 +180,7 @@ class ParticlePlanner:
         sp, sa = self.settings.process_noise
         if sp > 0 or sa > 0:
             p = p + self._noise_rng.standard_normal(p.shape) * np.array([sp, sp, sa])
-            p[:, 2] = _wrap(p[:, 2])
+            p[:, 2] = wrap_angle_mod(p[:, 2])
         self.particles = p
         self._next = None
 
@@ -309,7 +221,7 @@ class ParticlePlanner:
         across = ey * tangent[0] - ex * tangent[1]
         d2 = along * along + self.settings.lateral_weight * across * across
         th = out[..., 2]
-        dth = _wrap(th - th[:1])
+        dth = wrap_angle_mod(th - th[:1])
         var = dth.var(axis=0)
         return d2.mean(axis=0) + self.settings.orientation_weight * self.gyration2 * var
 
@@ -378,7 +290,7 @@ class ParticlePlanner:
             else:
                 self._declined += 1
         self._next = outs[:, choice].copy()
-        self._next[:, 2] = _wrap(self._next[:, 2])
+        self._next[:, 2] = wrap_angle_mod(self._next[:, 2])
         return int(idx[choice]), float(lens[choice])
 
     def predict(
@@ -412,10 +324,7 @@ class ParticlePlanner:
         if self.discrete:
             action: Any = np.int64(self._index[i])
         else:
-            a = [2.0 * self.s[i] - 1.0]
-            if self.push_length_action:
-                a.append(2.0 * length / self.step_size - 1.0)
-            action = np.asarray(a, dtype=np.float32)
+            action = self.codec.encode(self.s[i], length).astype(np.float32)
         return (action if single else np.asarray([action])), state
 
     @property
@@ -425,62 +334,3 @@ class ParticlePlanner:
         assert p is not None
         th = math.atan2(float(np.sin(p[:, 2]).mean()), float(np.cos(p[:, 2]).mean()))
         return np.array([p[:, 0].mean(), p[:, 1].mean(), th])
-
-
-# ------------------------------------------------------------------------------ factories
-def _sampling(model_of: Callable[[TaskModels], Any]) -> Callable[[gym.Env], Any]:
-    def make(env: gym.Env) -> SamplingPlanner:
-        model = model_of(TaskModels.of_env(env))
-        use_belief_model(env, model)
-        return SamplingPlanner.from_env(env, model=model)
-
-    return make
-
-
-def _particles(
-    model_of: Callable[[TaskModels], Any], settings: ParticleSettings | None = None
-) -> Callable[[gym.Env], Any]:
-    def make(env: gym.Env) -> ParticlePlanner:
-        model = model_of(TaskModels.of_env(env))
-        use_belief_model(env, model)
-        return ParticlePlanner.from_env(env, model, settings)
-
-    return make
-
-
-def _world_model(env: gym.Env) -> ParticlePlanner:
-    base = env.unwrapped
-    model = WorldCloneModel(base.polygon, base.world_params)
-    use_belief_model(env, model)
-    return ParticlePlanner.from_env(env, model, WORLD_MODEL_SETTINGS)
-
-
-ROBUST_SETTINGS = ParticleSettings()
-PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
-POINT_SETTINGS = ParticleSettings(n_particles=1)
-PARTICLES_POINT_SETTINGS = ParticleSettings(n_particles=1, lookahead_steps=1.0)
-WORLD_MODEL_SETTINGS = ParticleSettings(
-    n_particles=8, n_contacts=64, n_end_contacts=6, n_end_lengths=6
-)
-_LENGTH = {"push_length_action": True}
-
-CLI_POLICIES: dict[str, Callable[[], tuple[Callable[[gym.Env], Any], dict[str, Any]]]] = {
-    # the paper's planner (point belief, one-step target) with the calibrated model
-    "calibrated": lambda: (_sampling(lambda t: t.calibrated), {}),
-    # + particles over the start pose, and the stroke on the final approach
-    "particles": lambda: (_particles(lambda t: t.calibrated, PARTICLES_SETTINGS), dict(_LENGTH)),
-    # + a half-step target: the best sensorless planner
-    "robust": lambda: (_particles(lambda t: t.calibrated, ROBUST_SETTINGS), dict(_LENGTH)),
-    # ablations: a point belief (for particles and robust); no residual table (robust)
-    "particles-point": lambda: (
-        _particles(lambda t: t.calibrated, PARTICLES_POINT_SETTINGS),
-        dict(_LENGTH),
-    ),
-    "robust-point": lambda: (_particles(lambda t: t.calibrated, POINT_SETTINGS), dict(_LENGTH)),
-    "robust-parametric": lambda: (
-        _particles(lambda t: t.parametric_table, ROBUST_SETTINGS),
-        dict(_LENGTH),
-    ),
-    # robust predicting with cloned pymunk worlds (fewer particles and contacts)
-    "world-model": lambda: (_world_model, dict(_LENGTH)),
-}

@@ -1,0 +1,261 @@
+"""Every policy, named once: ``name -> PolicySpec`` (how to build it, what env it needs).
+
+A :class:`PolicySpec` says how to run a named policy on a task:
+
+- ``spec.env_kwargs(**task)``: the ``gym.make("SensorlessPush-v0", ...)`` keywords, i.e. the
+  task's keywords plus what the policy needs (``push_length_action``, ``observation``) and the
+  env's ``belief_model``: a planner plans from the belief its own model produces, so the env
+  is made believing with that model (a name, or the model object itself: the calibrated
+  model, the cloned world);
+- ``spec.build(env.unwrapped.task)``: the policy (SB3's ``predict``), built from the public
+  :class:`push_env.tasks.Task` only; it never changes the env.
+
+::
+
+    from baselines import registry
+
+    spec = registry.make("robust")
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs(shape="triangle"))
+    policy = spec.build(env.unwrapped.task)
+
+The planners of this package register here on import. The learned agents (``learned``,
+``learned-true``, ``learned-multi``, ``learned-multi-true``, and any ``model.zip`` path)
+register when ``agents`` (or ``agents.pretrained``) is imported, which imports no torch:
+floors above ``agents`` (experiments, the CLI) import it before listing or making names;
+this floor never imports ``agents``. :func:`installed` tells which names can run here (the
+learned ones need the ``rl`` extra) without importing torch.
+
+| name | policy | env's belief model |
+|---|---|---|
+| ``analytic`` | the paper's Algorithm 1, Eq. 1/2 model | ``paper`` |
+| ``analytic-ls`` | Algorithm 1, limit-surface model | ``limit_surface`` |
+| ``random`` | uniformly random contacts (seed 0) | the task's |
+| ``calibrated`` | Algorithm 1, calibrated model | calibrated |
+| ``particles`` | particles over the start pose, one-step target | calibrated |
+| ``particles-point`` | ``particles`` with a point belief | calibrated |
+| ``robust`` | particles, half-step target: the best sensorless planner | calibrated |
+| ``robust-point`` | ``robust`` with a point belief | calibrated |
+| ``robust-parametric`` | ``robust`` without the residual table | fitted disc table |
+| ``world-model`` | ``robust`` predicting with a cloned pymunk world | cloned world |
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from baselines.particles import ParticlePlanner, ParticleSettings
+from baselines.sampling import RandomPolicy, SamplingPlanner
+from push_env.tasks import Task
+
+__all__ = [
+    "EXTRAS",
+    "PolicySpec",
+    "extra_installed",
+    "installed",
+    "make",
+    "names",
+    "register",
+    "register_resolver",
+]
+
+#: pip extra -> the top-level modules it installs (checked with find_spec, never imported).
+EXTRAS: dict[str, tuple[str, ...]] = {"rl": ("torch", "stable_baselines3")}
+
+
+def extra_installed(extra: str | None) -> bool:
+    """Whether the modules of pip extra ``extra`` are importable (None: the core install)."""
+    if extra is None:
+        return True
+    if extra not in EXTRAS:
+        raise ValueError(f"unknown extra {extra!r}; known: {sorted(EXTRAS)}")
+    return all(importlib.util.find_spec(m) is not None for m in EXTRAS[extra])
+
+
+@dataclass(frozen=True)
+class PolicySpec:
+    """A named policy: how to build it from a task and which env it needs.
+
+    ``build(task)`` makes the policy from the env's :class:`Task`; ``env`` are the
+    ``gym.make`` keywords the policy needs; ``belief`` the env's belief model (a model name,
+    or a function of the nominal task returning the model object; None: the task's own);
+    ``extra`` the pip extra it needs (None: the core install).
+    """
+
+    name: str
+    description: str
+    build: Callable[[Task], Any]
+    env: Mapping[str, Any] = field(default_factory=dict)
+    belief: str | Callable[[Task], Any] | None = None
+    extra: str | None = None
+
+    def env_kwargs(self, **task: Any) -> dict[str, Any]:
+        """``gym.make`` keywords for this policy on the task given by ``task`` (its keywords,
+        overridden by what the policy needs, with ``belief_model`` set to the policy's)."""
+        kw = {**task, **self.env}
+        if isinstance(self.belief, str):
+            kw["belief_model"] = self.belief
+        elif self.belief is not None:
+            config = {k: v for k, v in kw.items() if k not in ("render_mode", "belief_model")}
+            kw["belief_model"] = self.belief(Task.make(**config))
+        return kw
+
+    @property
+    def installed(self) -> bool:
+        """Whether the policy's extra is installed (no import of it)."""
+        return extra_installed(self.extra)
+
+
+_REGISTRY: dict[str, PolicySpec] = {}
+_RESOLVERS: list[Callable[[str], PolicySpec | None]] = []
+
+
+def register(spec: PolicySpec, *, replace: bool = False) -> PolicySpec:
+    """Add ``spec`` under ``spec.name``; a name is registered once (ValueError) unless
+    ``replace``."""
+    if spec.name in _REGISTRY and not replace and _REGISTRY[spec.name] is not spec:
+        raise ValueError(f"policy {spec.name!r} is already registered")
+    if spec.extra is not None and spec.extra not in EXTRAS:
+        raise ValueError(f"unknown extra {spec.extra!r}; known: {sorted(EXTRAS)}")
+    _REGISTRY[spec.name] = spec
+    return spec
+
+
+def register_resolver(resolve: Callable[[str], PolicySpec | None]) -> None:
+    """Add a function that makes a spec for names outside the registry (a model path), or None."""
+    if resolve not in _RESOLVERS:
+        _RESOLVERS.append(resolve)
+
+
+def names() -> list[str]:
+    """The registered policy names, in registration order."""
+    return list(_REGISTRY)
+
+
+def installed() -> list[str]:
+    """The registered names whose extra is installed here (torch is not imported)."""
+    return [n for n, spec in _REGISTRY.items() if spec.installed]
+
+
+def make(name: str) -> PolicySpec:
+    """The spec of policy ``name`` (or of a path a resolver knows, e.g. a ``model.zip``).
+
+    ValueError naming the known policies for an unknown name.
+    """
+    spec = _REGISTRY.get(name)
+    if spec is not None:
+        return spec
+    for resolve in _RESOLVERS:
+        spec = resolve(name)
+        if spec is not None:
+            return spec
+    paths = " or a path to a model.zip" if _RESOLVERS else ""
+    raise ValueError(f"unknown policy {name!r}; known: {names()}{paths}")
+
+
+# ------------------------------------------------------------------------------ the planners
+def _calibrated(task: Task) -> Any:
+    from calibrate.task_models import TaskModels
+
+    return TaskModels.of_task(task).calibrated
+
+
+def _parametric_table(task: Task) -> Any:
+    from calibrate.task_models import TaskModels
+
+    return TaskModels.of_task(task).parametric_table
+
+
+def _world_clone(task: Task) -> Any:
+    """The env's cloned world if it believes with one (planner and belief share one world,
+    as the pinned numbers were measured), else a new one of the task's nominal world."""
+    from baselines.world_model import WorldCloneModel
+
+    if isinstance(task.belief_model, WorldCloneModel):
+        return task.belief_model
+    return WorldCloneModel(task.polygon, task.world_params)
+
+
+def _sampling(name: str, description: str, model: Callable[[Task], Any]) -> PolicySpec:
+    return PolicySpec(
+        name,
+        description,
+        build=lambda task: SamplingPlanner.from_task(task, model=model(task)),
+        belief=model,
+    )
+
+
+def _particles(
+    name: str, description: str, model: Callable[[Task], Any], settings: ParticleSettings
+) -> PolicySpec:
+    return PolicySpec(
+        name,
+        description,
+        build=lambda task: ParticlePlanner.from_task(task, model(task), settings),
+        env={"push_length_action": True},  # the stroke of the final approach
+        belief=model,
+    )
+
+
+ROBUST_SETTINGS = ParticleSettings()
+PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
+POINT_SETTINGS = ParticleSettings(n_particles=1)
+PARTICLES_POINT_SETTINGS = ParticleSettings(n_particles=1, lookahead_steps=1.0)
+WORLD_MODEL_SETTINGS = ParticleSettings(
+    n_particles=8, n_contacts=64, n_end_contacts=6, n_end_lengths=6
+)
+
+for _spec in (
+    PolicySpec(
+        "analytic",
+        "the paper's Algorithm 1 with its Eq. 1/2 model",
+        build=lambda task: SamplingPlanner.from_task(task, model="paper"),
+        belief="paper",
+    ),
+    PolicySpec(
+        "analytic-ls",
+        "Algorithm 1 with the limit-surface model",
+        build=lambda task: SamplingPlanner.from_task(task, model="limit_surface"),
+        belief="limit_surface",
+    ),
+    PolicySpec(
+        "random",
+        "uniformly random contacts (seed 0): the floor to beat",
+        build=lambda task: RandomPolicy.from_task(task, seed=0),
+    ),
+    _sampling("calibrated", "Algorithm 1 with the calibrated model", _calibrated),
+    _particles(
+        "particles",
+        "particles over the start pose, one-step target, calibrated model",
+        _calibrated,
+        PARTICLES_SETTINGS,
+    ),
+    _particles(
+        "robust",
+        "particles with a half-step target: the best sensorless planner",
+        _calibrated,
+        ROBUST_SETTINGS,
+    ),
+    _particles(
+        "particles-point",
+        "ablation: particles with a point belief",
+        _calibrated,
+        PARTICLES_POINT_SETTINGS,
+    ),
+    _particles("robust-point", "ablation: robust with a point belief", _calibrated, POINT_SETTINGS),
+    _particles(
+        "robust-parametric",
+        "ablation: robust with the fitted disc model only (no residual table)",
+        _parametric_table,
+        ROBUST_SETTINGS,
+    ),
+    _particles(
+        "world-model",
+        "robust predicting with cloned pymunk worlds (8 particles, 64 contacts)",
+        _world_clone,
+        WORLD_MODEL_SETTINGS,
+    ),
+):
+    register(_spec)

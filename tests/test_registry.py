@@ -1,0 +1,99 @@
+"""baselines.registry: every policy named once, built from the env's task, on the env it needs."""
+
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import agents  # noqa: F401  (registers the learned policies)
+import push_env
+from baselines import registry
+from baselines.world_model import WorldCloneModel
+
+PLANNERS = (
+    "analytic",
+    "analytic-ls",
+    "random",
+    "calibrated",
+    "particles",
+    "robust",
+    "particles-point",
+    "robust-point",
+    "robust-parametric",
+    "world-model",
+)
+LEARNED = ("learned", "learned-true", "learned-multi", "learned-multi-true")
+
+
+def test_every_policy_is_named_once():
+    names = registry.names()
+    assert len(names) == len(set(names))
+    assert set(names) >= set(PLANNERS) | set(LEARNED)
+    with pytest.raises(ValueError, match="already registered"):
+        registry.register(registry.PolicySpec("robust", "again", build=lambda task: None))
+
+
+@pytest.mark.parametrize("name", PLANNERS + LEARNED)
+def test_every_name_builds_a_policy_with_a_valid_action_on_its_env(name):
+    spec = registry.make(name)
+    if not spec.installed:
+        pytest.skip(f"needs the {spec.extra!r} extra")
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs(shape="box"))
+    policy = spec.build(env.unwrapped.task)
+    obs, _ = env.reset(seed=0)
+    for _ in range(2):
+        action, _ = policy.predict(obs, episode_start=np.ones(1, dtype=bool), deterministic=True)
+        assert env.action_space.contains(np.asarray(action, dtype=env.action_space.dtype)), action
+        obs, *_ = env.step(action)
+
+
+def test_unknown_name_raises_listing_the_names():
+    with pytest.raises(ValueError, match="unknown policy 'anlytic'") as err:
+        registry.make("anlytic")
+    for name in PLANNERS + LEARNED:
+        assert repr(name) in str(err.value)
+
+
+def test_a_model_path_resolves_to_a_learned_policy(tmp_path):
+    spec = registry.make(str(tmp_path / "model.zip"))
+    assert spec.extra == "rl" and spec.name.endswith("model.zip")
+
+
+def test_env_kwargs_carry_the_policy_model_and_needs():
+    assert registry.make("analytic-ls").env_kwargs(shape="triangle") == {
+        "shape": "triangle",
+        "belief_model": "limit_surface",
+    }
+    kw = registry.make("world-model").env_kwargs(observation="true")
+    assert kw["push_length_action"] is True and kw["observation"] == "true"
+    assert isinstance(kw["belief_model"], WorldCloneModel)
+    env = gym.make(push_env.ENV_ID, **kw)
+    planner = registry.make("world-model").build(env.unwrapped.task)
+    assert planner.model is kw["belief_model"] is planner.belief_model  # one world, shared
+
+
+def test_building_a_policy_never_changes_the_env():
+    spec = registry.make("calibrated")
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
+    base = env.unwrapped
+    before = (base.task, base.model, base.config)
+    spec.build(base.task)
+    assert (base.task, base.model, base.config) == before
+    assert base.model is base.task.belief_model
+
+
+def test_installed_names_need_no_torch_import():
+    code = (
+        "import sys, agents; from baselines import registry; "
+        "n = registry.installed(); assert 'analytic' in n, n; "
+        "assert 'torch' not in sys.modules and 'stable_baselines3' not in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_installed_follows_the_extra(monkeypatch):
+    monkeypatch.setattr(registry, "extra_installed", lambda extra: extra is None)
+    assert "learned" not in registry.installed()
+    assert "analytic" in registry.installed()
