@@ -103,3 +103,26 @@ def test_compose_matches_to_world_and_wraps():
                                [1.0, 3.0, -np.pi / 2], atol=1e-15)  # fmt: skip
     with pytest.raises(ValueError, match="shape"):
         compose([0.0, 0.0], [0.0, 0.0, 0.0])
+
+
+def test_floor_one_imports_neither_pymunk_nor_gymnasium_at_run_time():
+    """Import the mechanics floor in a fresh interpreter without running push_env/__init__
+    (which imports gymnasium to register the env): nothing above floor 1 may load."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "push_env"
+    code = f"""
+import importlib, sys, types
+pkg = types.ModuleType("push_env"); pkg.__path__ = [{str(root)!r}]; sys.modules["push_env"] = pkg
+for name in ("mechanics", "mechanics.frames", "mechanics.geometry", "mechanics.paths",
+             "mechanics.transit", "mechanics.actions", "mechanics.models", "mechanics.quasistatic",
+             "config", "constants"):
+    importlib.import_module("push_env." + name)
+above = ("pymunk", "gymnasium", "baselines", "calibrate", "agents", "experiments",
+         "sensorless_push", "push_env.env", "push_env.world", "push_env.tasks")
+print([m for m in above if m in sys.modules])
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr
