@@ -2,8 +2,9 @@
 
 Run: ``python benchmarks/bench_planners.py`` (``--policies robust analytic`` for a subset,
 ``--episodes 2`` for more decisions). Each policy is built as ``sensorless-push evaluate``
-builds it (``sensorless_push.cli.policy_factory``); the one-off set-up (loading or building the
-calibrated model's tables) is timed apart. Then one episode per seed is run and every
+builds it, from its :mod:`baselines.registry` entry; the one-off set-up (loading or building the
+calibrated model's tables, which ``spec.env_kwargs`` starts for the env's belief) is timed
+apart. Then one episode per seed is run and every
 ``predict`` call is timed. Target (issue 6): a decision of ``robust`` under 50 ms.
 """
 
@@ -20,7 +21,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout, no install
 
 import push_env  # noqa: E402
-from sensorless_push.cli import policy_factory  # noqa: E402
+from baselines import registry  # noqa: E402
 
 POLICIES = (
     "analytic",
@@ -37,10 +38,10 @@ TARGET_MS = 50.0
 
 def bench(name: str, episodes: int) -> dict[str, float]:
     """Set-up time [s] and per-decision times [ms] of one policy."""
-    make_policy, env_kwargs = policy_factory(name)
-    env = gym.make(push_env.ENV_ID, **env_kwargs)
+    spec = registry.make(name)
     t0 = time.perf_counter()
-    policy = make_policy(env)
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
+    policy = spec.build(env.unwrapped.task)
     setup = time.perf_counter() - t0
     times = []
     for seed in range(episodes):

@@ -8,18 +8,19 @@ and observation (the single-shape one first); a task without one shows no learne
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from agents import pretrained
 from agents.tasks import RANDOM_START, StartPoses
+from baselines import registry
+from baselines.registry import PolicySpec
 from experiments.evaluation import SUCCESS_M, run_episode
 from experiments.stats import mean_ci, proportion_ci
 
@@ -47,8 +48,6 @@ TASKS: dict[str, Task] = {
 
 def learned_agent_for(shape: str, observation: str) -> str | None:
     """The shipped agent to run on ``shape`` with ``observation`` (None if there is none)."""
-    from agents import pretrained
-
     fits = []
     for name in pretrained.available():
         shapes, obs = pretrained.trained_for(name)
@@ -57,35 +56,29 @@ def learned_agent_for(shape: str, observation: str) -> str | None:
     return min(fits)[1] if fits else None
 
 
-def policy_spec(
-    policy: str, shape: str, observation: str
-) -> tuple[str, Callable[[Any], Any], dict[str, Any]] | None:
-    """(label, make_policy(env), env keywords) of a named policy on a task, or None."""
-    from baselines import RandomPolicy, SamplingPlanner
+def cell_policy(policy: str, shape: str, observation: str) -> tuple[str, PolicySpec] | None:
+    """(label, registry entry) of a comparison policy on a task; ``learned`` is the shipped agent
+    for that shape and observation (None if there is none)."""
+    if policy not in POLICIES:
+        raise ValueError(f"unknown policy {policy!r}; known: {list(POLICIES)}")
+    name = learned_agent_for(shape, observation) if policy == "learned" else policy
+    return None if name is None else (name, registry.make(name))
 
-    if policy == "analytic":
-        return (
-            "analytic",
-            lambda e: SamplingPlanner.from_env(e, model="paper"),
-            {"belief_model": "paper"},
-        )
-    if policy == "analytic-ls":
-        return (
-            "analytic-ls",
-            lambda e: SamplingPlanner.from_env(e, model="limit_surface"),
-            {"belief_model": "limit_surface"},
-        )
-    if policy == "random":
-        return "random", lambda e: RandomPolicy.from_env(e, seed=0), {}
-    if policy == "learned":
-        name = learned_agent_for(shape, observation)
-        if name is None:
-            return None
-        from agents import pretrained
 
-        make, kw = pretrained.CLI_POLICIES[name]()
-        return name, make, {**kw, "belief_model": "paper"}
-    raise ValueError(f"unknown policy {policy!r}; known: {list(POLICIES)}")
+def missing_extras(policies: Sequence[str]) -> list[str]:
+    """The pip extras that ``policies`` need and that are not installed here."""
+    names = [n for p in policies for n in (pretrained.available() if p == "learned" else [p])]
+    return sorted({s.extra for s in map(registry.make, names) if not s.installed})
+
+
+def check_names(observations: Sequence[str], policies: Sequence[str]) -> None:
+    """ValueError naming a comparison observation or policy that does not exist."""
+    for o in observations:
+        if o not in OBSERVATIONS:
+            raise ValueError(f"observations must be among {list(OBSERVATIONS)}, got {o!r}")
+    for p in policies:
+        if p not in POLICIES:
+            raise ValueError(f"policies must be among {list(POLICIES)}, got {p!r}")
 
 
 def interval(values: Sequence[float], proportion: bool = False) -> dict[str, float]:
@@ -106,19 +99,16 @@ def run_cell(
 
     import push_env
 
-    spec = policy_spec(policy, task.shape, observation)
-    if spec is None:
+    cell = cell_policy(policy, task.shape, observation)
+    if cell is None:
         return None
-    label, make_policy, policy_env = spec
-    env = gym.make(
-        push_env.ENV_ID, **{"shape": task.shape, "observation": observation, **policy_env}
-    )
-    pol = make_policy(env)
+    label, spec = cell
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs(shape=task.shape, observation=observation))
+    t = env.unwrapped.task
+    pol = spec.build(t)
     t0 = time.perf_counter()
     results = [
-        run_episode(
-            env, pol, seed + k, options=task.start.options(seed + k, env.unwrapped.path.start)
-        )
+        run_episode(env, pol, seed + k, options=task.start.options(seed + k, t.path.start))
         for k in range(episodes)
     ]
     env.close()
@@ -264,46 +254,3 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return out
-
-
-def cmd_compare(args: argparse.Namespace) -> int:
-    tasks = [t.strip() for t in args.tasks.split(",") if t.strip()]
-    obs = [o.strip() for o in args.observations.split(",") if o.strip()]
-    pols = [p.strip() for p in args.policies.split(",") if p.strip()]
-    for o in obs:
-        if o not in OBSERVATIONS:
-            raise ValueError(f"observations must be among {list(OBSERVATIONS)}, got {o!r}")
-    for p in pols:
-        if p not in POLICIES:
-            raise ValueError(f"policies must be among {list(POLICIES)}, got {p!r}")
-    rows = compare(tasks, obs, pols, episodes=args.episodes, seed=args.seed, progress=not args.json)
-    png = None if args.no_plot else plot(rows, args.out)
-    if args.json:
-        slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
-        json.dump({"rows": slim, "plot": str(png) if png else None}, sys.stdout)
-        sys.stdout.write("\n")
-        return 0
-    print(
-        f"{args.episodes} episodes per row, seeds {args.seed}..{args.seed + args.episodes - 1}; "
-        "mean [95% interval]"
-    )
-    print(format_table(rows))
-    if png:
-        print(f"plot: {png}")
-    return 0
-
-
-def add_parser(subparsers: Any) -> None:
-    """Register ``compare`` on the ``sensorless-push`` sub-command parsers."""
-    p = subparsers.add_parser(
-        "compare", help="analytic planners vs shipped learned agents vs random, with a plot"
-    )
-    p.add_argument("--episodes", type=int, default=20, help="episodes per task and policy")
-    p.add_argument("--seed", type=int, default=0, help="first episode seed")
-    p.add_argument("--tasks", default=",".join(TASKS), help=f"comma list of {list(TASKS)}")
-    p.add_argument("--observations", default=",".join(OBSERVATIONS), help="belief,true")
-    p.add_argument("--policies", default=",".join(POLICIES), help=f"comma list of {list(POLICIES)}")
-    p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
-    p.add_argument("--no-plot", action="store_true")
-    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    p.set_defaults(func=cmd_compare)

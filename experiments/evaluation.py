@@ -127,3 +127,33 @@ def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
         1e3 * sum(r.decision_s for r in results) / max(sum(r.pushes for r in results), 1)
     )
     return out
+
+
+def evaluate_spec(
+    name: str,
+    spec: Any,
+    task: dict[str, Any] | None = None,
+    *,
+    episodes: int = 20,
+    seed: int = 0,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """``sensorless-push evaluate``'s document for the registry entry ``spec`` of policy
+    ``name`` on ``task`` (gym.make keywords): ``policy``, ``task`` (the env keywords, a model
+    object as belief omitted), ``episodes`` (seed and :data:`METRICS` of each) and ``summary``."""
+    env_kwargs = spec.env_kwargs(**(task or {}))
+    results = evaluate(
+        lambda env: spec.build(env.unwrapped.task),
+        env_kwargs,
+        episodes=episodes,
+        seed=seed,
+        progress=progress,
+        desc=name,
+    )
+    shown = {k: v for k, v in env_kwargs.items() if k != "belief_model" or isinstance(v, str)}
+    return {
+        "policy": name,
+        "task": shown,
+        "episodes": [{k: r.metrics()[k] for k in ("seed", *METRICS)} for r in results],
+        "summary": summarize(results),
+    }

@@ -1,0 +1,64 @@
+"""``sensorless-push compare``: analytic planners vs shipped learned agents vs random."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from experiments.compare import (
+    OBSERVATIONS,
+    POLICIES,
+    TASKS,
+    check_names,
+    compare,
+    format_table,
+    missing_extras,
+    plot,
+)
+from sensorless_push.commands._common import MissingExtra
+
+
+def _list(value: str) -> list[str]:
+    return [v.strip() for v in value.split(",") if v.strip()]
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``compare``."""
+    p = subparsers.add_parser(
+        "compare", help="analytic planners vs shipped learned agents vs random, with a plot"
+    )
+    p.add_argument("--episodes", type=int, default=20, help="episodes per task and policy")
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--tasks", default=",".join(TASKS), help=f"comma list of {list(TASKS)}")
+    p.add_argument("--observations", default=",".join(OBSERVATIONS), help="belief,true")
+    p.add_argument("--policies", default=",".join(POLICIES), help=f"comma list of {list(POLICIES)}")
+    p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
+    p.add_argument("--no-plot", action="store_true")
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the comparison; print the table (or JSON) and write the plot."""
+    tasks, obs, pols = _list(args.tasks), _list(args.observations), _list(args.policies)
+    check_names(obs, pols)
+    for extra in missing_extras(pols):
+        raise MissingExtra("sensorless-push compare", extra)
+    rows = compare(tasks, obs, pols, episodes=args.episodes, seed=args.seed, progress=not args.json)
+    png = None if args.no_plot else plot(rows, args.out)
+    if args.json:
+        slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
+        json.dump({"rows": slim, "plot": str(png) if png else None}, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    print(
+        f"{args.episodes} episodes per row, seeds {args.seed}..{args.seed + args.episodes - 1}; "
+        "mean [95% interval]"
+    )
+    print(format_table(rows))
+    if png:
+        print(f"plot: {png}")
+    return 0

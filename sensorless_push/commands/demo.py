@@ -1,0 +1,28 @@
+"""``sensorless-push demo``: the paper's planner on the default task, with a plot."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from experiments.demo import demo
+from sensorless_push.commands._common import add_task_options, task_kwargs
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``demo``."""
+    p = subparsers.add_parser("demo", help="the paper's planner on the default task, with a plot")
+    p.add_argument("--out", default="out", help="folder for demo.png (default ./out)")
+    add_task_options(p)
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the demo episode and print its numbers."""
+    res, png = demo(args.out, seed=args.seed, **task_kwargs(args))
+    print(
+        f"demo: {res.pushes} pushes, final error {res.final_error_m:.3f} m, mean lateral error "
+        f"{res.mean_lateral_error_m:.3f} m, {res.wall_s:.2f} s wall; plot: {png}"
+    )
+    return 0

@@ -1,0 +1,66 @@
+"""``sensorless-push evaluate``: a named policy (or a model.zip) for several seeded episodes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+from baselines import registry
+from experiments.evaluation import SUCCESS_M, evaluate_spec
+from sensorless_push.commands._common import MissingExtra, add_task_options, task_kwargs
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``evaluate``."""
+    p = subparsers.add_parser("evaluate", help="run a policy for several seeded episodes")
+    p.add_argument(
+        "--policy",
+        required=True,
+        help=f"one of {', '.join(registry.names())}, or a model.zip path",
+    )
+    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    add_task_options(p)
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Evaluate ``args.policy`` and print a table, or the JSON document with ``--json``."""
+    spec = registry.make(args.policy)
+    if not spec.installed:
+        raise MissingExtra(f"sensorless-push evaluate --policy {args.policy}", spec.extra)
+    doc = evaluate_spec(
+        args.policy,
+        spec,
+        task_kwargs(args),
+        episodes=args.episodes,
+        seed=args.seed,
+        progress=not args.json,
+    )
+    if args.json:
+        json.dump(doc, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    print(f"policy {args.policy}, task {doc['task']}")
+    print(f"{'seed':>5} {'pushes':>6} {'final m':>8} {'mean lat m':>10} {'max lat m':>9} term")
+    for e in doc["episodes"]:
+        print(
+            f"{e['seed']:>5} {e['pushes']:>6} {e['final_error_m']:>8.3f} "
+            f"{e['mean_lateral_error_m']:>10.3f} {e['max_lateral_error_m']:>9.3f} "
+            f"{'yes' if e['terminated'] else 'no'}"
+        )
+    s = doc["summary"]
+    print(
+        f"mean  {s['pushes']:>6.1f} {s['final_error_m']:>8.3f} {s['mean_lateral_error_m']:>10.3f} "
+        f"{s['max_lateral_error_m']:>9.3f} {s['terminated']:.0%}"
+    )
+    print(
+        f"final error median {s['final_error_median_m']:.3f} m, p90 {s['final_error_p90_m']:.3f} m,"
+        f" success (<= {SUCCESS_M:g} m) {s['success_rate']:.0%}, "
+        f"{s['decision_ms']:.2f} ms per decision"
+    )
+    return 0
