@@ -252,6 +252,7 @@ def _stick_rate(cells: FrictionGrid, contact: np.ndarray, u: np.ndarray, w0: flo
     w = w0
     g, dg = g_and_dg(w)
     lo, hi = -math.inf, math.inf
+    dx_old = math.inf  # the step before last: a Newton step must be at most half of it
     for _ in range(_MAX_NEWTON):
         if abs(g) <= _TOL * scale:
             return w
@@ -260,15 +261,15 @@ def _stick_rate(cells: FrictionGrid, contact: np.ndarray, u: np.ndarray, w0: flo
         else:
             lo = w
         w_new = w - g / dg if dg > 0 else math.nan
-        if not lo < w_new < hi:  # Newton left the bracket: bisect, or expand towards the root
-            if math.isfinite(lo) and math.isfinite(hi):
+        if math.isfinite(lo) and math.isfinite(hi):
+            if hi - lo <= 1e-14 * max(1.0, abs(w)):  # the root is a jump of dD/dw: a kink,
+                return 0.5 * (lo + hi)  # the ICR on a cell (coarse grids)
+            if not lo < w_new < hi or abs(w_new - w) > 0.5 * dx_old:  # slow or out: bisect
                 w_new = 0.5 * (lo + hi)
-            else:
-                span = max(abs(w), 1.0 / math.sqrt(float(weights @ b)))
-                w_new = w - 2.0 * span if g > 0 else w + 2.0 * span
-        if hi - lo <= 1e-15 * max(1.0, abs(w)):
-            return w
-        w = w_new
+        elif not lo < w_new < hi:  # expand towards the root
+            span = max(abs(w), 1.0 / math.sqrt(float(weights @ b)))
+            w_new = w - 2.0 * span if g > 0 else w + 2.0 * span
+        dx_old, w = abs(w_new - w) if math.isfinite(lo + hi) else math.inf, w_new
         g, dg = g_and_dg(w)
     raise RuntimeError(f"sticking solve did not converge (residual {g:.3g} of {scale:.3g})")
 
