@@ -139,9 +139,10 @@ class ParticlePlanner:
         cls, task: Task, model: Any, settings: ParticleSettings | None = None
     ) -> ParticlePlanner:
         """A planner for ``task`` (shape, path, step, start noise, pusher) predicting with
-        ``model``; it foresees the episode's end with the task's belief model (the env's)."""
-        if task.transit != "teleport":
-            raise ValueError(f"ParticlePlanner supports transit='teleport', got {task.transit!r}")
+        ``model``; it foresees the episode's end with the task's belief model (the env's).
+
+        Any transit: with ``"unicycle"`` the robot drives to the same pusher line and pushes the
+        same stroke past first contact, so the planner's model of the push holds unchanged."""
         return cls(
             task.polygon,
             task.path,

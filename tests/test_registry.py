@@ -35,16 +35,43 @@ def test_every_policy_is_named_once():
         registry.register(registry.PolicySpec("robust", "again", build=lambda task: None))
 
 
+class Forbidden:
+    """Stands in for a piece of the true state: any use of it fails the test."""
+
+    def __init__(self, what):
+        self.what = what
+
+    def __getattr__(self, name):
+        raise AssertionError(f"the policy read {self.what}.{name}")
+
+    def __getitem__(self, key):
+        raise AssertionError(f"the policy read {self.what}[{key!r}]")
+
+
+TRUE_STATE = ("world", "world_truth", "_history", "_floor_patches")  # the env's, never the robot's
+
+
 @pytest.mark.parametrize("name", PLANNERS + LEARNED)
-def test_every_name_builds_a_policy_with_a_valid_action_on_its_env(name):
+def test_every_name_builds_a_sensorless_policy_with_valid_actions(name):
+    """Each policy acts on its env with every true-state attribute of the env poisoned."""
     spec = registry.make(name)
     if not spec.installed:
         pytest.skip(f"needs the {spec.extra!r} extra")
     env = gym.make(push_env.ENV_ID, **spec.env_kwargs(shape="box"))
-    policy = spec.build(env.unwrapped.task)
+    base = env.unwrapped
+    policy = spec.build(base.task)
     obs, _ = env.reset(seed=0)
+    start = np.ones(1, dtype=bool)
     for _ in range(2):
-        action, _ = policy.predict(obs, episode_start=np.ones(1, dtype=bool), deterministic=True)
+        saved = {k: getattr(base, k) for k in TRUE_STATE}
+        for k in TRUE_STATE:
+            setattr(base, k, Forbidden(k))
+        try:
+            action, _ = policy.predict(obs, episode_start=start, deterministic=True)
+        finally:
+            for k, v in saved.items():
+                setattr(base, k, v)
+        start = np.zeros(1, dtype=bool)
         assert env.action_space.contains(np.asarray(action, dtype=env.action_space.dtype)), action
         obs, *_ = env.step(action)
 

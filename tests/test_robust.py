@@ -93,6 +93,14 @@ def test_planner_never_reads_the_world(box_model, monkeypatch):
         obs, *_ = env.step(action)
 
 
+def test_robust_plans_with_unicycle_transit(box_model):
+    """Issue 10: the particle planners run with transit='unicycle' (measured seed 0: 44 pushes,
+    final error 0.030 m; teleport transit gets 0.017 m on the 20 pinned seeds)."""
+    env = _env(box_model, transit="unicycle")
+    res = run_episode(env, _robust(env, box_model), seed=0)
+    assert res.terminated and res.final_error_m < 0.06, res.final_error_m
+
+
 def test_planner_is_deterministic_and_resets_on_episode_start(box_model):
     env = _env(box_model)
     planner = _robust(env, box_model, n_particles=16, n_contacts=60)
