@@ -371,12 +371,3 @@ def _twist(
     if away.any():
         vx, vy, w = (np.where(away, 0.0, v) for v in (vx, vy, w))
     return vx, vy, w
-
-
-def __getattr__(name: str) -> Any:
-    """``TabulatedModel`` moved to :mod:`.table`; served here for callers not yet moved."""
-    if name == "TabulatedModel":
-        from push_env.mechanics.models.table import TabulatedModel
-
-        return TabulatedModel
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
