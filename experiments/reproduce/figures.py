@@ -30,6 +30,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+Panel = tuple[Outcome, str, str]  # an episode, its shape name and the panel's title
+
 
 def _new_figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure, np.ndarray]:
     from matplotlib.figure import Figure
@@ -68,9 +70,7 @@ def _figure_legend(fig: Figure, ax: Axes, ncol: int | None = None) -> None:
     fig.legend(handles, labels, loc="outside lower center", ncol=ncol, frameon=False)
 
 
-def episode_grid(
-    panels: Sequence[Sequence[tuple[Outcome, str, str]]], out: FsPath, suptitle: str
-) -> None:
+def episode_grid(panels: Sequence[Sequence[Panel]], out: FsPath, suptitle: str) -> None:
     """A grid of episode panels, ``panels[row][col] = (outcome, shape, title)``."""
     rows, cols = len(panels), len(panels[0])
     fig, axes = _new_figure(rows, cols, (6.0 * cols, 2.9 * rows + 0.8))
@@ -113,54 +113,40 @@ def write_figures(
         spec = next(s for s in groups[f"{name}/{model}"] if s.seed == first)
         return results[spec]
 
-    def title(o: Outcome, what: str, model: str, paper: str = "") -> str:
+    def panel(group: str, model: str, shape: str, what: str, paper: str = "") -> Panel:
+        o = ep(group, model)
         t = f"{what}, {PLANNER_LABELS[model]}: {o.pushes} pushes, error {o.final_error_m:.2f} m"
-        return t + (f" (paper {paper})" if paper else "")
+        return o, shape, t + (f" (paper {paper})" if paper else "")
 
-    names = []
-    panels = [
-        [
-            (
-                ep(f"step/{step}", m),
-                "box",
-                title(
-                    ep(f"step/{step}", m),
-                    f"step {step:g} m",
-                    m,
-                    f"{PAPER_FIG7[step][0]}: {PAPER_FIG7[step][1]}",
-                ),
-            )
-            for m in PLANNERS
-        ]
-        for step in STEP_SIZES
-    ]
-    episode_grid(panels, out / "step_sizes.png", f"Step sizes, box on the S-curve (seed {first})")
-    names.append("step_sizes.png")
-    panels = [
-        [
-            (
-                ep(f"object/{shape}", m),
-                shape,
-                title(
-                    ep(f"object/{shape}", m),
-                    shape,
-                    m,
-                    f"{PAPER_FIG8[shape][0]}: {PAPER_FIG8[shape][1]}",
-                ),
-            )
-            for m in PLANNERS
-        ]
-        for shape in OBJECTS
-    ]
-    episode_grid(panels, out / "objects.png", f"Objects at step {OBJECT_STEP:g} m (seed {first})")
-    names.append("objects.png")
-    panels = [
-        [(ep("literal", m), "box", title(ep("literal", m), LITERAL_CRITERION, m))] for m in PLANNERS
-    ]
-    episode_grid(
-        panels, out / "literal_criterion.png", f"The paper's literal criterion (seed {first})"
-    )
-    names.append("literal_criterion.png")
+    def fig(value: tuple[str, int]) -> str:
+        return f"{value[0]}: {value[1]}"
+
+    grids = {
+        "step_sizes.png": (
+            [
+                [
+                    panel(f"step/{v}", m, "box", f"step {v:g} m", fig(PAPER_FIG7[v]))
+                    for m in PLANNERS
+                ]
+                for v in STEP_SIZES
+            ],
+            f"Step sizes, box on the S-curve (seed {first})",
+        ),
+        "objects.png": (
+            [
+                [panel(f"object/{v}", m, v, v, fig(PAPER_FIG8[v])) for m in PLANNERS]
+                for v in OBJECTS
+            ],
+            f"Objects at step {OBJECT_STEP:g} m (seed {first})",
+        ),
+        "literal_criterion.png": (
+            [[panel("literal", m, "box", LITERAL_CRITERION)] for m in PLANNERS],
+            f"The paper's literal criterion (seed {first})",
+        ),
+    }
+    for name, (panels, suptitle) in grids.items():
+        episode_grid(panels, out / name, suptitle)
+    names = list(grids)
     return names + write_sweep_figures(out, rep, plan.episodes)
 
 
