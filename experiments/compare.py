@@ -31,11 +31,24 @@ METRICS = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "push
 
 @dataclass(frozen=True)
 class Task:
-    """A comparison task: shape, and believed start poses (the rest is the default task)."""
+    """A comparison task: shape, path and believed start poses (the rest is the default task).
+
+    ``shape`` and ``path`` are names or, for a custom task, vertices and waypoints [m]."""
 
     name: str
-    shape: str = "box"
+    shape: Any = "box"  # a name or a list of (x, y) vertices
     start: StartPoses = field(default_factory=StartPoses)
+    path: Any = "s_curve"  # a name or a list of (x, y) waypoints
+
+    @classmethod
+    def custom(cls, shape: Any = None, path: Any = None) -> Task:
+        """The task ``custom``: a shape and/or path given as names or point lists (passed to
+        gym.make as they are, so its validation and errors apply)."""
+        return cls(
+            "custom",
+            shape="box" if shape is None else shape,
+            path="s_curve" if path is None else path,
+        )
 
 
 TASKS: dict[str, Task] = {
@@ -46,7 +59,7 @@ TASKS: dict[str, Task] = {
 }
 
 
-def learned_agent_for(shape: str, observation: str) -> str | None:
+def learned_agent_for(shape: Any, observation: str) -> str | None:
     """The shipped agent to run on ``shape`` with ``observation`` (None if there is none)."""
     fits = []
     for name in pretrained.available():
@@ -56,7 +69,7 @@ def learned_agent_for(shape: str, observation: str) -> str | None:
     return min(fits)[1] if fits else None
 
 
-def cell_policy(policy: str, shape: str, observation: str) -> tuple[str, PolicySpec] | None:
+def cell_policy(policy: str, shape: Any, observation: str) -> tuple[str, PolicySpec] | None:
     """(label, registry entry) of a comparison policy on a task; ``learned`` is the shipped agent
     for that shape and observation (None if there is none)."""
     if policy not in POLICIES:
@@ -103,7 +116,8 @@ def run_cell(
     if cell is None:
         return None
     label, spec = cell
-    env = gym.make(push_env.ENV_ID, **spec.env_kwargs(shape=task.shape, observation=observation))
+    kw = spec.env_kwargs(shape=task.shape, path=task.path, observation=observation)
+    env = gym.make(push_env.ENV_ID, **kw)
     t = env.unwrapped.task
     pol = spec.build(t)
     t0 = time.perf_counter()
@@ -136,12 +150,13 @@ def run_cell(
             "final_error_m": first.final_error_m,
             "true_xy": first.true_poses[:, :2].tolist(),
             "belief_xy": first.belief_poses[:, :2].tolist(),
+            "path_xy": t.path.waypoints.tolist(),
         },
     }
 
 
 def compare(
-    tasks: Sequence[str] = tuple(TASKS),
+    tasks: Sequence[str | Task] = tuple(TASKS),
     observations: Sequence[str] = OBSERVATIONS,
     policies: Sequence[str] = POLICIES,
     *,
@@ -149,15 +164,18 @@ def compare(
     seed: int = 0,
     progress: bool = True,
 ) -> list[dict[str, Any]]:
-    """Every cell of tasks x observations x policies (learned cells without an agent skipped)."""
-    rows = []
-    cells = [(t, o, p) for t in tasks for o in observations for p in policies]
-    for k, (t, o, p) in enumerate(cells):
-        if t not in TASKS:
+    """Every cell of tasks (names of ``TASKS``, or :class:`Task` objects) x observations x
+    policies (learned cells without an agent skipped)."""
+    for t in tasks:
+        if not isinstance(t, Task) and t not in TASKS:
             raise ValueError(f"unknown task {t!r}; known: {list(TASKS)}")
+    chosen = [t if isinstance(t, Task) else TASKS[t] for t in tasks]
+    rows = []
+    cells = [(t, o, p) for t in chosen for o in observations for p in policies]
+    for k, (t, o, p) in enumerate(cells):
         if progress:
-            print(f"[{k + 1}/{len(cells)}] {t} / {o} / {p}", file=sys.stderr, flush=True)
-        row = run_cell(TASKS[t], o, p, episodes, seed)
+            print(f"[{k + 1}/{len(cells)}] {t.name} / {o} / {p}", file=sys.stderr, flush=True)
+        row = run_cell(t, o, p, episodes, seed)
         if row is not None:
             rows.append(row)
     return rows
@@ -188,13 +206,12 @@ def format_table(rows: Sequence[dict[str, Any]]) -> str:
 
 def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
     """Bars (mean final and mean lateral error with 95% intervals) per task and observation,
-    and the true CoM path of the first episode of each policy on the default task."""
+    and the true CoM path of the first episode of each policy on the default task (or on the
+    first task, without it)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    import push_env.mechanics.paths as P
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -227,12 +244,13 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
         ax.grid(axis="y", alpha=0.3)
         if col == 0:
             fig.legend(*ax.get_legend_handles_labels(), loc="upper center", ncol=len(pols))
-    path = P.make_path("s_curve").waypoints
+    shown = "default" if any(r["task"] == "default" for r in rows) else rows[0]["task"]
+    path = np.asarray(next(r for r in rows if r["task"] == shown)["example"]["path_xy"])
     for col, obs in enumerate(OBSERVATIONS):
         ax = fig.add_subplot(grid[1, col])
         ax.plot(path[:, 0], path[:, 1], color="0.6", lw=6, alpha=0.5, label="path")
         for r in rows:
-            if r["task"] != "default" or r["observation"] != obs:
+            if r["task"] != shown or r["observation"] != obs:
                 continue
             xy = np.asarray(r["example"]["true_xy"])
             ax.plot(
@@ -247,7 +265,7 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
         ax.set_xlim(path[:, 0].min() - 1.5, path[:, 0].max() + 1.5)
         ax.set_ylim(path[:, 1].min() - 1.5, path[:, 1].max() + 1.5)
         ax.set_title(
-            f"default task, observation={obs}: true CoM, episode seed {rows[0]['seeds'][0]}"
+            f"{shown} task, observation={obs}: true CoM, episode seed {rows[0]['seeds'][0]}"
         )
         ax.legend(fontsize=7, loc="best")
     fig.tight_layout(rect=(0, 0, 1, 0.96))

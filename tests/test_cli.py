@@ -82,6 +82,22 @@ def test_a_bad_custom_shape_gets_gym_makes_error(capsys):
     assert capsys.readouterr().err.strip() == f"sensorless-push: error: {direct.value}"
 
 
+def test_compare_custom_shape_and_path_as_json(capsys, tmp_path):
+    shape, path = [[0, 0], [0.8, 0], [0.8, 0.3]], [[0, 0], [2, 1]]
+    argv = ["compare", "--episodes", "1", "--observations", "true", "--policies", "analytic",
+            "--shape", json.dumps(shape), "--path", json.dumps(path), "--json",
+            "--out", str(tmp_path / "c.png")]  # fmt: skip
+    assert cli.main(argv) == 0
+    (row,) = json.loads(capsys.readouterr().out)["rows"]
+    assert (row["task"], row["shape"], row["policy"]) == ("custom", shape, "analytic")
+    assert (tmp_path / "c.png").stat().st_size > 10_000
+    bad = [[0, 0], [0.8, 0]]
+    with pytest.raises(ValueError) as direct:
+        gym.make(push_env.ENV_ID, shape=bad)
+    assert cli.main(["compare", "--episodes", "1", "--shape", str(bad), "--no-plot", "--json"]) == 2
+    assert capsys.readouterr().err.strip() == f"sensorless-push: error: {direct.value}"
+
+
 def test_malformed_json_is_an_argument_error(capsys):
     with pytest.raises(SystemExit) as exc:
         cli.main(["evaluate", "--policy", "analytic", "--path", "[[0, 0], [2"])

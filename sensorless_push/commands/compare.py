@@ -11,13 +11,14 @@ from experiments.compare import (
     OBSERVATIONS,
     POLICIES,
     TASKS,
+    Task,
     check_names,
     compare,
     format_table,
     missing_extras,
     plot,
 )
-from sensorless_push.commands._common import MissingExtra
+from sensorless_push.commands._common import MissingExtra, name_or_json
 
 
 def _list(value: str) -> list[str]:
@@ -32,6 +33,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=20, help="episodes per task and policy")
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--tasks", default=",".join(TASKS), help=f"comma list of {list(TASKS)}")
+    for option, what in (("shape", "vertices"), ("path", "waypoints")):
+        p.add_argument(
+            f"--{option}",
+            type=name_or_json,
+            default=None,
+            help=f"a custom task instead of --tasks: {option} name or {what} as JSON",
+        )
     p.add_argument("--observations", default=",".join(OBSERVATIONS), help="belief,true")
     p.add_argument("--policies", default=",".join(POLICIES), help=f"comma list of {list(POLICIES)}")
     p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
@@ -43,7 +51,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Run the comparison; print the table (or JSON) and write the plot."""
-    tasks, obs, pols = _list(args.tasks), _list(args.observations), _list(args.policies)
+    tasks: list[str | Task] = _list(args.tasks)
+    if args.shape is not None or args.path is not None:
+        tasks = [Task.custom(args.shape, args.path)]
+    obs, pols = _list(args.observations), _list(args.policies)
     check_names(obs, pols)
     for extra in missing_extras(pols):
         raise MissingExtra("sensorless-push compare", extra)
