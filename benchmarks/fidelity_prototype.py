@@ -19,7 +19,22 @@ The object's main body keeps the rest of the mass, with its moment reduced so th
 composite body has the true mass, centre of mass and moment: the dynamics (the slide after
 the push) stay real.
 
-    python benchmarks/fidelity.py --worlds pymunk@0.02 cellbody@0.02 cellbody@0.2
+Measured (issue 11's table, 252 pushes: box, triangle, Z; offsets 0-0.3 m; mu_c 0.2, 0.35,
+0.8; strokes 0.1-0.4 m; at 0.02 m/s; worst case over the table; pushes per CPU second of
+bench_env's random-policy env loop, the shipped world 869 in the same run):
+
+| world | rotation | lateral | forward | pushes/s |
+|---|---|---|---|---|
+| shipped (K^-1 v joints, 16 cells) | 121 % | 121 % | 30.3 mm | 869 |
+| cell16 (16 cells, 120 Hz) | 4.9 % | 19.5 % | 5.2 mm | 684 |
+| cell36h60 (36 cells, 60 Hz) | 2.1 % | 3.3 % | 2.6 mm | 641 |
+| cell64h60 (64 cells, 60 Hz) | 1.1 % | 2.6 % | 1.5 mm | 395 |
+
+What is left at quasi-static speed is the quadrature of the pressure by point cells (the
+reference solved on the same cells agrees with the world to ~0.1 %), worst on 0.4 m pushes
+that turn the triangle ~47 degrees.
+
+    python benchmarks/fidelity.py --worlds pymunk@0.02 cell36h60@0.02 cell36h60@0.2
     python benchmarks/fidelity_prototype.py [--speed]   # the K-law check and pushes/s
 """
 
@@ -34,6 +49,7 @@ import numpy as np
 import pymunk
 from scipy.optimize import brentq
 
+from push_env.constants import GRAVITY
 from push_env.mechanics.quasistatic import contact_on_outline, sweep_to_contact
 from push_env.world import PushWorld, WorldParams
 
@@ -42,8 +58,8 @@ try:
 except ImportError:  # before the move into push_env/mechanics
     from push_env.geometry import Polygon, make_shape
 
-CELL_MASS_SHARE = 0.5  # [-] share of the object's mass carried by the cell bodies (tuned here)
-CELLS = 16  # [-] friction cells (the world's MIN_FRICTION_CELLS)
+CELL_MASS_SHARE = 0.5  # [-] share of the object's mass on the cell bodies (not tuned: it must
+# leave the main body a positive moment; the floor joints' effective mass is the cells' own)
 
 
 class CellBodyWorld(PushWorld):
@@ -69,7 +85,7 @@ class CellBodyWorld(PushWorld):
         if body.moment <= 0:
             raise ValueError(f"mass_share {mass_share} leaves the main body no moment")
         self.cells, self.joints, pins = [], [], []
-        force = p.floor_friction * p.mass * 9.81 * weights
+        force = p.floor_friction * p.mass * GRAVITY * weights
         for anchor, w, f in zip(anchors, weights, force, strict=True):
             cell = pymunk.Body(p.mass * mass_share * w, math.inf)
             pin = pymunk.PivotJoint(body, cell, (float(anchor[0]), float(anchor[1])), (0, 0))
@@ -195,13 +211,13 @@ def pushes_per_second(factory, n: int = 300, seed: int = 0) -> float:
     params = WorldParams()
     world = factory(poly, params)
     s_all = rng.uniform(0, 1, n)
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: robust to other jobs on the machine
     for s in s_all:
         world.set_pose(np.zeros(3))
         point, normal, _ = poly.point_at(s)
         start = point - normal * (params.pusher_radius + params.approach_gap)
         world.push(start, normal, 0.18)
-    return n / (time.perf_counter() - t0)
+    return n / (time.process_time() - t0)
 
 
 def bench_env(factory, pushes: int) -> float:
@@ -214,7 +230,11 @@ def bench_env(factory, pushes: int) -> float:
     plain = E.PushWorld
     E.PushWorld = lambda poly, params, com_offset=None: factory(poly, params)
     try:
-        return B.bench_push_env(pushes)["pushes_per_s"]
+        cpu = time.process_time()
+        B.bench_push_env(pushes)
+        # CPU time of this process, not wall time: other jobs on a shared machine inflate
+        # the wall time (bench_env.py's own figure) but not this
+        return pushes / (time.process_time() - cpu)
     finally:
         E.PushWorld = plain
 
@@ -230,15 +250,15 @@ def main() -> None:
         for row in k_law_table():
             print("| {} | {:.2f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} |".format(*row))
     models = {"pymunk": lambda poly, params: PushWorld(poly, params), **MODELS}
-    print("| world | world.push only [pushes/s] | env, bench_env [pushes/s] | env / shipped |")
+    print(
+        "| world | world.push only [pushes/CPU s] | env, bench_env [pushes/CPU s] | env / shipped |"
+    )
     print("|---|---|---|---|")
-    base = None
     for name, factory in models.items():  # interleaved with the shipped world: a loaded
         ref = bench_env(models["pymunk"], args.pushes)  # machine scales both alike
         env = bench_env(factory, args.pushes)
-        base = ref
         print(
-            f"| {name} | {pushes_per_second(factory):.0f} | {env:.0f} | {env / base:.2f} |",
+            f"| {name} | {pushes_per_second(factory):.0f} | {env:.0f} | {env / ref:.2f} |",
             flush=True,
         )
 

@@ -51,8 +51,9 @@ __all__ = [
     "sweep_to_contact",
 ]
 
-DEFAULT_GRID = 200  # [-] cells across the longer side of the bounding box: issue 11's grid
-DEFAULT_SUBSTEP = 2e-3  # [m] pusher travel per substep: within 1e-4 deg of 0.5 mm (module tests)
+DEFAULT_GRID = 200  # [-] cells across the bounding box's longer side: issue 11's grid; a
+# 0.18 m box push moves < 2e-4 deg from 200 to 400 cells (tests/test_quasistatic.py)
+DEFAULT_SUBSTEP = 2e-3  # [m] pusher travel per substep: within 1e-4 deg of 0.5 mm (midpoint rule)
 SUPERSAMPLE = 4  # [-] point-in-polygon samples per cell side for the boundary cells' share
 _EPS_SPEED = 1e-12  # [-] regularization of |v_i| (per unit pusher speed) in the Newton solves
 _TOL = 1e-12  # [-] relative residual of the moment balance, sticking solve (1-D, cheap)
