@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -13,8 +12,9 @@ from push_env.mechanics.actions import ActionCodec
 from push_env.mechanics.geometry import Polygon, rotate_vectors, to_local, to_world
 from push_env.mechanics.models import PushModel
 from push_env.mechanics.paths import Path
-from push_env.mechanics.transit import UnicycleParams, reference_trajectory, shortest_path_around
+from push_env.randomize import draw_world, perturb_push
 from push_env.tasks import Task
+from push_env.unicycle import UnicyclePush
 from push_env.world import PushResult, PushWorld, WorldParams
 
 RENDER_PAD = 0.8  # [m] margin around the path in rendered frames
@@ -110,9 +110,7 @@ class SensorlessPushEnv(gym.Env):
         self.observation_space = self.task.observation_space
         self._lookahead = np.asarray(cfg.lookahead, dtype=float)
         self._bound_radius = float(np.max(np.hypot(*self.polygon.vertices.T)))
-        r = self.world_params.pusher_radius
-        self._safety_local = self.polygon.outline(r + cfg.safety_margin)
-        self._unicycle = UnicycleParams()
+        self._unicycle = UnicyclePush(self.polygon, self.world_params, cfg.safety_margin)
         self._reachable_cache: dict[float, bool] = {}
         self.world: PushWorld | None = None
         self._viewer = None
@@ -170,108 +168,21 @@ class SensorlessPushEnv(gym.Env):
         assert self.world is not None, "call reset() first"
         return self.world.pose
 
-    def _clear_point(self, pose: np.ndarray, point: np.ndarray, outward: np.ndarray) -> np.ndarray:
-        """First point from ``point`` along ``outward`` where the robot disc keeps the safety
-        margin from the object believed at ``pose``."""
-        need = self.world_params.pusher_radius + self.config.safety_margin
-        steps = np.arange(0.0, 2.0 + 1e-9, 0.01)[:, None]  # [m] 1 cm resolution
-        candidates = point + steps * outward
-        dist = self.polygon.distance(to_local(pose, candidates))
-        ok = np.flatnonzero(dist >= need - 1e-6)
-        return candidates[ok[0] if len(ok) else -1] + 1e-6 * outward
-
-    def _unicycle_push(
-        self, contact: np.ndarray, normal: np.ndarray, length: float, predicted: np.ndarray
-    ) -> PushResult:
-        """Transit around the believed safety margin, approach along the normal, push, back off.
-
-        The robot plans with its belief: the safety polygon is the believed outline grown by
-        the pusher radius plus ``safety_margin``; the shortest path around it (a visibility
-        graph) leads to where the contact's normal line leaves the margin. Then it pushes along
-        the normal until ``length`` past first contact (its bumper), and backs off until clear
-        of the margin around ``predicted``, the pose its model predicts after the push.
-        """
-        world, p, _cfg = self.world, self.world_params, self.config
-        belief = self.belief_pose
-        pose0 = world.pose
-        safety = to_world(belief, self._safety_local)
-        goal = self._clear_point(belief, contact - normal * p.pusher_radius, -normal)
-        robot = world.robot_state
-        heading = float(np.arctan2(normal[1], normal[0]))
-        waypoints = shortest_path_around(safety, robot[:2], goal)
-        ref = reference_trajectory(
-            waypoints, self._unicycle.cruise_speed, p.dt, heading, initial_heading=robot[2]
-        )
-        transit_states, transit_contact = world.drive(ref, self._unicycle)
-        start = world.robot_state
-        reach = float(np.hypot(*(goal - contact))) + p.approach_gap + 2 * length
-        touch = world.sweep_distance(start[:2], normal, reach)
-        travel = reach - length if touch is None else touch + length
-        end = start[:2] + normal * travel
-        ref = reference_trajectory(
-            np.array([start[:2], end]), p.push_speed, p.dt, initial_heading=heading
-        )
-        push_states, _ = world.drive(ref, self._unicycle)
-        back_to = self._clear_point(predicted, world.robot_state[:2], -normal)
-        ref = _reverse_reference(world.robot_state[:2], back_to, heading, p.push_speed, p.dt)
-        back_states, _ = world.drive(ref, self._unicycle)
-        settle = world.settle()
-        substeps = len(transit_states) + len(push_states) + len(back_states) + settle
-        path = np.concatenate([transit_states, push_states, back_states])[:, :2]
-        return PushResult(
-            pose_before=pose0,
-            pose_after=world.pose,
-            pusher_start=start[:2],
-            pusher_end=push_states[-1, :2],
-            touched=touch is not None,
-            overlap=False,
-            missed=touch is None,
-            travel=travel,
-            pushed=length if touch is not None else 0.0,
-            substeps=substeps,
-            sim_time=substeps * p.dt,
-            robot_path=path,
-            transit_contact=transit_contact,
-        )
-
     def _make_world(self) -> PushWorld:
         """The world of this episode, with what ``randomize`` draws (always in the same order,
         from ``self.np_random``, so a seed fixes the world)."""
-        rnd = self.config.randomize
-        rng = self.np_random
-        params = self.world_params
-        changes: dict[str, float] = {}
-        for key in ("floor_friction", "contact_friction"):
-            if key in rnd:
-                v = rnd[key]
-                changes[key] = float(rng.uniform(*v)) if isinstance(v, tuple) else float(v)
-        if changes:
-            params = replace(params, **changes)
-        com = None
-        if rnd.get("com_offset"):
-            r = rnd["com_offset"] * np.sqrt(rng.uniform())
-            phi = rng.uniform(0, 2 * np.pi)
-            com = np.array([r * np.cos(phi), r * np.sin(phi)])
-        self._floor_patches = None
-        if "floor_patches" in rnd:
-            side, spread = rnd["floor_patches"]
-            # a floor of square patches over the task's area (path bounds plus 3 m)
-            lo = self.path.waypoints.min(axis=0) - 3.0
-            n = np.ceil((self.path.waypoints.max(axis=0) + 3.0 - lo) / side).astype(int)
-            mu = params.floor_friction * (1 + spread * rng.uniform(-1, 1, size=(n[0], n[1])))
-            self._floor_patches = (lo, side, mu)
-        world = PushWorld(self.polygon, params, com_offset=com)
-        self.world_truth = {**changes, "com_offset": com}
-        return world
+        draw = draw_world(
+            self.config.randomize, self.world_params, self.path.waypoints, self.np_random
+        )
+        self._floor_patches = draw.floor
+        self.world_truth = draw.truth
+        return PushWorld(self.polygon, draw.params, com_offset=draw.com_offset)
 
     def _update_floor(self) -> None:
         """Set each friction cell's coefficient to that of the floor patch under it."""
-        if self._floor_patches is None:
-            return
-        lo, side, mu = self._floor_patches
-        idx = np.floor((self.world.cell_positions() - lo) / side).astype(int)
-        idx = np.clip(idx, 0, np.array(mu.shape) - 1)
-        self.world.set_cell_friction(mu[idx[:, 0], idx[:, 1]])
+        if self._floor_patches is not None:
+            cells = self.world.cell_positions()
+            self.world.set_cell_friction(self._floor_patches.friction_at(cells))
 
     def _info(
         self,
@@ -357,20 +268,17 @@ class SensorlessPushEnv(gym.Env):
         reachable = self._is_reachable(s)
         result: PushResult | None = None
         if reachable:
-            n_world = rotate_vectors(belief[2], normal)
-            contact_exec = contact_world
-            rnd = cfg.randomize
-            if rnd.get("contact_noise"):  # the robot misses its contact along the edge
-                shift = rnd["contact_noise"] * self.np_random.normal()
-                contact_exec = contact_world + shift * np.array([n_world[1], -n_world[0]])
-            if rnd.get("push_angle_noise"):  # and its push direction
-                n_world = rotate_vectors(rnd["push_angle_noise"] * self.np_random.normal(), n_world)
+            contact_exec, n_world = perturb_push(
+                cfg.randomize, contact_world, rotate_vectors(belief[2], normal), self.np_random
+            )
             start = contact_exec - n_world * (
                 self.world_params.pusher_radius + self.world_params.approach_gap
             )
             predicted = np.asarray(self.model.predict(belief, point, normal, length))
             if cfg.transit == "unicycle":
-                result = self._unicycle_push(contact_exec, n_world, length, predicted)
+                result = self._unicycle.push(
+                    self.world, belief, predicted, contact_exec, n_world, length
+                )
             else:
                 result = self.world.push(start, n_world, length)
             self.belief_pose = predicted
@@ -463,18 +371,3 @@ def _pose_option(name: str, value: Any) -> np.ndarray:
     if pose.shape != (3,) or not np.all(np.isfinite(pose)):
         raise ValueError(f"options[{name!r}] must be a finite [x, y, theta], got {value!r}")
     return pose
-
-
-def _reverse_reference(
-    start: np.ndarray, end: np.ndarray, heading: float, speed: float, dt: float
-) -> np.ndarray:
-    """Reference rows [x, y, theta, v, w] for backing straight from ``start`` to ``end`` while
-    facing ``heading`` (the robot reverses away from the object it just pushed)."""
-    dist = float(np.hypot(*(end - start)))
-    n = max(1, int(np.ceil(dist / (speed * dt))))
-    k = np.arange(n + 1)[:, None] / n
-    ref = np.zeros((n + 1, 5))
-    ref[:, :2] = start + k * (end - start)
-    ref[:, 2] = heading
-    ref[:-1, 3] = -dist / (n * dt)
-    return ref

@@ -1,0 +1,92 @@
+"""What ``randomize`` draws: the world the robot does not know (keys: ``RANDOMIZE_KEYS``).
+
+Every draw comes from the env's ``np_random`` in a fixed order, so a seed fixes the world:
+at reset the friction coefficients, the centre-of-mass offset and the floor patches
+(:func:`draw_world`); at each push the executed contact's and direction's errors
+(:func:`perturb_push`). None of it reaches the robot's :class:`push_env.tasks.Task`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from push_env.mechanics.frames import rotate_vectors
+from push_env.world import WorldParams
+
+__all__ = ["FloorPatches", "WorldDraw", "draw_world", "perturb_push"]
+
+PATCH_BORDER = 3.0  # [m] floor patches cover the path's bounding box grown by this
+
+
+@dataclass(frozen=True)
+class FloorPatches:
+    """Square floor patches of side ``side`` [m] from ``origin`` [m], coefficients ``mu``."""
+
+    origin: np.ndarray
+    side: float
+    mu: np.ndarray  # (nx, ny) floor coefficients [-]
+
+    def friction_at(self, positions: np.ndarray) -> np.ndarray:
+        """Floor coefficient of the patch under each world point (N, 2) (edge patches beyond)."""
+        idx = np.floor((positions - self.origin) / self.side).astype(int)
+        idx = np.clip(idx, 0, np.array(self.mu.shape) - 1)
+        return self.mu[idx[:, 0], idx[:, 1]]
+
+
+@dataclass(frozen=True)
+class WorldDraw:
+    """One episode's world: its parameters, CoM offset [m] and floor; ``truth`` for ``info``."""
+
+    params: WorldParams
+    com_offset: np.ndarray | None
+    floor: FloorPatches | None
+    truth: dict[str, Any]
+
+
+def draw_world(
+    randomize: dict[str, Any],
+    nominal: WorldParams,
+    waypoints: np.ndarray,
+    rng: np.random.Generator,
+) -> WorldDraw:
+    """The world of an episode: ``nominal`` changed by what ``randomize`` draws from ``rng``."""
+    params = nominal
+    changes: dict[str, float] = {}
+    for key in ("floor_friction", "contact_friction"):
+        if key in randomize:
+            v = randomize[key]
+            changes[key] = float(rng.uniform(*v)) if isinstance(v, tuple) else float(v)
+    if changes:
+        params = replace(params, **changes)
+    com = None
+    if randomize.get("com_offset"):
+        r = randomize["com_offset"] * np.sqrt(rng.uniform())
+        phi = rng.uniform(0, 2 * np.pi)
+        com = np.array([r * np.cos(phi), r * np.sin(phi)])
+    floor = None
+    if "floor_patches" in randomize:
+        side, spread = randomize["floor_patches"]
+        lo = waypoints.min(axis=0) - PATCH_BORDER
+        n = np.ceil((waypoints.max(axis=0) + PATCH_BORDER - lo) / side).astype(int)
+        mu = params.floor_friction * (1 + spread * rng.uniform(-1, 1, size=(n[0], n[1])))
+        floor = FloorPatches(lo, side, mu)
+    return WorldDraw(params, com, floor, {**changes, "com_offset": com})
+
+
+def perturb_push(
+    randomize: dict[str, Any],
+    contact: np.ndarray,
+    normal: np.ndarray,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The executed contact and push direction (world frame): the planned ones with the
+    errors ``contact_noise`` (along the edge) and ``push_angle_noise`` draw, in that order."""
+    if randomize.get("contact_noise"):  # the robot misses its contact along the edge
+        shift = randomize["contact_noise"] * rng.normal()
+        contact = contact + shift * np.array([normal[1], -normal[0]])
+    if randomize.get("push_angle_noise"):  # and its push direction
+        normal = rotate_vectors(randomize["push_angle_noise"] * rng.normal(), normal)
+    return contact, normal
