@@ -14,11 +14,12 @@ from typing import Any
 import numpy as np
 
 from push_env import constants as C
+from push_env.mechanics.models import MODEL_NAMES
 
 SHAPE_NAMES = ("box", "triangle", "z_shape")
 PATH_NAMES = ("s_curve", "straight", "arc")
 OBSERVATIONS = ("belief", "true")
-BELIEF_MODELS = ("paper", "limit_surface")
+BELIEF_MODELS = MODEL_NAMES  # the one list of model names: push_env.mechanics.models
 TRANSITS = ("teleport", "unicycle")
 ACTION_TYPES = ("continuous", "discrete")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
