@@ -13,7 +13,7 @@ by one; nothing in it changes during an episode.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -74,27 +74,17 @@ class Task:
     def from_config(
         cls, config: PushTaskConfig, pusher_radius: float = C.PUSHER_RADIUS, **geometry: Any
     ) -> Task:
-        """The task of ``config`` (``geometry``: an already built ``polygon``/``path``)."""
-        c = config
+        """The task of ``config`` (``geometry``: an already built ``polygon``/``path``).
+
+        Every field named like a config field is copied from it (``path`` excepted: the
+        config's is the spec, the task's the built path).
+        """
+        same = {f.name for f in fields(cls)} & {f.name for f in fields(config)} - {"path"}
         return cls(
-            shape=c.shape,
-            path_spec=c.path,
-            step_size=c.step_size,
+            **{name: getattr(config, name) for name in same},
+            path_spec=config.path,
+            tolerance=config.tolerance,
             pusher_radius=float(pusher_radius),
-            floor_friction=c.floor_friction,
-            contact_friction=c.contact_friction,
-            mass=c.mass,
-            start_noise=c.start_noise,
-            tolerance=c.tolerance,
-            max_pushes=c.max_pushes,
-            action_type=c.action_type,
-            n_actions=c.n_actions,
-            push_length_action=c.push_length_action,
-            observation=c.observation,
-            belief_model=c.belief_model,
-            transit=c.transit,
-            safety_margin=c.safety_margin,
-            lookahead=c.lookahead,
             **geometry,
         )
 
