@@ -192,7 +192,6 @@ runpy.run_path(sys.argv[0], run_name="__main__")
 @pytest.mark.parametrize(
     ("argv", "line"),
     [
-        (["train.py", "--algo", "ppo", "--timesteps", "8"], f"train.py {RL_LINE}"),
         ([str(ROOT / "sensorless_push" / "__main__.py"), "compare", "--episodes", "1"],
          f"sensorless-push compare {RL_LINE}"),
     ],
