@@ -348,8 +348,17 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
 
 
 def main(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> int:
-    """Entry point of ``train.py``; exit code 130 after Ctrl-C (the model is saved)."""
-    out = train(argv, callbacks)
+    """Entry point of ``train.py``; exit code 130 after Ctrl-C (the model is saved), 2 with one
+    line naming the ``rl`` extra when torch or stable-baselines3 is not installed."""
+    from baselines.registry import EXTRAS
+
+    try:
+        out = train(argv, callbacks)
+    except ModuleNotFoundError as exc:
+        if (exc.name or "").split(".")[0] not in EXTRAS["rl"]:
+            raise
+        print('train.py needs the rl extra: pip install -e ".[rl]"', file=sys.stderr)
+        return 2
     with open(out / "config.yml") as f:
         sessions = yaml.safe_load(f)["training"]["sessions"]
     return 130 if sessions[-1]["interrupted"] else 0

@@ -1,0 +1,39 @@
+"""``python train.py`` without the rl extra: one line naming it, exit 2, no traceback."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+HIDE_RL = """
+import runpy, sys
+for name in ("torch", "stable_baselines3"):  # as if the rl extra were not installed
+    sys.modules[name] = None
+sys.argv = ["train.py", *sys.argv[1:]]
+runpy.run_path("train.py", run_name="__main__")
+"""
+
+
+def _train(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-c", HIDE_RL, *args], cwd=ROOT, capture_output=True, text=True
+    )
+
+
+def test_train_without_rl_extra_names_it_and_exits_2(tmp_path: Path) -> None:
+    proc = _train("--algo", "ppo", "--timesteps", "8", "--out", str(tmp_path / "run"))
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip().splitlines() == [
+        'train.py needs the rl extra: pip install -e ".[rl]"'
+    ]
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "run").exists()
+
+
+def test_train_help_works_without_rl_extra() -> None:
+    proc = _train("--help")
+    assert proc.returncode == 0, proc.stderr
+    assert "--algo" in proc.stdout
