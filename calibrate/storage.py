@@ -38,6 +38,7 @@ CALIBRATION_VERSION = "3"
 # the world parameters a calibration key names (the others enter the world digest only)
 KEY_FIELDS = ("floor_friction", "contact_friction", "mass", "pusher_radius", "push_speed")
 _PARAM_FIELDS = tuple(f.name for f in fields(CalibrationParams))
+_DEFAULT_FLOOR = WorldParams().floor_model  # digests and keys name only other floor models
 
 
 def shipped_dir() -> Any:
@@ -63,14 +64,28 @@ def task_key(shape: str, world: dict[str, float]) -> str:
 
 
 def world_key(shape: Any, params: WorldParams) -> str:
-    """Calibration-file key of a task: shape name (``custom`` if not a name) and ``KEY_FIELDS``."""
+    """Calibration-file key of a task: shape name (``custom`` if not a name) and ``KEY_FIELDS``,
+    and the floor model unless it is the default (so the default world's keys stay as shipped)."""
     name = shape if isinstance(shape, str) else "custom"
-    return task_key(name, {k: getattr(params, k) for k in KEY_FIELDS})
+    key = task_key(name, {k: getattr(params, k) for k in KEY_FIELDS})
+    return (
+        key if params.floor_model == _DEFAULT_FLOOR else f"{key};floor_model={params.floor_model}"
+    )
+
+
+def world_repr(params: WorldParams) -> str:
+    """``repr(params)`` as it was before ``floor_model`` existed when that is the default, the
+    full repr otherwise: what digests hash, so the shipped data of the default world is found."""
+    default = params.floor_model == _DEFAULT_FLOOR
+    shown = [f.name for f in fields(params) if not (default and f.name == "floor_model")]
+    body = ", ".join(f"{name}={getattr(params, name)!r}" for name in shown)
+    return f"{type(params).__qualname__}({body})"
 
 
 def world_digest(params: WorldParams) -> str:
     """Hash of every world parameter and :data:`CALIBRATION_VERSION` (for cached entries)."""
-    return hashlib.sha1(repr((CALIBRATION_VERSION, params)).encode()).hexdigest()[:12]
+    text = f"({CALIBRATION_VERSION!r}, {world_repr(params)})"  # repr((version, params))
+    return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
 def residual_file(shape_name: str | None, digest: str) -> str:

@@ -38,6 +38,7 @@ from calibrate.storage import (
     residual_places,
     save_table,
     world_key,
+    world_repr,
 )
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models.disc import DiscPushModel, NoMotion
@@ -131,17 +132,14 @@ class TaskModels:
     @property
     def residual_digest(self) -> str:
         """Hash of what the residual table depends on (world, polygon, parameters, grid)."""
-        return hashlib.sha1(
-            repr(
-                (
-                    CALIBRATION_VERSION,
-                    self.polygon.vertices.round(12).tolist(),
-                    self.params,
-                    self.parametric.params,
-                    self.table_kwargs(fine=False),
-                )
-            ).encode()
-        ).hexdigest()[:12]
+        parts = (
+            repr(CALIBRATION_VERSION),
+            repr(self.polygon.vertices.round(12).tolist()),
+            world_repr(self.params),  # repr(params) without a default floor_model
+            repr(self.parametric.params),
+            repr(self.table_kwargs(fine=False)),
+        )
+        return hashlib.sha1(f"({', '.join(parts)})".encode()).hexdigest()[:12]
 
     def table_fits(self, table: TabulatedModel) -> bool:
         """Whether a table read from disk has the residual grid this task expects."""

@@ -45,3 +45,19 @@ REST_SPEED = (
     1e-4  # [m/s] below this linear speed (and REST_SPEED / 0.1 m angular) the object is at rest
 )
 MAX_SETTLE_TIME = 2.0  # [s] cap on the simulated settling time after a push
+
+# --- The Coulomb floor (WorldParams(floor_model="coulomb"), issue 11) ----------------------
+# Measured with benchmarks/fidelity.py against push_env.mechanics.quasistatic (issue 11's table,
+# 252 pushes at 0.02 m/s) and benchmarks/bench_env.py: 16 cells at 120 Hz miss lateral motion
+# by 19 %, 25 cells by 8 %; 36 cells (box 36, triangle 48, Z 53) with the anchors spread to the
+# footprint's mean distance are within 3 % / 3 % / 1 mm; 60 Hz changes a push by < 0.1 %.
+COULOMB_FRICTION_CELLS = 36  # [-] floor cells per object, at least (the grid's k)
+COULOMB_DT = 1.0 / 60.0  # [s] physics substep of the Coulomb floor
+COULOMB_CELL_MASS_SHARE = 0.5  # [-] share of the object's mass on the cell bodies: any value
+# that leaves the main body a positive moment (the floor joints' effective mass is the cells')
+
+# --- The quasi-static world (physics="quasistatic", push_env/quasistatic_world.py, issue 11) ---
+# A 0.18 m push of the box 0.2 m off-centre turns 11.655 deg on 40 cells across with 5 mm
+# substeps, 11.652 on the reference's 200 cells and 2 mm (measured for issue 11); ~30 ms a push
+QUASISTATIC_GRID = 40  # [-] floor cells across the object's longer side
+QUASISTATIC_SUBSTEP = 5e-3  # [m] pusher travel per integration substep

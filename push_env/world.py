@@ -7,6 +7,15 @@ and ``max_force`` equal to its share of ``mu m g`` (shared/reference/mechanics.m
 this holds static friction, stops when the pusher stops and rotates within ~9 % of an exact
 Coulomb solution). The pusher is a kinematic disc.
 
+``WorldParams(floor_model="coulomb")`` (opt-in, issue 11; :func:`floor_params` sets its cells
+and substep) is a faithful Coulomb floor. A joint's clamped impulse is ``K^-1 (-v)``, with
+``K = I / m + r_perp r_perp^T / I_body`` anisotropic away from the centre of mass, so it leans
+off ``-v``. Here each cell is a point-mass body, pinned to the object at its anchor and held by
+a floor joint at its own centre, whose ``K = I / m_cell`` is isotropic: the clamped impulse is
+along ``-v``, Coulomb's law. The composite keeps the true mass, centre of mass and moment (the
+slide after the push is real), and the anchors are spread to the footprint's mean distance
+(:func:`push_env.mechanics.floor_cells.spread_anchors`).
+
 The world knows nothing of rewards, observations or beliefs: it executes pushes (and, for
 ``transit="unicycle"``, drives a unicycle robot) and reports what really happened.
 """
@@ -14,13 +23,15 @@ The world knows nothing of rewards, observations or beliefs: it executes pushes 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pymunk
 from pymunk._chipmunk import lib as _cp_lib
 
 from push_env import constants as C
+from push_env.mechanics.floor_cells import pressure_weights as _pressure_weights
+from push_env.mechanics.floor_cells import spread_anchors
 from push_env.mechanics.frames import wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.transit import UnicycleParams, outer_loop_control
@@ -30,6 +41,12 @@ _OBJECT_TYPE, _PUSHER_TYPE = 1, 2  # pymunk collision types
 _OBJECT_CATEGORY = 0b01
 _PUSHER_CATEGORY = 0b10
 _PARK = (1e4, 1e4)  # [m] where the pusher waits between pushes, far from everything
+FLOOR_MODELS = ("joints", "coulomb")  # WorldParams.floor_model: see the module docstring
+# the cells and substep of each floor model (floor_params), with their sources in constants
+FLOOR_SETTINGS = {
+    "joints": {"min_friction_cells": C.MIN_FRICTION_CELLS, "dt": C.DT},
+    "coulomb": {"min_friction_cells": C.COULOMB_FRICTION_CELLS, "dt": C.COULOMB_DT},
+}
 
 
 @dataclass(frozen=True)
@@ -46,6 +63,18 @@ class WorldParams:
     min_friction_cells: int = C.MIN_FRICTION_CELLS
     approach_gap: float = C.APPROACH_GAP  # [m] pusher start outside the planned contact
     backoff: float = 0.05  # [m] the pusher backs off this far after a push (unicycle mode)
+    floor_model: str = "joints"  # one of FLOOR_MODELS; "coulomb" is the faithful floor
+
+    def __post_init__(self) -> None:
+        if self.floor_model not in FLOOR_MODELS:
+            raise ValueError(f"floor_model must be one of {FLOOR_MODELS}, got {self.floor_model!r}")
+
+
+def floor_params(params: WorldParams, floor_model: str) -> WorldParams:
+    """``params`` with ``floor_model`` and that model's cell count and substep (FLOOR_SETTINGS)."""
+    if floor_model not in FLOOR_SETTINGS:
+        raise ValueError(f"floor_model must be one of {FLOOR_MODELS}, got {floor_model!r}")
+    return replace(params, floor_model=floor_model, **FLOOR_SETTINGS[floor_model])
 
 
 @dataclass
@@ -113,16 +142,14 @@ class PushWorld:
         space.add(body, *shapes)
 
         anchors, weights = polygon.friction_cells(p.min_friction_cells)
-        weights = _pressure_weights(anchors, weights, cog)
-        joints = []
-        for anchor in anchors:
-            a = (float(anchor[0]), float(anchor[1]))
-            joint = pymunk.PivotJoint(space.static_body, body, a, a)
-            joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
-            joint.collide_bodies = False
-            joints.append(joint)
-        space.add(*joints)
-        self.joints = joints
+        self.cells: list[pymunk.Body] = []  # the Coulomb floor's cell bodies
+        if p.floor_model == "coulomb":
+            anchors = spread_anchors(anchors, weights, polygon.friction_radius)
+            weights = _pressure_weights(anchors, weights, cog)
+            self.cells, self.joints = _coulomb_floor(space, body, anchors, weights, cog, p.mass)
+        else:
+            weights = _pressure_weights(anchors, weights, cog)
+            self.joints = _joint_floor(space, body, anchors)
         self.cell_anchors = anchors
         self.cell_weights = weights  # share of the object's weight each cell carries
         self.set_cell_friction(
@@ -147,6 +174,8 @@ class PushWorld:
         self.pusher = pusher
         self.disc = disc
         self._query_filter = pymunk.ShapeFilter(mask=_OBJECT_CATEGORY)
+        if self.cells:
+            self.set_pose(np.zeros(3))  # the cell bodies onto their anchors
 
     def set_cell_friction(self, mu: np.ndarray) -> None:
         """Floor coefficient under each friction cell (for floors with patches)."""
@@ -188,6 +217,10 @@ class PushWorld:
         b.velocity = (0.0, 0.0)
         b.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(b)
+        if self.cells:
+            for cell, (cx, cy) in zip(self.cells, self.cell_positions().tolist(), strict=True):
+                cell.position = (cx, cy)
+                cell.velocity = (0.0, 0.0)
 
     @property
     def at_rest(self) -> bool:
@@ -362,21 +395,51 @@ class PushWorld:
         _run_steps(self.space, self.params.dt, math.ceil(seconds / self.params.dt))
 
 
-def _pressure_weights(anchors: np.ndarray, weights: np.ndarray, cog: np.ndarray) -> np.ndarray:
-    """Floor pressure shares with the centre of pressure under the centre of gravity.
+def _joint_floor(
+    space: pymunk.Space, body: pymunk.Body, anchors: np.ndarray
+) -> list[pymunk.PivotJoint]:
+    """The joints floor: one velocity-only PivotJoint from the static body per anchor."""
+    joints = []
+    for anchor in anchors:
+        a = (float(anchor[0]), float(anchor[1]))
+        joint = pymunk.PivotJoint(space.static_body, body, a, a)
+        joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
+        joint.collide_bodies = False
+        joints.append(joint)
+    space.add(*joints)
+    return joints
 
-    A uniform body presses uniformly (``weights`` are the cells' area shares, centred on the
-    centroid). With the CoM moved by ``cog`` the rigid body's pressure is taken linear over the
-    footprint, ``w_i (1 + g . a_i)``, with ``g`` solving ``sum w_i (1 + g . a_i) a_i = cog``.
-    """
-    if not np.any(cog):
-        return weights
-    m = (weights[:, None, None] * anchors[:, :, None] * anchors[:, None, :]).sum(0)
-    g = np.linalg.solve(m, cog)
-    w = weights * (1.0 + anchors @ g)
-    if np.any(w < 0):
-        raise ValueError(f"com_offset {cog!r} lies too far out: the floor pressure turns negative")
-    return w / w.sum()
+
+def _coulomb_floor(
+    space: pymunk.Space,
+    body: pymunk.Body,
+    anchors: np.ndarray,
+    weights: np.ndarray,
+    cog: np.ndarray,
+    mass: float,
+) -> tuple[list[pymunk.Body], list[pymunk.PivotJoint]]:
+    """The Coulomb floor (module docstring): a point-mass body per cell, carrying its share of
+    ``COULOMB_CELL_MASS_SHARE`` of the mass (pressure-weighted, so the cells' centre of mass is
+    the body's), pinned to ``body`` at its anchor and held by a floor joint at its centre.
+    ``body`` keeps the rest of the mass and moment. Returns the cells and their floor joints."""
+    share = C.COULOMB_CELL_MASS_SHARE
+    spread = float(weights @ ((anchors - cog) ** 2).sum(1))  # [m^2] cells' moment per mass
+    moment = body.moment - mass * share * spread
+    if moment <= 0:
+        raise ValueError(f"cell mass share {share} leaves the object's body no moment")
+    body.mass, body.moment = mass * (1.0 - share), moment
+    cells, pins, floor = [], [], []
+    for (ax, ay), w in zip(anchors.tolist(), weights.tolist(), strict=True):
+        cell = pymunk.Body(mass * share * w, math.inf)
+        pin = pymunk.PivotJoint(body, cell, (ax, ay), (0.0, 0.0))
+        joint = pymunk.PivotJoint(space.static_body, cell, (0.0, 0.0), (0.0, 0.0))
+        joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
+        pin.collide_bodies = joint.collide_bodies = False
+        cells.append(cell)
+        pins.append(pin)
+        floor.append(joint)
+    space.add(*cells, *pins, *floor)
+    return cells, floor
 
 
 def _run_steps(space: pymunk.Space, dt: float, n: int) -> None:

@@ -1,0 +1,99 @@
+"""The opt-in Coulomb floor of the pymunk world (WorldParams(floor_model="coulomb"), issue 11):
+validation, the composite body, floor patches, com_offset, real dynamics, and the default
+world's calibration digests left as shipped."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from calibrate.storage import residual_places, world_key, world_repr
+from calibrate.task_models import TaskModels
+from push_env.mechanics.geometry import make_shape
+from push_env.world import PushWorld, WorldParams, floor_params
+
+BOX = make_shape("box")
+COULOMB = floor_params(WorldParams(), "coulomb")
+UP = np.array([0.0, 1.0])
+
+
+def _push(world: PushWorld, offset: float, length: float = 0.18):
+    p = world.params
+    start = np.array([offset, -0.35 - p.pusher_radius - p.approach_gap])
+    return world.push(start, UP, length)
+
+
+def test_floor_model_is_validated():
+    with pytest.raises(ValueError, match="floor_model"):
+        WorldParams(floor_model="ice")
+    with pytest.raises(ValueError, match="floor_model"):
+        floor_params(WorldParams(), "ice")
+
+
+def test_composite_body_has_the_true_mass_centre_and_moment():
+    cog = np.array([0.05, -0.03])
+    world = PushWorld(BOX, COULOMB, com_offset=cog)
+    world.set_pose(np.array([0.3, -0.2, 0.4]))
+    bodies = [world.body, *world.cells]
+    mass = sum(b.mass for b in bodies)
+    centre = sum(b.mass * np.array(b.local_to_world(b.center_of_gravity)) for b in bodies) / mass
+    true_centre = np.array(world.body.local_to_world(world.body.center_of_gravity))
+    cells = np.array([c.position for c in world.cells])
+    moment = world.body.moment + sum(
+        c.mass * float(((xy - true_centre) ** 2).sum())
+        for c, xy in zip(world.cells, cells, strict=True)
+    )
+    assert mass == pytest.approx(COULOMB.mass)
+    np.testing.assert_allclose(centre, true_centre, atol=1e-12)
+    assert moment == pytest.approx(COULOMB.mass * (BOX.moment_per_mass + cog @ cog), rel=1e-9)
+    np.testing.assert_allclose(cells, world.cell_positions(), atol=1e-12)  # on their anchors
+
+
+def test_holds_static_friction_and_slides_after_the_push():
+    world = PushWorld(BOX, COULOMB)
+    world.set_pose(np.zeros(3))
+    world.step_idle(1.0)
+    np.testing.assert_allclose(world.pose, np.zeros(3), atol=1e-12)
+    res = _push(world, 0.0)  # through the centre, at 0.2 m/s: it slides on past the pusher
+    assert res.touched and abs(res.pose_after[0]) < 1e-6 and abs(res.pose_after[2]) < 1e-6
+    assert 0.18 + 1e-3 < res.pose_after[1] < 0.19
+    before = world.pose
+    world.step_idle(0.5)  # the pins relax what they stretched in the push: ~15 um, converging
+    np.testing.assert_allclose(world.pose, before, atol=5e-5)
+    settled = world.pose
+    world.step_idle(0.5)
+    np.testing.assert_allclose(world.pose, settled, atol=1e-6)  # and it stays at rest
+
+
+def test_floor_patches_turn_the_object():
+    """More friction under the right half turns a centred push towards it (clockwise)."""
+    world = PushWorld(BOX, COULOMB)
+    world.set_pose(np.zeros(3))
+    mu = np.where(world.cell_positions()[:, 0] > 0, 0.6, 0.2)
+    world.set_cell_friction(mu)
+    assert _push(world, 0.0).pose_after[2] < -math.radians(1.0)
+    with pytest.raises(ValueError, match="cell_friction"):
+        world.set_cell_friction(mu[:-1])
+
+
+def test_com_offset_turns_a_centroid_push():
+    world = PushWorld(BOX, COULOMB, com_offset=(0.08, 0.0))
+    world.set_pose(np.zeros(3))
+    assert _push(world, 0.0).pose_after[2] < -math.radians(1.0)  # the heavy side drags
+
+
+def test_default_world_keeps_its_calibration_names():
+    """Adding floor_model left the default world's digests, keys and shipped tables as they
+    were; the Coulomb world gets names of its own."""
+    assert "floor_model" not in world_repr(WorldParams())
+    assert world_repr(COULOMB) == repr(COULOMB)
+    assert world_key("box", COULOMB) != world_key("box", WorldParams())
+    models = TaskModels(BOX, WorldParams(), 0.18, "box")
+    name = f"residual_box_{models.residual_digest}.npz"
+    assert residual_places(name)[-1].is_file()  # the shipped table is found
+    other = TaskModels(BOX, replace(WorldParams(), floor_model="coulomb"), 0.18, "box")
+    other._cache["parametric"] = models.parametric  # the digest without an identification
+    assert other.residual_digest != models.residual_digest
