@@ -6,6 +6,10 @@ the share of the time spent stepping pymunk. The reference, measured in the same
 pymunk peer (it needs pymunk 6, so it runs in its own virtual environment).
 
     python benchmarks/bench_env.py [--pushes 3000] [--pusht-python /tmp/pusht/bin/python]
+        [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}]
+
+``--floor-model coulomb`` runs the env's world with ``push_env.world.floor_params(...,
+"coulomb")`` (its cells and substep), the faithful floor of issue 11 that is not the default yet.
 """
 
 from __future__ import annotations
@@ -23,8 +27,10 @@ import push_env
 from push_env import world as W
 
 
-def bench_push_env(pushes: int) -> dict[str, float]:
-    env = gym.make(push_env.ENV_ID).unwrapped
+def bench_push_env(pushes: int, floor_model: str = "joints", **env_kwargs) -> dict[str, float]:
+    env = gym.make(push_env.ENV_ID, **env_kwargs).unwrapped
+    # the world of every episode is built from env.world_params (the env has no floor option)
+    env.world_params = W.floor_params(env.world_params, floor_model)
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, size=(pushes, 1)).astype(np.float32)
     stepping = [0.0]
@@ -96,9 +102,13 @@ def main() -> None:
         help="a Python with gym-pusht installed (python -m venv /tmp/pusht && "
         "/tmp/pusht/bin/pip install gym-pusht), to measure it in the same run",
     )
+    parser.add_argument("--floor-model", choices=W.FLOOR_MODELS, default="joints")
     args = parser.parse_args()
-    ours = bench_push_env(args.pushes)
-    print(f"SensorlessPush-v0, random policy, {args.pushes} pushes (one core):")
+    ours = bench_push_env(args.pushes, args.floor_model)
+    print(
+        f"SensorlessPush-v0, random policy, {args.pushes} pushes (one core), "
+        f"floor_model={args.floor_model}:"
+    )
     print(f"  pushes per second          {ours['pushes_per_s']:10.0f}   (target >= 500)")
     print(f"  simulated s per wall s     {ours['sim_s_per_wall_s']:10.0f}")
     print(f"  pymunk substeps per second {ours['substeps_per_s']:10.0f}")

@@ -10,7 +10,8 @@ the normal times ``pusher_radius + approach_gap``) and simulated to rest.
 
     python benchmarks/fidelity.py [--out FILE] [--quick] [--worlds pymunk@0.02 pymunk@0.2]
 
-``--worlds`` names ``MODEL@SPEED``; models: ``pymunk`` (the world as shipped) and those of
+``--worlds`` names ``MODEL@SPEED``; models: ``pymunk`` (the world as shipped), ``coulomb`` (its
+``floor_model="coulomb"``) and those of
 ``benchmarks/fidelity_prototype.py`` (``MODELS`` there). Prints Markdown tables (per-case and
 worst-case summaries) and writes everything as JSON with ``--out``.
 """
@@ -28,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from push_env.mechanics.quasistatic import quasistatic_push
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld, WorldParams, floor_params
 
 try:
     from push_env.mechanics.geometry import Polygon, make_shape
@@ -48,7 +49,10 @@ WorldFactory = Callable[[Polygon, WorldParams], object]
 
 
 def _models() -> dict[str, WorldFactory]:
-    models: dict[str, WorldFactory] = {"pymunk": lambda poly, params: PushWorld(poly, params)}
+    models: dict[str, WorldFactory] = {
+        "pymunk": lambda poly, params: PushWorld(poly, params),
+        "coulomb": lambda poly, params: PushWorld(poly, floor_params(params, "coulomb")),
+    }
     sys.path.insert(0, str(Path(__file__).parent))
     try:
         import fidelity_prototype
