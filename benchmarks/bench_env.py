@@ -25,6 +25,7 @@ import pymunk
 
 import push_env
 from push_env import world as W
+from push_env.config import PHYSICS
 
 
 def bench_push_env(pushes: int, floor_model: str = "joints", **env_kwargs) -> dict[str, float]:
@@ -103,11 +104,12 @@ def main() -> None:
         "/tmp/pusht/bin/pip install gym-pusht), to measure it in the same run",
     )
     parser.add_argument("--floor-model", choices=W.FLOOR_MODELS, default="joints")
+    parser.add_argument("--physics", choices=PHYSICS, default="pymunk")
     args = parser.parse_args()
-    ours = bench_push_env(args.pushes, args.floor_model)
+    ours = bench_push_env(args.pushes, args.floor_model, physics=args.physics)
     print(
         f"SensorlessPush-v0, random policy, {args.pushes} pushes (one core), "
-        f"floor_model={args.floor_model}:"
+        f"physics={args.physics}, floor_model={args.floor_model}:"
     )
     print(f"  pushes per second          {ours['pushes_per_s']:10.0f}   (target >= 500)")
     print(f"  simulated s per wall s     {ours['sim_s_per_wall_s']:10.0f}")

@@ -21,6 +21,7 @@ PATH_NAMES = ("s_curve", "straight", "arc")
 OBSERVATIONS = ("belief", "true")
 BELIEF_MODELS = MODEL_NAMES  # the one list of model names: push_env.mechanics.models
 TRANSITS = ("teleport", "unicycle")
+PHYSICS = ("pymunk", "quasistatic")  # the world: push_env.world or push_env.quasistatic_world
 ACTION_TYPES = ("continuous", "discrete")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
 # The world parameters `randomize` can draw at each reset (the robot's model does not know them):
@@ -120,6 +121,7 @@ class PushTaskConfig:
     goal_tolerance: float | None = None  # [m] default: half a step
     lookahead: tuple[float, ...] = LOOKAHEAD
     randomize: dict[str, Any] = field(default_factory=dict)
+    physics: str = "pymunk"  # one of PHYSICS
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -172,6 +174,12 @@ class PushTaskConfig:
                 f"predict(pose, contact, direction, length), got {self.belief_model!r}"
             )
         _choice("transit", self.transit, TRANSITS)
+        _choice("physics", self.physics, PHYSICS)
+        if self.physics == "quasistatic" and self.transit == "unicycle":
+            raise ValueError(
+                "transit='unicycle' needs physics='pymunk': the quasi-static world has no "
+                "dynamics to drive a robot with"
+            )
         _choice("action_type", self.action_type, ACTION_TYPES)
         set_(self, "safety_margin", _positive("safety_margin", self.safety_margin, allow_zero=True))
         if not isinstance(self.n_actions, int | np.integer) or self.n_actions < 2:

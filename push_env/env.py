@@ -12,6 +12,7 @@ from push_env.mechanics.actions import ActionCodec
 from push_env.mechanics.geometry import Polygon, rotate_vectors, to_local, to_world
 from push_env.mechanics.models import PushModel
 from push_env.mechanics.paths import Path
+from push_env.quasistatic_world import QuasiStaticWorld
 from push_env.randomize import draw_world, perturb_push
 from push_env.tasks import Task
 from push_env.unicycle import UnicyclePush
@@ -27,7 +28,10 @@ class SensorlessPushEnv(gym.Env):
     placed the object at the start (up to ``start_noise``). After that it only knows the pushes
     it made, and believes the object is where its motion model (the paper's Eq. 1/2 by default)
     predicts. The simulated object, in a pymunk world with Coulomb floor friction, goes where
-    physics takes it.
+    physics takes it. With ``physics="quasistatic"``
+    the object moves instead by the exact quasi-static reference
+    (:mod:`push_env.quasistatic_world`: no inertia, no slide after the push; no unicycle
+    transit).
 
     ## Action Space
     ``Box(-1, 1, (1,), float32)``: ``s = (a + 1) / 2`` is the contact point as a fraction of the
@@ -112,7 +116,7 @@ class SensorlessPushEnv(gym.Env):
         self._bound_radius = float(np.max(np.hypot(*self.polygon.vertices.T)))
         self._unicycle = UnicyclePush(self.polygon, self.world_params, cfg.safety_margin)
         self._reachable_cache: dict[float, bool] = {}
-        self.world: PushWorld | None = None
+        self.world: PushWorld | QuasiStaticWorld | None = None
         self._viewer = None
         self._render_bounds: tuple[float, float, float, float] | None = None
         self._pusher_xy: np.ndarray | None = None
@@ -168,7 +172,7 @@ class SensorlessPushEnv(gym.Env):
         assert self.world is not None, "call reset() first"
         return self.world.pose
 
-    def _make_world(self) -> PushWorld:
+    def _make_world(self) -> PushWorld | QuasiStaticWorld:
         """The world of this episode, with what ``randomize`` draws (always in the same order,
         from ``self.np_random``, so a seed fixes the world)."""
         draw = draw_world(
@@ -176,7 +180,8 @@ class SensorlessPushEnv(gym.Env):
         )
         self._floor_patches = draw.floor
         self.world_truth = draw.truth
-        return PushWorld(self.polygon, draw.params, com_offset=draw.com_offset)
+        world = QuasiStaticWorld if self.config.physics == "quasistatic" else PushWorld
+        return world(self.polygon, draw.params, com_offset=draw.com_offset)
 
     def _update_floor(self) -> None:
         """Set each friction cell's coefficient to that of the floor patch under it."""

@@ -1,0 +1,94 @@
+"""The quasi-static world (push_env/quasistatic_world.py) and the env on it,
+``gym.make("SensorlessPush-v0", physics="quasistatic")`` (issue 11)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import push_env
+from push_env.mechanics.geometry import make_shape
+from push_env.quasistatic_world import QuasiStaticWorld
+from push_env.world import PushWorld, WorldParams
+
+BOX = make_shape("box")
+P = WorldParams()
+UP = np.array([0.0, 1.0])
+START = np.array([0.0, -0.35 - P.pusher_radius - P.approach_gap])
+
+
+def test_push_through_the_centre_moves_the_box_the_stroke_forward():
+    world = QuasiStaticWorld(BOX)
+    world.set_pose(np.zeros(3))
+    res = world.push(START, UP, 0.18)
+    assert res.touched and not res.missed and not res.overlap and world.at_rest
+    np.testing.assert_allclose(res.pose_after, [0.0, 0.18, 0.0], atol=1e-9)  # no slide after
+    assert res.travel == pytest.approx(P.approach_gap + 0.18)
+    assert res.sim_time == pytest.approx(res.travel / P.push_speed)
+
+
+def test_off_centre_push_turns_like_the_pymunk_world():
+    """Same sign and nearly the same rotation as the pymunk world at quasi-static speed (whose
+    joints floor over-rotates by up to ~12 % here, tests/test_fidelity.py)."""
+    qs = QuasiStaticWorld(BOX)
+    qs.set_pose(np.zeros(3))
+    pm = PushWorld(BOX, WorldParams(push_speed=0.02))
+    pm.set_pose(np.zeros(3))
+    start = START + np.array([0.15, 0.0])
+    a, b = qs.push(start, UP, 0.18).pose_after, pm.push(start, UP, 0.18).pose_after
+    assert a[2] > 0.05 and a[2] == pytest.approx(b[2], rel=0.15)  # right of centre: CCW
+
+
+def test_overlap_miss_and_floor_patches():
+    world = QuasiStaticWorld(BOX)
+    world.set_pose(np.zeros(3))
+    res = world.push(START + np.array([0.0, 0.1]), UP, 0.18)  # starts inside the disc's reach
+    # backed off, it pushes to the planned end, start + (gap + stroke): 0.1 + stroke beyond touch
+    assert res.overlap and res.pose_after[1] == pytest.approx(0.1 + 0.18, abs=1e-9)
+    miss = world.push(np.array([3.0, 0.0]), UP, 0.18)
+    assert miss.missed and np.array_equal(miss.pose_after, miss.pose_before)
+    world.set_pose(np.zeros(3))
+    world.set_cell_friction(np.where(world.cell_positions()[:, 0] > 0, 0.6, 0.2))
+    assert world.push(START, UP, 0.18).pose_after[2] < -0.02  # the rough right half drags (CW)
+    with pytest.raises(ValueError, match="cell_friction"):
+        world.set_cell_friction(np.ones(3))
+
+
+def _rollout(seed: int, **kw) -> list[np.ndarray]:
+    env = gym.make(push_env.ENV_ID, physics="quasistatic", **kw)
+    obs, info = env.reset(seed=seed)
+    out = [obs, info["true_pose"]]
+    env.action_space.seed(seed)
+    for _ in range(4):
+        obs, reward, term, trunc, info = env.step(env.action_space.sample())
+        out += [obs, info["true_pose"], np.array([reward])]
+    env.close()
+    return out
+
+
+def test_env_is_deterministic_and_has_the_pymunk_envs_keys():
+    randomize = {"com_offset": 0.03, "floor_patches": (0.5, 0.3), "contact_noise": 0.01}
+    a, b = _rollout(3, randomize=randomize), _rollout(3, randomize=randomize)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    pm = gym.make(push_env.ENV_ID)
+    qs = gym.make(push_env.ENV_ID, physics="quasistatic")
+    assert pm.observation_space == qs.observation_space and pm.action_space == qs.action_space
+    keys = []
+    for env in (pm, qs):
+        env.reset(seed=0)
+        keys.append(set(env.step(np.zeros(1, np.float32))[-1]))
+    assert keys[0] == keys[1]
+    assert isinstance(qs.unwrapped.world, QuasiStaticWorld)
+
+
+def test_env_passes_the_checker():
+    check_env(gym.make(push_env.ENV_ID, physics="quasistatic").unwrapped, skip_render_check=True)
+
+
+def test_bad_physics_and_unicycle_are_refused():
+    with pytest.raises(ValueError, match="physics"):
+        gym.make(push_env.ENV_ID, physics="bullet")
+    with pytest.raises(ValueError, match="unicycle"):
+        gym.make(push_env.ENV_ID, physics="quasistatic", transit="unicycle")
