@@ -1,4 +1,4 @@
-"""The ``sensorless-push`` command line: demo, evaluate, reproduce, calibrate, compare.
+"""The ``sensorless-push`` command line: demo, evaluate, reproduce, calibrate, compare, report.
 
 Every sub-command is a module of :mod:`sensorless_push.commands` (``add_parser`` and ``run``),
 imported here by name. None imports torch or stable-baselines3 at start-up, so every
@@ -12,10 +12,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from sensorless_push.commands import calibrate, compare, demo, evaluate, reproduce
+from sensorless_push.commands import calibrate, compare, demo, evaluate, report, reproduce
 from sensorless_push.commands._common import MissingExtra, extra_of
 
-COMMANDS = (demo, evaluate, reproduce, calibrate, compare)
+COMMANDS = (demo, evaluate, reproduce, calibrate, compare, report)
 
 
 def build_parser() -> argparse.ArgumentParser:

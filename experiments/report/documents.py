@@ -1,0 +1,153 @@
+"""The generated sections inside the hand-written documents, and the one fully rendered
+document: render them from ``docs/results`` (:func:`write`) or say which are stale
+(:func:`check`).
+
+A generated section sits between ``<!-- report:NAME -->`` and ``<!-- /report:NAME -->``; the
+text between the markers is what :data:`SECTIONS` renders from the stored results, everything
+around them is hand-written. ``docs/reproduction/results.md`` is rendered whole from
+``docs/reproduction/results.json`` by :mod:`experiments.reproduce.document`.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from experiments.report import learned, readme, robust
+from experiments.report.manifest import ROOT, MissingResult
+from experiments.report.tables import Results, wrap
+
+
+@dataclass(frozen=True)
+class Section:
+    """A generated section: its renderer, and whether it sits inside a sentence."""
+
+    render: Callable[[Results], str]
+    inline: bool = False
+
+
+SECTIONS: dict[str, Section] = {
+    "readme-results": Section(readme.results_table),
+    "readme-robust": Section(robust.readme),
+    "readme-reproduction-time": Section(readme.reproduction_time, inline=True),
+    "readme-reproduction": Section(readme.reproduction),
+    "readme-learned": Section(learned.readme_table),
+    "robust-summary": Section(robust.summary),
+    "robust-default": Section(robust.default_table),
+    "robust-tasks": Section(robust.tasks_table),
+    "robust-tail": Section(robust.tail_table),
+    "robust-levers": Section(robust.levers_table),
+    "robust-z-tail": Section(robust.z_tail, inline=True),
+    "learned-summary": Section(learned.summary),
+    "learned-table": Section(learned.full_table),
+    "learned-reading": Section(learned.reading),
+}
+#: Document -> the generated sections it must hold (in any order).
+DOCUMENTS: dict[str, tuple[str, ...]] = {
+    "README.md": (
+        "readme-results",
+        "readme-robust",
+        "readme-reproduction-time",
+        "readme-reproduction",
+        "readme-learned",
+    ),
+    "docs/robust.md": (
+        "robust-summary",
+        "robust-default",
+        "robust-tasks",
+        "robust-tail",
+        "robust-levers",
+        "robust-z-tail",
+    ),
+    "docs/learned.md": ("learned-summary", "learned-table", "learned-reading"),
+}
+RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
+
+MARKERS = re.compile(
+    r"(?P<open><!-- report:(?P<name>[\w.-]+) -->)(?P<body>.*?)"
+    r"(?P<close><!-- /report:(?P=name) -->)",
+    re.DOTALL,
+)
+
+
+def section_names(text: str) -> list[str]:
+    """The generated sections of a document, in order."""
+    return [match["name"] for match in MARKERS.finditer(text)]
+
+
+def render_text(text: str, results: Results) -> str:
+    """``text`` with every generated section rendered anew (ValueError for an unknown name)."""
+
+    def fill(match: re.Match[str]) -> str:
+        name = match["name"]
+        if name not in SECTIONS:
+            raise ValueError(f"unknown generated section {name!r}; known: {sorted(SECTIONS)}")
+        section = SECTIONS[name]
+        body = section.render(results).strip()
+        body = body if section.inline else f"\n\n{wrap(body)}\n\n"
+        return f"{match['open']}{body}{match['close']}"
+
+    return MARKERS.sub(fill, text)
+
+
+def _rendered(path: str, root: Path) -> str:
+    from experiments.reproduce import render_file
+
+    source = root / RENDERED[path]
+    if not source.is_file():
+        raise MissingResult(f"{RENDERED[path]} is missing: run sensorless-push reproduce")
+    return render_file(source)
+
+
+def check(root: Path | str = ROOT) -> list[str]:
+    """One line per stale document (or a result it cannot be rendered without); none when
+    every document is what the JSON renders to."""
+    root = Path(root)
+    problems = []
+    results = Results(root)
+    for path in (*DOCUMENTS, *RENDERED):
+        try:
+            want = _one(path, root, results)
+        except ValueError as exc:  # MissingResult included
+            problems.append(f"{path}: cannot render: {exc}")
+            continue
+        text = (root / path).read_text()
+        if text != want:
+            stale = _stale_sections(text, want) if path in DOCUMENTS else []
+            where = f" (sections {', '.join(stale)})" if stale else ""
+            problems.append(
+                f"{path} is stale{where}: it differs from what docs/results renders to; "
+                "run sensorless-push report"
+            )
+    return problems
+
+
+def _one(path: str, root: Path, results: Results) -> str:
+    if path in RENDERED:
+        return _rendered(path, root)
+    text = (root / path).read_text()
+    found = section_names(text)
+    wanted = DOCUMENTS[path]
+    if sorted(found) != sorted(wanted):
+        raise ValueError(f"generated sections {found} do not match {list(wanted)}")
+    return render_text(text, results)
+
+
+def _stale_sections(text: str, want: str) -> list[str]:
+    have = {m["name"]: m["body"] for m in MARKERS.finditer(text)}
+    return [m["name"] for m in MARKERS.finditer(want) if have.get(m["name"]) != m["body"]]
+
+
+def write(root: Path | str = ROOT) -> list[str]:
+    """Render every document under ``root``; the paths that changed."""
+    root = Path(root)
+    results = Results(root)
+    wanted = {path: _one(path, root, results) for path in (*DOCUMENTS, *RENDERED)}
+    changed = []
+    for path, text in wanted.items():
+        if (root / path).read_text() != text:
+            (root / path).write_text(text)
+            changed.append(path)
+    return changed

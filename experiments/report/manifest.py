@@ -1,0 +1,167 @@
+"""Every committed result: its JSON file under ``docs/results/`` and the exact command that
+produces it.
+
+A :class:`Result` is a ``sensorless-push`` command line whose ``--json`` output is stored, with
+the command, the package version, the git commit and the date, in ``docs/results/<name>.json``.
+``sensorless-push report --run [NAMES]`` reruns them; every generated section of the documents
+is rendered from these files only.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import json
+import shlex
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[2]  # the repository (docs/ and README.md live here)
+RESULTS_DIR = "docs/results"
+EPISODES = 20  # seeds per reported row, 0..19 (the tuning seeds of the planners)
+HELD_OUT_SEED = 1000  # first of the reporting seeds never used for tuning (1000..1019)
+TAIL_EPISODES = 200  # seeds 0..199 for the tail estimate
+
+
+class MissingResult(ValueError):
+    """A result's JSON file is not there (say which, and the command that makes it)."""
+
+
+@dataclass(frozen=True)
+class Result:
+    """One committed result: ``name`` (its path under ``docs/results`` without ``.json``) and
+    the arguments of ``sensorless-push`` that print it as JSON; ``slow`` ones run last."""
+
+    name: str
+    args: tuple[str, ...]
+    slow: bool = False
+
+    @property
+    def path(self) -> Path:
+        """The JSON file, relative to the repository."""
+        return Path(RESULTS_DIR) / f"{self.name}.json"
+
+    @property
+    def command(self) -> str:
+        """The command line, as a user types it."""
+        return shlex.join(("sensorless-push", *self.args))
+
+
+def _evaluate(
+    policy: str,
+    observation: str = "belief",
+    variant: str = "",
+    *extra: str,
+    episodes: int = EPISODES,
+    slow: bool = False,
+) -> Result:
+    """``evaluate --policy P --episodes N --json [--observation true] [extra]`` as
+    ``evaluate/<policy>_<observation>[_<variant>]``."""
+    args = ["evaluate", "--policy", policy, "--episodes", str(episodes), "--json"]
+    if observation != "belief":
+        args += ["--observation", observation]
+    args += extra
+    name = f"evaluate/{policy}_{observation}" + (f"_{variant}" if variant else "")
+    return Result(name, tuple(args), slow)
+
+
+#: The default task, sensorless, every planner of the registry but ``random`` and the agents
+#: (those are in the comparison).
+DEFAULT_PLANNERS = (
+    "analytic",
+    "analytic-ls",
+    "calibrated",
+    "particles-point",
+    "particles",
+    "robust-point",
+    "robust",
+    "robust-parametric",
+)
+SHAPE_PLANNERS = ("analytic", "analytic-ls", "calibrated", "particles", "robust")
+SENSING_PLANNERS = ("analytic", "analytic-ls", "robust")
+TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and step)
+    "straight": ("--path", "straight"),
+    "arc": ("--path", "arc"),
+    "step0.1": ("--step-size", "0.1"),
+}
+
+MANIFEST: tuple[Result, ...] = (
+    Result("compare", ("compare", "--episodes", str(EPISODES), "--json", "--no-plot")),
+    *(_evaluate(p) for p in DEFAULT_PLANNERS),
+    *(_evaluate(p, "true") for p in SENSING_PLANNERS),
+    _evaluate("robust", "belief", f"seed{HELD_OUT_SEED}", "--seed", str(HELD_OUT_SEED)),
+    *(
+        _evaluate(p, "belief", shape, "--shape", shape)
+        for shape in ("triangle", "z_shape")
+        for p in SHAPE_PLANNERS
+    ),
+    *(_evaluate("robust", "true", shape, "--shape", shape) for shape in ("triangle", "z_shape")),
+    *(
+        _evaluate(p, "belief", v, *o)
+        for v, o in TASK_VARIANTS.items()
+        for p in ("analytic", "robust")
+    ),
+    *(
+        _evaluate(p, "belief", v, *o, episodes=TAIL_EPISODES)
+        for p, v, o in (
+            ("robust", f"{TAIL_EPISODES}ep", ()),
+            ("robust-point", f"{TAIL_EPISODES}ep", ()),
+            ("robust", f"triangle_{TAIL_EPISODES}ep", ("--shape", "triangle")),
+            ("robust", f"z_shape_{TAIL_EPISODES}ep", ("--shape", "z_shape")),
+        )
+    ),
+    _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
+)
+_BY_NAME = {r.name: r for r in MANIFEST}
+assert len(_BY_NAME) == len(MANIFEST), "two results share a name"
+
+
+def names() -> list[str]:
+    """Every result's name, in manifest order."""
+    return list(_BY_NAME)
+
+
+def get(name: str) -> Result:
+    """The result called ``name`` (ValueError naming the known ones)."""
+    if name not in _BY_NAME:
+        raise ValueError(f"unknown result {name!r}; known: {names()}")
+    return _BY_NAME[name]
+
+
+def select(patterns: Sequence[str] | None) -> list[Result]:
+    """The results matching any of ``patterns`` (names or shell globs, e.g. ``evaluate/robust*``;
+    none: all), slow ones last; ValueError for a pattern that matches nothing."""
+    if not patterns:
+        chosen = list(MANIFEST)
+    else:
+        chosen = []
+        for pattern in patterns:
+            hits = [r for r in MANIFEST if fnmatch.fnmatchcase(r.name, pattern)]
+            if not hits:
+                raise ValueError(f"no result matches {pattern!r}; known: {names()}")
+            chosen += [r for r in hits if r not in chosen]
+    return sorted(chosen, key=lambda r: r.slow)
+
+
+def load(name: str, root: Path | str = ROOT, cache: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The stored record of result ``name`` (``command``, ``version``, ``commit``, ``date``,
+    ``output``); :class:`MissingResult` if its file is not there."""
+    if cache is not None and name in cache:
+        return cache[name]
+    result = get(name)
+    file = Path(root) / result.path
+    if not file.is_file():
+        raise MissingResult(
+            f"{result.path} is missing: run sensorless-push report --run {name} "
+            f"(it runs {result.command})"
+        )
+    record = json.loads(file.read_text())
+    if cache is not None:
+        cache[name] = record
+    return record
+
+
+def all_paths(results: Iterable[Result] = MANIFEST) -> list[Path]:
+    """The JSON files of ``results``, relative to the repository."""
+    return [r.path for r in results]

@@ -1,0 +1,105 @@
+"""Generated sections of the README: the default-task results, and the reproduction in short
+(from ``docs/reproduction/results.json``, the reproduction's own committed result)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from experiments.report.manifest import MissingResult
+from experiments.report.robust import BEST, MODEL_BOUND
+from experiments.report.tables import Results, bold, m, minutes, seeds_text, table
+
+REPRODUCTION = "docs/reproduction/results.json"
+PLANNER_STEP = 0.18  # [m] the step of the reproduction row the README quotes (the default)
+RESULT_ROWS = (  # policy, observation, label
+    ("analytic", "belief", "analytic (paper model)"),
+    ("analytic-ls", "belief", "analytic-ls (limit surface)"),
+    (BEST, "belief", "robust (calibrated model, particles)"),
+    (MODEL_BOUND, "belief", "world-model (cloned pymunk worlds)"),
+    ("analytic", "true", "analytic (paper model)"),
+    ("analytic-ls", "true", "analytic-ls (limit surface)"),
+    (BEST, "true", "robust (calibrated model, particles)"),
+)
+OBSERVATION = {"belief": "sensorless", "true": "true pose"}
+
+
+def results_table(r: Results) -> str:
+    """The README's first results table: mean, median, p90 final error and lateral error."""
+    rows = []
+    for policy, obs, label in RESULT_ROWS:
+        e = r.ev(policy, obs)
+        rows.append(
+            [
+                bold(label, policy == BEST),
+                OBSERVATION[obs],
+                f"{e.pushes:.1f}",
+                *(m(v) for v in (e.mean, e.median, e.p90, e.lateral)),
+            ]
+        )
+    first, last = r.ev("analytic").seeds
+    head = (
+        "policy",
+        "observation",
+        "pushes",
+        "final error mean [m]",
+        "median",
+        "p90",
+        "mean lateral [m]",
+    )
+    return (
+        "Default task (0.7 m box, 4 m S-curve, step 0.18 m, start noise 1 cm / 1 deg), "
+        f"{last - first + 1} seeds ({seeds_text(first, last)}), "
+        "`sensorless-push evaluate --policy P [--observation true] --episodes "
+        f"{last - first + 1}`. This table, and every other one made by `evaluate` or `compare`, is "
+        "rendered from the JSON in docs/results by `sensorless-push report` (`--run` reruns "
+        "the commands, `--check` says which documents are stale):\n\n" + table(head, rows)
+    )
+
+
+def _reproduction(root: Path) -> dict[str, Any]:
+    file = root / REPRODUCTION
+    if not file.is_file():
+        raise MissingResult(f"{REPRODUCTION} is missing: run sensorless-push reproduce")
+    return json.loads(file.read_text())
+
+
+def _span(values: list[float], digits: int, unit: str = " m") -> str:
+    lo, hi = f"{min(values):.{digits}f}", f"{max(values):.{digits}f}"
+    return f"{lo}{unit}" if lo == hi else f"{lo} to {hi}{unit}"
+
+
+def reproduction_time(r: Results) -> str:
+    """Inline: how long the committed reproduction took."""
+    meta = _reproduction(r.root)["meta"]
+    return f"about {minutes(meta['wall_s'])} on {meta['workers']} worker processes"
+
+
+def reproduction(r: Results) -> str:
+    """The reproduction in short: pushes, final errors, share within the paper's 0.5 m."""
+    doc = _reproduction(r.root)
+    row = next(x for x in doc["step_sweep"] if abs(x["step_size"] - PLANNER_STEP) < 1e-9)
+    paper, ls = row["planners"]["paper"], row["planners"]["limit_surface"]
+    within = [p["within_0_5_m"] for p in (paper, ls)]
+    others = [
+        p["final_error_m"]["mean"]
+        for x in doc["objects"]
+        if x["shape"] != "box"
+        for p in x["planners"].values()
+    ]
+    return (
+        f"The committed run, {doc['meta']['episodes']} seeds per point: "
+        "[docs/reproduction/results.md](docs/reproduction/results.md), with figures like the "
+        "paper's Fig. 7 ([step sizes](docs/reproduction/step_sizes.png)) and Fig. 8 "
+        "([objects](docs/reproduction/objects.png)), and "
+        "[one panel per assumption](docs/reproduction/assumptions.png). In short: our "
+        "progress-aware planner needs about path length / step pushes "
+        f"({paper['pushes']['mean']:.0f} at {PLANNER_STEP:g} m, the paper {row['paper_pushes']}: "
+        f"its criterion pushes ~{row['paper_pushes'] * PLANNER_STEP:.0f} m for "
+        f"{doc['path_length_m']:.0f} m of path); sensorless, the box ends "
+        f"{paper['final_error_m']['mean']:.2f} m (paper model) to "
+        f"{ls['final_error_m']['mean']:.2f} m (limit surface) from the goal on average, only "
+        f"{_span([100 * w for w in within], 0, ' %')} of episodes inside the paper's 0.5 m; the "
+        f"triangle and Z end {_span(others, 1)} away."
+    )

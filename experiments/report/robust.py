@@ -1,0 +1,223 @@
+"""Generated sections of ``docs/robust.md`` and the README's robust-planning paragraph: every
+planner of the registry on the default task, other tasks, the tail over 200 seeds, the levers."""
+
+from __future__ import annotations
+
+from experiments.report.manifest import DEFAULT_PLANNERS, HELD_OUT_SEED, TAIL_EPISODES
+from experiments.report.tables import (
+    SUCCESS_M,
+    Evaluation,
+    Results,
+    bold,
+    m,
+    ms,
+    seeds_text,
+    share,
+    table,
+)
+
+BEST = "robust"  # the best sensorless planner of the registry (bold in every table)
+MODEL_BOUND = "world-model"  # the modelling bound: best, but ~0.5 s per decision
+#: What the rows of the default-task table differ in (the planners' settings, not results).
+DESIGN = {
+    "analytic": ("`analytic` (paper)", "point", "1 step", "paper Eq. 1/2"),
+    "analytic-ls": ("`analytic-ls`", "point", "1 step", "limit surface"),
+    "calibrated": ("`calibrated`", "point", "1 step", "calibrated"),
+    "particles-point": ("`particles-point`", "point", "1 step", "calibrated"),
+    "particles": ("`particles`", "64 particles", "1 step", "calibrated"),
+    "robust-point": ("`robust-point`", "point", "1/2 step", "calibrated"),
+    "robust": ("`robust`", "64 particles", "1/2 step", "calibrated"),
+    "robust-parametric": ("`robust-parametric`", "64 particles", "1/2 step", "fitted, no residual"),
+    "world-model": ("`world-model`", "8 particles", "1/2 step", "cloned pymunk worlds"),
+}
+README_ROWS = {  # the README's short table: policy -> label
+    "analytic": "analytic (the paper)",
+    "calibrated": "calibrated (paper planner + calibrated model)",
+    "particles": "particles (+ 64-particle belief)",
+    "robust": "robust (+ half-step target)",
+    "world-model": "world-model (cloned pymunk worlds, the modelling bound)",
+}
+
+
+def _held_out(r: Results) -> Evaluation:
+    return r.ev(BEST, "belief", f"seed{HELD_OUT_SEED}")
+
+
+def summary(r: Results) -> str:
+    """robust.md's opening paragraphs: from the paper's planner to ``robust``, and the check on
+    seeds never used for tuning."""
+    a, b, h = r.ev("analytic"), r.ev(BEST), _held_out(r)
+    tail = r.ev(BEST, "belief", f"{TAIL_EPISODES}ep")
+    lo, hi = b.seeds
+    return (
+        "A calibrated push model and a particle belief over the start pose take the paper's "
+        "sensorless task (0.7 m box, 4 m S-curve, 0.18 m pushes, start noise 1 cm / 1 deg, no "
+        f"sensing) from a median final error of {m(a.median)} m to {m(b.median)} m "
+        f"({seeds_text(lo, hi)}, the seeds the planner was tuned on). The worst of "
+        f"{len(b.final)} seeds ends {m(b.worst)} m from the path's end, the worst of "
+        f"{len(tail.final)} seeds {m(tail.worst)} m; the paper's robot got within 0.5 m. A push "
+        f"decision takes {ms(b.ms)} ms on average. The planner is "
+        "`sensorless-push evaluate --policy robust`.\n\n"
+        f"Held-out check ({seeds_text(*h.seeds)}, never used for tuning): `{h.command}` gives "
+        f"median {m(h.median)} m, p90 {m(h.p90)} m, mean lateral {m(h.lateral)} m, "
+        f"{ms(h.ms)} ms per decision."
+    )
+
+
+def default_table(r: Results) -> str:
+    """Every planner on the default task, sensorless, 20 seeds."""
+    rows = []
+    for name in (*DEFAULT_PLANNERS, MODEL_BOUND):
+        e = r.ev(name)
+        label, belief, target, model = DESIGN[name]
+        hot = name == BEST
+        rows.append(
+            [
+                bold(label, hot),
+                belief,
+                target,
+                model,
+                *(bold(m(v), hot) for v in (e.median, e.p90, e.mean, e.lateral)),
+                f"{e.pushes:.0f}",
+                ms(e.ms),
+            ]
+        )
+    head = (
+        "policy",
+        "belief",
+        "target",
+        "model",
+        "final median m",
+        "p90 m",
+        "mean m",
+        "mean lateral m",
+        "pushes",
+        "ms / decision",
+    )
+    return table(head, rows)
+
+
+TASK_ROWS = (  # label, evaluate observation and variant, policies of the row
+    ("triangle, S-curve", "belief", "triangle", ("analytic-ls", "calibrated", "particles")),
+    ("Z shape, S-curve", "belief", "z_shape", ("analytic-ls", "calibrated", "particles")),
+    ("box, straight 4 m", "belief", "straight", ()),
+    ("box, quarter arc", "belief", "arc", ()),
+    ("box, step 0.1 m", "belief", "step0.1", ()),
+    ("box, closed loop (`--observation true`)", "true", "", ("analytic-ls",)),
+)
+TASK_COLUMNS = ("analytic-ls", "calibrated", "particles")
+
+
+def tasks_table(r: Results) -> str:
+    """``analytic``, the other planners where they were run, and ``robust`` on other tasks."""
+    rows = []
+    for label, obs, variant, others in TASK_ROWS:
+        runs = {p: r.ev(p, obs, variant) for p in ("analytic", *others, BEST)}
+        best = min(runs, key=lambda p: runs[p].median)
+        cells = [label]
+        for p in ("analytic", *TASK_COLUMNS):
+            e = runs.get(p)
+            cells.append("" if e is None else bold(f"{m(e.median)} / {m(e.p90)}", p == best))
+        b = runs[BEST]
+        cells += [bold(f"{m(b.median)} / {m(b.p90)} / {m(b.lateral)}", best == BEST), ms(b.ms)]
+        rows.append(cells)
+    head = (
+        "task",
+        "`analytic` median / p90 m",
+        "`analytic-ls`",
+        "`calibrated`",
+        "`particles`",
+        "`robust` median / p90 / lateral m",
+        "`robust` ms",
+    )
+    return table(head, rows)
+
+
+TAIL_ROWS = (
+    ("`robust`, box", BEST, f"{TAIL_EPISODES}ep"),
+    ("`robust-point`, box", "robust-point", f"{TAIL_EPISODES}ep"),
+    ("`robust`, triangle", BEST, f"triangle_{TAIL_EPISODES}ep"),
+    ("`robust`, Z shape", BEST, f"z_shape_{TAIL_EPISODES}ep"),
+)
+
+
+def tail_table(r: Results) -> str:
+    """The tail over 200 seeds."""
+    rows = []
+    for label, policy, variant in TAIL_ROWS:
+        e = r.ev(policy, "belief", variant)
+        rows.append([label, m(e.median), m(e.p90), m(e.worst), share(e.share_over)])
+    first, last = r.ev(*TAIL_ROWS[0][1:2], "belief", TAIL_ROWS[0][2]).seeds
+    head = (
+        "policy, task",
+        "median m",
+        "p90 m",
+        f"worst of {last - first + 1} m",
+        f"share > {SUCCESS_M:g} m",
+    )
+    return f"With `--episodes {TAIL_EPISODES}` ({seeds_text(first, last)}):\n\n" + table(head, rows)
+
+
+LEVERS = (  # lever, (policy, observation) before, after
+    ("sensing the pose (closed loop)", ("analytic", "belief"), ("analytic", "true")),
+    ("calibrated model alone", ("analytic", "belief"), ("calibrated", "belief")),
+    ("particle belief", ("particles-point", "belief"), ("particles", "belief")),
+    ("half-step target", ("particles", "belief"), ("robust", "belief")),
+    ("point belief at the half-step target", ("robust", "belief"), ("robust-point", "belief")),
+    ("residual table", ("robust-parametric", "belief"), ("robust", "belief")),
+    ("cloned pymunk worlds (modelling bound)", ("robust", "belief"), ("world-model", "belief")),
+)
+
+
+def levers_table(r: Results) -> str:
+    """What each lever changes, default task, 20 seeds: one policy against another."""
+    rows = []
+    for lever, before, after in LEVERS:
+        x, y = r.ev(*before), r.ev(*after)
+        name = (
+            f"`{before[0]}` -> `{after[0]}`"
+            if before[0] != after[0]
+            else f"`{before[0]}`, {before[1]} -> {after[1]}"
+        )
+        rows.append(
+            [
+                lever,
+                name,
+                f"{m(x.median)} -> {m(y.median)}",
+                f"{m(x.p90)} -> {m(y.p90)}",
+                f"{m(x.lateral)} -> {m(y.lateral)}",
+            ]
+        )
+    return table(("lever", "policies", "median m", "p90 m", "mean lateral m"), rows)
+
+
+def z_tail(r: Results) -> str:
+    """Inline: the Z shape's share of poor episodes over 200 seeds."""
+    e = r.ev(BEST, "belief", f"z_shape_{TAIL_EPISODES}ep")
+    return f"{share(e.share_over)} of {len(e.final)} start poses end more than {SUCCESS_M:g} m off"
+
+
+def readme(r: Results) -> str:
+    """The README's robust paragraph end and its short table."""
+    h = _held_out(r)
+    rows = []
+    for name, label in README_ROWS.items():
+        e = r.ev(name)
+        hot = name == BEST
+        rows.append(
+            [
+                bold(label, hot),
+                *(bold(m(v), hot) for v in (e.median, e.p90, e.lateral)),
+                f"{e.pushes:.0f}",
+                ms(e.ms),
+            ]
+        )
+    first, last = r.ev(BEST).seeds
+    head = ("policy", "final error median [m]", "p90 [m]", "mean lateral [m]", "pushes")
+    return (
+        f"Default task, {seeds_text(first, last)} (the tuning seeds; "
+        "[docs/robust.md](docs/robust.md) has every lever's share, other shapes and paths, and "
+        f"the caveats). On the reporting seeds never used for tuning, {seeds_text(*h.seeds)} "
+        f"(`--seed {HELD_OUT_SEED} --episodes {len(h.final)}`), the median is {m(h.median)} m "
+        f"and p90 {m(h.p90)} m:\n\n" + table((*head, "ms / decision"), rows)
+    )

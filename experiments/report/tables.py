@@ -1,0 +1,185 @@
+"""What every generated section shares: reading the stored results, their statistics, and the
+number formats of the documents."""
+
+from __future__ import annotations
+
+import textwrap
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from experiments.evaluation import SUCCESS_M
+from experiments.report import manifest
+from experiments.stats import MEAN_INTERVAL, mean_ci, proportion_ci
+
+
+class Results:
+    """The stored results under ``root`` (read once each); :class:`manifest.MissingResult` for
+    one that is not there."""
+
+    def __init__(self, root: Path | str = manifest.ROOT) -> None:
+        self.root = Path(root)
+        self._cache: dict[str, Any] = {}
+
+    def record(self, name: str) -> dict[str, Any]:
+        """The stored record: ``command``, ``version``, ``commit``, ``date``, ``output``."""
+        return manifest.load(name, self.root, self._cache)
+
+    def output(self, name: str) -> dict[str, Any]:
+        """The command's JSON document."""
+        return self.record(name)["output"]
+
+    def ev(self, policy: str, observation: str = "belief", variant: str = "") -> Evaluation:
+        """The ``evaluate`` result of ``policy`` (see :func:`manifest._evaluate` for names)."""
+        name = f"evaluate/{policy}_{observation}" + (f"_{variant}" if variant else "")
+        return Evaluation(self.output(name), self.record(name)["command"])
+
+
+class Evaluation:
+    """One ``evaluate --json`` document: its summary and per-episode values."""
+
+    def __init__(self, doc: dict[str, Any], command: str) -> None:
+        self.doc = doc
+        self.command = command
+        self.s = doc["summary"]
+        self.final = np.array([e["final_error_m"] for e in doc["episodes"]])
+
+    def per_episode(self, key: str) -> np.ndarray:
+        """One metric of every episode."""
+        return np.array([float(e[key]) for e in self.doc["episodes"]])
+
+    @property
+    def seeds(self) -> tuple[int, int]:
+        """First and last episode seed."""
+        seeds = [e["seed"] for e in self.doc["episodes"]]
+        return min(seeds), max(seeds)
+
+    @property
+    def median(self) -> float:
+        return float(self.s["final_error_median_m"])
+
+    @property
+    def p90(self) -> float:
+        return float(self.s["final_error_p90_m"])
+
+    @property
+    def mean(self) -> float:
+        return float(self.s["final_error_m"])
+
+    @property
+    def lateral(self) -> float:
+        return float(self.s["mean_lateral_error_m"])
+
+    @property
+    def pushes(self) -> float:
+        return float(self.s["pushes"])
+
+    @property
+    def ms(self) -> float:
+        return float(self.s["decision_ms"])
+
+    @property
+    def worst(self) -> float:
+        return float(self.final.max())
+
+    @property
+    def share_over(self) -> float:
+        """Share of episodes ending farther than the success radius."""
+        return float(np.mean(self.final > SUCCESS_M))
+
+    def cells(self) -> dict[str, dict[str, float]]:
+        """Mean and interval of the comparison's metrics, as ``compare`` stores them."""
+        per = {
+            k: self.per_episode(k)
+            for k in ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes")
+        }
+        out = {k: dict(zip(("mean", "lo", "hi"), mean_ci(v), strict=True)) for k, v in per.items()}
+        success = (per["final_error_m"] <= SUCCESS_M).astype(float)
+        out["success"] = dict(zip(("mean", "lo", "hi"), proportion_ci(success), strict=True))
+        return out
+
+
+def m(value: float, digits: int = 3) -> str:
+    """A length in metres, as the tables print it."""
+    return f"{value:.{digits}f}"
+
+
+def ms(value: float) -> str:
+    """Milliseconds per decision: one decimal below 100 ms, whole above."""
+    return f"{value:.1f}" if value < 100 else f"{value:.0f}"
+
+
+def share(value: float) -> str:
+    """A share of episodes in percent (``0`` for none)."""
+    return "0" if value == 0 else f"{100 * value:.2g} %"
+
+
+def bold(text: str, on: bool = True) -> str:
+    """``**text**`` when ``on``."""
+    return f"**{text}**" if on else text
+
+
+def interval(cell: dict[str, float], fmt: str, scale: float = 1.0) -> str:
+    """``mean [lo, hi]``."""
+    return f"{cell['mean'] * scale:{fmt}} [{cell['lo'] * scale:{fmt}}, {cell['hi'] * scale:{fmt}}]"
+
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """A Markdown table."""
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def seeds_text(first: int, last: int) -> str:
+    """``seeds 0-19``."""
+    return f"seeds {first}-{last}"
+
+
+def wrap(text: str, width: int = 96) -> str:
+    """Markdown prose wrapped at ``width`` (bullets with a hanging indent); tables, headings
+    and code blocks as they are."""
+    out = []
+    for para in text.split("\n\n"):
+        if para.startswith(("|", "#", "```")):
+            out.append(para)
+            continue
+        lines = []
+        for line in para.split("\n"):
+            bullet = line.startswith("- ")
+            lines.append(
+                textwrap.fill(
+                    line,
+                    width,
+                    subsequent_indent="  " if bullet else "",
+                    break_long_words=False,
+                    break_on_hyphens=False,
+                )
+            )
+        out.append("\n".join(lines))
+    return "\n\n".join(out)
+
+
+def minutes(seconds: float) -> str:
+    """A wall time in words: ``1 min 50 s`` or ``45 s``."""
+    whole = int(round(seconds))
+    return f"{whole // 60} min {whole % 60} s" if whole >= 60 else f"{whole} s"
+
+
+__all__ = [
+    "MEAN_INTERVAL",
+    "SUCCESS_M",
+    "Evaluation",
+    "Results",
+    "bold",
+    "interval",
+    "m",
+    "minutes",
+    "ms",
+    "seeds_text",
+    "share",
+    "table",
+    "wrap",
+]

@@ -1,0 +1,78 @@
+"""``sensorless-push report``: render every generated section from ``docs/results``; ``--run``
+reruns the commands that produce the results, ``--check`` says which documents are stale."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``report``."""
+    p = subparsers.add_parser(
+        "report",
+        help="render the documents' result tables from docs/results (--run, --check)",
+    )
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--run",
+        nargs="*",
+        metavar="NAME",
+        default=None,
+        help="rerun the commands of these results (names or globs, e.g. 'evaluate/robust*'; "
+        "none: all) and write their JSON",
+    )
+    mode.add_argument(
+        "--check",
+        action="store_true",
+        help="exit 1, naming them, if documents differ from what the JSON renders to",
+    )
+    mode.add_argument("--list", action="store_true", help="every result and its command")
+    p.add_argument(
+        "--workers", type=int, default=min(2, os.cpu_count() or 1), help="processes for --run"
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--root", default=None, help="the repository whose documents to render (default: this one)"
+    )
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run, check, list or render."""
+    from experiments.report import manifest
+
+    root = manifest.ROOT if args.root is None else Path(args.root)
+    if args.list:
+        for r in manifest.MANIFEST:
+            print(f"{r.name}: {r.command}")
+        return 0
+    if args.run is not None:
+        from experiments.report.run import run_all
+
+        chosen = manifest.select(args.run)
+        failed = run_all(
+            chosen,
+            workers=args.workers,
+            progress=not args.no_progress,
+            root=root,
+            echo=lambda s: print(s, file=sys.stderr, flush=True),
+        )
+        if failed:
+            print(f"sensorless-push report: failed: {', '.join(failed)}", file=sys.stderr)
+            return 1
+        return 0
+    from experiments.report.documents import check, write
+
+    if args.check:
+        problems = check(root)
+        for line in problems:
+            print(line, file=sys.stderr)
+        return 1 if problems else 0
+    for path in write(root):
+        print(f"wrote {path}")
+    return 0
