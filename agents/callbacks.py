@@ -49,7 +49,7 @@ def evaluate_policy_on(
     task: EvalTask, env: gym.Env, policy: Any, episodes: int, seed: int
 ) -> dict[str, float]:
     """Mean metrics of ``episodes`` seeded episodes of ``policy`` on ``task``."""
-    from experiments.evaluation import run_episode, summarize
+    from push_env.rollout import run_episode, summarize
 
     results = [
         run_episode(env, policy, seed + k, options=task.options(env, seed + k))
