@@ -152,9 +152,13 @@ class PushTaskConfig:
         set_(self, "max_pushes", int(self.max_pushes))
         noise = self.start_noise
         if np.ndim(noise) == 0:
-            raise ValueError(
-                f"start_noise must be a pair (position std [m], angle std [rad]), got {noise!r}"
-            )
+            if isinstance(noise, int | float) and not isinstance(noise, bool) and noise == 0:
+                noise = (0.0, 0.0)  # the paper's exact start
+            else:
+                raise ValueError(
+                    "start_noise must be a pair (position std [m], angle std [rad]), or 0 for "
+                    f"the exact start, got {noise!r}"
+                )
         if len(noise) != 2:
             raise ValueError(f"start_noise must have 2 entries, got {noise!r}")
         set_(

@@ -9,7 +9,9 @@ import numpy as np
 
 from push_env.config import PushTaskConfig
 from push_env.mechanics.actions import ActionCodec
-from push_env.mechanics.geometry import Polygon, rotate_vectors, to_local, to_world
+from push_env.mechanics.floor_cells import max_com_offset
+from push_env.mechanics.frames import rotate_vectors, to_local, to_world
+from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models import PushModel
 from push_env.mechanics.paths import Path
 from push_env.quasistatic_world import QuasiStaticWorld
@@ -19,6 +21,7 @@ from push_env.unicycle import UnicyclePush
 from push_env.world import PushResult, PushWorld, WorldParams
 
 RENDER_PAD = 0.8  # [m] margin around the path in rendered frames
+RENDER_MARGIN = 0.1  # [m] the object and pusher keep at least this far from the frame's edge
 
 
 class SensorlessPushEnv(gym.Env):
@@ -120,6 +123,22 @@ class SensorlessPushEnv(gym.Env):
         self._viewer = None
         self._render_bounds: tuple[float, float, float, float] | None = None
         self._pusher_xy: np.ndarray | None = None
+        if cfg.randomize.get("com_offset"):
+            self._check_com_offset(cfg.randomize["com_offset"])
+
+    def _check_com_offset(self, radius: float) -> None:
+        """A ``randomize`` CoM offset this object's floor cannot carry is a ValueError now,
+        not at some reset (the pressure would turn negative under part of the footprint)."""
+        world = self._world_class()(self.polygon, self.world_params)
+        limit = max_com_offset(world.cell_anchors, world.cell_weights)
+        if radius > limit:
+            raise ValueError(
+                f"randomize['com_offset'] = {radius!r} m is too far out for this object: its "
+                f"floor pressure stays non-negative up to {limit:.4f} m in every direction"
+            )
+
+    def _world_class(self) -> type[PushWorld] | type[QuasiStaticWorld]:
+        return QuasiStaticWorld if self.config.physics == "quasistatic" else PushWorld
 
     # ------------------------------------------------------------------ helpers
     def contact_of(self, action: Any) -> tuple[float, float]:
@@ -180,8 +199,7 @@ class SensorlessPushEnv(gym.Env):
         )
         self._floor_patches = draw.floor
         self.world_truth = draw.truth
-        world = QuasiStaticWorld if self.config.physics == "quasistatic" else PushWorld
-        return world(self.polygon, draw.params, com_offset=draw.com_offset)
+        return self._world_class()(self.polygon, draw.params, com_offset=draw.com_offset)
 
     def _update_floor(self) -> None:
         """Set each friction cell's coefficient to that of the floor patch under it."""
@@ -207,10 +225,15 @@ class SensorlessPushEnv(gym.Env):
             "missed": bool(result.missed) if result else False,
             "sim_time": float(result.sim_time) if result else 0.0,
             "substeps": int(result.substeps) if result else 0,
+            # where the pusher's centre stopped (NaN before the first push and after a contact
+            # the disc cannot reach), and how deep it sat in the object then [m]
+            "pusher_end": result.pusher_end.copy() if result else np.full(2, np.nan),
+            "penetration": float(result.penetration) if result else 0.0,
         }
         if self.config.transit == "unicycle":
             info["robot_path"] = result.robot_path if result else np.zeros((0, 2))
             info["transit_contact"] = bool(result.transit_contact) if result else False
+            info["transit_escape"] = bool(result.transit_escape) if result else False
         info.update(extra)
         return info
 
@@ -240,6 +263,8 @@ class SensorlessPushEnv(gym.Env):
             behind = self._bound_radius + self.world_params.pusher_radius + cfg.safety_margin + 0.1
             self.world.place_robot(np.array([belief[0] - behind, belief[1], 0.0]))
         self._pushes = 0
+        self._render_bounds = None  # each episode's view starts from the path
+        self._pusher_xy = None
         progress, lateral, _ = self.path.project(true[:2])
         self._progress = float(progress)
         self._history: dict[str, list] = {
@@ -335,9 +360,18 @@ class SensorlessPushEnv(gym.Env):
         if self._render_bounds is None:
             self._render_size = self._frame_size()
             self._render_bounds = R.frame_bounds(self.path.waypoints, RENDER_PAD, self._render_size)
+        outline = to_world(self.true_pose, self.polygon.vertices)
+        believed = to_world(self.belief_pose, self.polygon.vertices)
+        keep = [outline, believed]  # in view: the object, the belief and the whole pusher disc
+        if self._pusher_xy is not None:
+            r = self.world_params.pusher_radius
+            keep.append(self._pusher_xy + np.array([[r, r], [-r, -r]]))
+        self._render_bounds = R.grow_bounds(
+            self._render_bounds, np.concatenate(keep), RENDER_MARGIN, self._render_size
+        )
         frame = R.render_frame(
-            object_outline=to_world(self.true_pose, self.polygon.vertices),
-            belief_outline=to_world(self.belief_pose, self.polygon.vertices),
+            object_outline=outline,
+            belief_outline=believed,
             pusher=self._pusher_xy,
             pusher_radius=self.world_params.pusher_radius,
             path=self.path.waypoints,

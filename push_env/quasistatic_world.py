@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from push_env import constants as C
-from push_env.mechanics.frames import wrap_angle_mod
+from push_env.mechanics.frames import to_local, wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.quasistatic import (
     FrictionGrid,
@@ -134,6 +134,11 @@ class QuasiStaticWorld:
         return bool(self.polygon.distance(local[None])[0] < self.params.pusher_radius)
 
     # ------------------------------------------------------------------ actions
+    def penetration(self, centre: np.ndarray) -> float:
+        """[m] How deep a pusher disc centred at ``centre`` (world) sinks into the object now."""
+        local = to_local(self.pose, np.asarray(centre, dtype=float)[None])
+        return float(self.polygon.penetration(local, self.params.pusher_radius)[0])
+
     def push(self, start: np.ndarray, direction: np.ndarray, length: float) -> PushResult:
         """One push, with :meth:`push_env.world.PushWorld.push`'s semantics: the disc from
         ``start`` moves along ``direction`` until ``length`` past first contact, looking for
@@ -190,4 +195,5 @@ class QuasiStaticWorld:
             pushed=stroke,
             substeps=len(res.travel) - 1,
             sim_time=travel / p.push_speed,
+            penetration=self.penetration(res.pusher_end),
         )

@@ -85,6 +85,26 @@ def frame_bounds(
     return (float(cx - half_w), float(cx + half_w), float(cy - half_h), float(cy + half_h))
 
 
+def grow_bounds(
+    bounds: tuple[float, float, float, float],
+    points: ArrayLike,
+    margin: float,
+    size: tuple[int, int],
+) -> tuple[float, float, float, float]:
+    """``bounds`` grown (never shrunk) so that every point lies at least ``margin`` inside, at
+    the aspect of ``size``: the object and the pusher stay in view when they leave the path's
+    neighbourhood, and the view does not change while they stay in it."""
+    pts = _points(points, "points")
+    if pts is None:
+        return bounds
+    xmin, xmax, ymin, ymax = bounds
+    lo = np.minimum(pts.min(axis=0) - margin, (xmin, ymin))
+    hi = np.maximum(pts.max(axis=0) + margin, (xmax, ymax))
+    if np.all(lo == (xmin, ymin)) and np.all(hi == (xmax, ymax)):
+        return bounds
+    return frame_bounds(np.array([lo, hi]), 0.0, size)
+
+
 def render_frame(
     *,
     object_outline: ArrayLike,

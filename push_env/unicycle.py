@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from push_env.mechanics.geometry import Polygon, to_local, to_world
-from push_env.mechanics.transit import UnicycleParams, reference_trajectory, shortest_path_around
+from push_env.mechanics.transit import UnicycleParams, reference_trajectory, transit_route
 from push_env.world import PushResult, PushWorld, WorldParams
 
 __all__ = ["UnicyclePush", "reverse_reference"]
@@ -66,7 +66,7 @@ class UnicyclePush:
         goal = self.clear_point(belief, contact - normal * p.pusher_radius, -normal)
         robot = world.robot_state
         heading = float(np.arctan2(normal[1], normal[0]))
-        waypoints = shortest_path_around(safety, robot[:2], goal)
+        waypoints, escaped = transit_route(safety, robot[:2], goal)
         ref = reference_trajectory(
             waypoints, self.controller.cruise_speed, p.dt, heading, initial_heading=robot[2]
         )
@@ -80,6 +80,7 @@ class UnicyclePush:
             np.array([start[:2], end]), p.push_speed, p.dt, initial_heading=heading
         )
         push_states, _ = world.drive(ref, self.controller)
+        sunk = world.penetration(push_states[-1, :2])
         back_to = self.clear_point(predicted, world.robot_state[:2], -normal)
         ref = reverse_reference(world.robot_state[:2], back_to, heading, p.push_speed, p.dt)
         back_states, _ = world.drive(ref, self.controller)
@@ -100,6 +101,8 @@ class UnicyclePush:
             sim_time=substeps * p.dt,
             robot_path=path,
             transit_contact=transit_contact,
+            transit_escape=escaped,
+            penetration=sunk,
         )
 
 

@@ -32,7 +32,7 @@ from pymunk._chipmunk import lib as _cp_lib
 from push_env import constants as C
 from push_env.mechanics.floor_cells import pressure_weights as _pressure_weights
 from push_env.mechanics.floor_cells import spread_anchors
-from push_env.mechanics.frames import wrap_angle_mod
+from push_env.mechanics.frames import to_local, wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.transit import UnicycleParams, outer_loop_control
 
@@ -94,6 +94,8 @@ class PushResult:
     sim_time: float  # [s] simulated time
     robot_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     transit_contact: bool = False  # the robot touched the object outside the push (unicycle)
+    transit_escape: bool = False  # transit began or ended inside the believed safety margin
+    penetration: float = 0.0  # [m] how deep the pusher sat in the object when it stopped
 
 
 class PushWorld:
@@ -303,6 +305,7 @@ class PushWorld:
         self.space.reindex_shapes_for_body(pusher)
         _run_steps(self.space, p.dt, n)
         end = np.array(pusher.position, dtype=float)
+        sunk = self.penetration(end)
         # Back off: the object decelerates at mu g away from the pusher, so parking the pusher
         # now is the same as reversing it (it can no longer catch up with the object).
         pusher.velocity = (0.0, 0.0)
@@ -322,7 +325,13 @@ class PushWorld:
             pushed=max(travel - contact_travel, 0.0),
             substeps=substeps,
             sim_time=substeps * p.dt,
+            penetration=sunk,
         )
+
+    def penetration(self, centre: np.ndarray) -> float:
+        """[m] How deep a pusher disc centred at ``centre`` (world) sinks into the object now."""
+        local = to_local(self.pose, np.asarray(centre, dtype=float)[None])
+        return float(self.polygon.penetration(local, self.params.pusher_radius)[0])
 
     def _settle(self, chunk: int = 6) -> int:
         """Step until the object is at rest (or MAX_SETTLE_TIME); returns the steps taken."""

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import push_env
+from push_env.mechanics.frames import to_world
 
 ENV_ID = push_env.ENV_ID
 
@@ -279,3 +280,45 @@ def test_bad_belief_model_raises_naming_it(bad):
 
 def test_a_policy_cannot_change_the_env_belief_model():
     assert not hasattr(make().unwrapped, "set_belief_model")
+
+
+def test_start_noise_zero_is_the_exact_start() -> None:
+    env = gym.make(push_env.ENV_ID, start_noise=0)
+    _, info = env.reset(seed=3)
+    assert np.array_equal(info["true_pose"], info["belief_pose"])
+    with pytest.raises(ValueError, match="start_noise"):
+        gym.make(push_env.ENV_ID, start_noise=0.01)  # a lone non-zero value is ambiguous
+
+
+def test_a_com_offset_the_floor_cannot_carry_is_refused_at_make() -> None:
+    small = [[0, 0], [0.15, 0], [0.15, 0.15], [0, 0.15]]
+    with pytest.raises(ValueError, match=r"randomize\['com_offset'\] = 0.05"):
+        gym.make(push_env.ENV_ID, shape=small, randomize={"com_offset": 0.05})
+    env = gym.make(push_env.ENV_ID, shape=small, randomize={"com_offset": 0.02})
+    for seed in range(20):  # every draw within the limit builds its world
+        env.reset(seed=seed)
+
+
+def test_info_says_where_the_pusher_stopped_and_how_deep_it_sat() -> None:
+    env = gym.make(push_env.ENV_ID)
+    _, info = env.reset(seed=0)
+    assert np.all(np.isnan(info["pusher_end"])) and info["penetration"] == 0.0
+    _, _, _, _, info = env.step(np.array([-0.5], dtype=np.float32))  # the back face's middle
+    assert np.all(np.isfinite(info["pusher_end"]))
+    assert 0.0 < info["penetration"] < 0.01
+
+
+def test_rendered_frames_keep_the_object_and_pusher_in_view() -> None:
+    """A Z far from its path (the belief drifted) used to be cut off by the path's frame."""
+    env = gym.make(push_env.ENV_ID, shape="z_shape", render_mode="rgb_array")
+    env.reset(seed=0, options={"true_pose": [0.0, 2.5, 0.4]})
+    env.step(np.array([0.3], dtype=np.float32))
+    frame = env.render()
+    base = env.unwrapped
+    xmin, xmax, ymin, ymax = base._render_bounds
+    pts = [to_world(base.true_pose, base.task.polygon.vertices)]
+    r = base.task.pusher_radius
+    pts.append(np.asarray(base._pusher_xy)[None] + np.array([[r, r], [-r, -r]]))
+    pts = np.concatenate(pts)
+    assert np.all((pts[:, 0] > xmin) & (pts[:, 0] < xmax) & (pts[:, 1] > ymin) & (pts[:, 1] < ymax))
+    assert frame.shape[1] == 800

@@ -38,3 +38,13 @@ def spread_anchors(anchors: np.ndarray, weights: np.ndarray, mean_distance: floa
     the worst error of 36 cells (benchmarks/fidelity.py). The centre of the weights stays put.
     """
     return anchors * (mean_distance / float(weights @ np.hypot(anchors[:, 0], anchors[:, 1])))
+
+
+def max_com_offset(anchors: np.ndarray, weights: np.ndarray) -> float:
+    """[m] The largest CoM offset, in every direction, that :func:`pressure_weights` can carry
+    with a non-negative pressure at every cell: ``1 / max_i |M^-1 a_i|`` with
+    ``M = sum w_i a_i a_i^T`` (the pressure ``w_i (1 + g . a_i)`` first reaches zero at the cell
+    whose ``M^-1 a_i`` is longest, for ``g`` pointing away from it)."""
+    m = (weights[:, None, None] * anchors[:, :, None] * anchors[:, None, :]).sum(0)
+    reach = np.linalg.solve(m, anchors.T).T  # M^-1 a_i (M is symmetric)
+    return float(1.0 / np.max(np.hypot(reach[:, 0], reach[:, 1])))

@@ -278,6 +278,14 @@ class Polygon:
         pts = _as_points(points)
         return shapely.distance(self.geom, shapely.points(pts))
 
+    def penetration(self, centres: ArrayLike, radius: float) -> np.ndarray:
+        """How deep discs of ``radius`` centred at ``centres`` (..., 2) sink into the polygon
+        [m], 0 where they do not touch it -> (...)."""
+        pts = _as_points(centres)
+        inside = self.contains(pts)
+        d = shapely.distance(self.geom.exterior, shapely.points(pts))
+        return np.where(inside, radius + d, np.maximum(radius - d, 0.0))
+
     def friction_cells(self, min_cells: int = MIN_FRICTION_CELLS) -> tuple[np.ndarray, np.ndarray]:
         """Floor-friction anchors: centroids of (grid cell ∩ polygon) pieces and area weights.
 

@@ -119,6 +119,51 @@ def shortest_path_around(obstacle: ArrayLike, start: ArrayLike, goal: ArrayLike)
     return nodes[order].copy()
 
 
+ESCAPE_CLEARANCE = 1e-3  # [m] an escape ends this far outside the obstacle's boundary
+
+
+def escape_point(obstacle: ArrayLike, point: ArrayLike) -> np.ndarray | None:
+    """The nearest point just outside ``obstacle`` (``ESCAPE_CLEARANCE`` beyond its boundary)
+    if ``point`` lies strictly inside it, else None."""
+    poly = shapely.Polygon(_as_ring(obstacle))
+    p = _as_point(point, "point")
+    if not poly.buffer(-_INSIDE_TOL).contains(shapely.Point(p)):
+        return None
+    ring = poly.exterior
+    b = np.asarray(ring.interpolate(ring.project(shapely.Point(p))).coords[0])
+    out = b - p
+    norm = float(np.hypot(*out))
+    if norm < 1e-12:  # on the boundary to rounding: leave along the ring's outward normal
+        q = np.asarray(ring.interpolate(ring.project(shapely.Point(p)) + 1e-6).coords[0])
+        t = (q - b) / max(float(np.hypot(*(q - b))), 1e-12)
+        out = np.array([t[1], -t[0]]) if ring.is_ccw else np.array([-t[1], t[0]])
+        norm = 1.0
+    return b + out / norm * ESCAPE_CLEARANCE
+
+
+def transit_route(
+    obstacle: ArrayLike, start: ArrayLike, goal: ArrayLike
+) -> tuple[np.ndarray, bool]:
+    """Waypoints from ``start`` to ``goal`` round ``obstacle``, and whether an end lay inside it.
+
+    Like :func:`shortest_path_around`, but a start inside the obstacle (the object is not where
+    the robot believes, or its margin is tight round a thin or concave shape) first leaves by
+    the shortest way out, and a goal inside is reached from the nearest point outside it: the
+    robot always gets there, and the caller records the escape.
+    """
+    start_pt = _as_point(start, "start")
+    goal_pt = _as_point(goal, "goal")
+    leave = escape_point(obstacle, start_pt)
+    enter = escape_point(obstacle, goal_pt)
+    a = start_pt if leave is None else leave
+    b = goal_pt if enter is None else enter
+    route = shortest_path_around(obstacle, a, b)
+    parts = ([start_pt[None]] if leave is not None else []) + [route]
+    if enter is not None:
+        parts.append(goal_pt[None])
+    return np.concatenate(parts), leave is not None or enter is not None
+
+
 def approach_point(
     contact: ArrayLike, inward_normal: ArrayLike, radius: float, gap: float
 ) -> np.ndarray:

@@ -1,0 +1,81 @@
+"""The long fuzz of SensorlessPush-v0 (issue 10): random polygons, paths, options and actions.
+
+    python benchmarks/fuzz.py [--pushes 100000] [--seed 0] [--workers 2] [--json FILE]
+
+Prints pushes, exceptions (with their tracebacks), non-finite values, observations outside the
+space, the largest overlap of the pusher with the object after a push, and pushes per second.
+Exits 1 if anything went wrong. The checks are those of :func:`push_env.fuzz.fuzz`; each worker
+process fuzzes its own share with its own seed (``seed + worker``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+from push_env.fuzz import MAX_OVERLAP, FuzzReport, fuzz
+
+
+def _one(args: tuple[int, int]) -> FuzzReport:
+    pushes, seed = args
+    return fuzz(pushes, seed=seed)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--pushes", type=int, default=100_000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--chunk", type=int, default=5_000, help="pushes per work unit")
+    ap.add_argument("--json", default=None, help="write the figures to this file")
+    args = ap.parse_args(argv)
+    units = []
+    left, k = args.pushes, 0
+    while left > 0:
+        units.append((min(args.chunk, left), args.seed + k))
+        left -= args.chunk
+        k += 1
+    t0 = time.perf_counter()
+    total = FuzzReport()
+    from tqdm import tqdm
+
+    with ProcessPoolExecutor(args.workers) as pool, tqdm(total=args.pushes, unit="push") as bar:
+        for rep in pool.map(_one, units):
+            total.pushes += rep.pushes
+            total.episodes += rep.episodes
+            total.rejected_tasks += rep.rejected_tasks
+            total.exceptions += rep.exceptions
+            total.non_finite += rep.non_finite
+            total.outside_space += rep.outside_space
+            total.max_overlap = max(total.max_overlap, rep.max_overlap)
+            bar.update(rep.pushes)
+    total.wall_s = time.perf_counter() - t0
+    for exc in total.exceptions[:5]:
+        print(exc, file=sys.stderr)
+    print(f"fuzz (seed {args.seed}, {args.workers} workers): {total.summary()}")
+    print(f"overlap bound {1e3 * MAX_OVERLAP:.1f} mm: {'ok' if total.ok else 'FAILED'}")
+    if args.json:
+        figures = {
+            "pushes": total.pushes,
+            "episodes": total.episodes,
+            "rejected_tasks": total.rejected_tasks,
+            "exceptions": len(total.exceptions),
+            "non_finite": total.non_finite,
+            "outside_space": total.outside_space,
+            "max_overlap_m": total.max_overlap,
+            "wall_s": total.wall_s,
+            "pushes_per_s": total.pushes_per_s,
+            "workers": args.workers,
+            "seed": args.seed,
+        }
+        with open(args.json, "w") as fh:
+            json.dump(figures, fh, indent=1)
+            fh.write("\n")
+    return 0 if total.ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,79 @@
+"""A short seeded fuzz of the env (the long one is ``benchmarks/fuzz.py --pushes 100000``)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import shapely
+
+import push_env
+from push_env import constants as C
+from push_env.fuzz import fuzz, random_options, random_polygon
+from push_env.mechanics.transit import escape_point, shortest_path_around, transit_route
+
+# How deep the pusher can sit in the object when it stops, in this world: pymunk leaves
+# COLLISION_SLOP of overlap uncorrected on purpose, and the kinematic disc advances one substep
+# (PUSH_SPEED * DT) into the object before the contact is found. Issue 10 asks for 1 mm, which
+# this world does not reach (median 0.98 mm, max 1.6 mm over 4,000 fuzz pushes): that needs the
+# contact solver's settings changed, i.e. the physics change of issue 11 (see its note).
+PHYSICAL_OVERLAP = C.COLLISION_SLOP + C.PUSH_SPEED * C.DT  # [m]
+
+
+def test_random_polygons_are_simple_and_of_every_kind() -> None:
+    rng = np.random.default_rng(0)
+    polys = [random_polygon(rng) for _ in range(200)]
+    assert all(shapely.Polygon(v).is_valid for v in polys)
+    sizes = [np.ptp(v, axis=0).max() for v in polys]
+    assert 0.15 - 1e-9 <= min(sizes) and max(sizes) <= 0.6 + 1e-9
+    ccw = [shapely.Polygon(v).exterior.is_ccw for v in polys]
+    convex = [shapely.Polygon(v).convex_hull.area - shapely.Polygon(v).area < 1e-9 for v in polys]
+    assert 0 < sum(ccw) < len(polys) and 0 < sum(convex) < len(polys)
+    assert {len(v) for v in polys} >= set(range(4, 9))
+
+
+def test_random_options_cover_the_options() -> None:
+    rng = np.random.default_rng(1)
+    opts = [random_options(rng) for _ in range(200)]
+    assert any(o["transit"] == "unicycle" for o in opts)
+    assert any(o.get("push_length_action") for o in opts)
+    assert any(o.get("action_type") == "discrete" for o in opts)
+    assert {o["observation"] for o in opts} == {"belief", "true"}
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_fuzz_finds_nothing(seed: int) -> None:
+    rep = fuzz(600, seed=seed)
+    assert rep.exceptions == [], rep.exceptions[0]
+    assert rep.non_finite == 0 and rep.outside_space == 0
+    assert rep.max_overlap <= PHYSICAL_OVERLAP
+    assert rep.pushes == 600 and rep.episodes > 10
+
+
+SQUARE = [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]
+
+
+def test_transit_route_leaves_and_enters_an_obstacle_it_starts_or_ends_in() -> None:
+    with pytest.raises(ValueError, match="inside"):
+        shortest_path_around(SQUARE, [0.2, 0.1], [2.0, 0.0])
+    route, escaped = transit_route(SQUARE, [0.2, 0.1], [-0.1, -0.3])
+    assert escaped
+    assert np.allclose(route[0], [0.2, 0.1]) and np.allclose(route[-1], [-0.1, -0.3])
+    exit_, entry = escape_point(SQUARE, [0.2, 0.1]), escape_point(SQUARE, [-0.1, -0.3])
+    assert np.allclose(exit_, [0.5 + 1e-3, 0.1]) and np.allclose(entry, [-0.1, -0.5 - 1e-3])
+    assert np.allclose(route[1], exit_) and np.allclose(route[-2], entry)
+    outside, escaped = transit_route(SQUARE, [2.0, 0.0], [-2.0, 0.1])
+    assert not escaped and np.allclose(outside, shortest_path_around(SQUARE, [2, 0], [-2, 0.1]))
+
+
+def test_unicycle_push_from_inside_the_safety_margin_does_not_raise() -> None:
+    """Issue 10's crash: the robot inside the believed safety outline (here: put there) made
+    ``step`` raise from the visibility graph; now it backs out first and says so in info."""
+    env = gym.make(push_env.ENV_ID, transit="unicycle")
+    env.reset(seed=0)
+    world = env.unwrapped.world
+    world.place_robot(np.array([-0.55, 0.0, 0.0]))  # 0.2 m behind the box's face: inside
+    _, reward, _, _, info = env.step(np.array([0.9], dtype=np.float32))
+    assert info["transit_escape"] and np.isfinite(reward)
+    _, _, _, _, info = env.step(np.array([0.9], dtype=np.float32))
+    assert not info["transit_escape"]
