@@ -23,7 +23,7 @@ from calibrate.fit import PushData, error_summary
 from calibrate.identify import HELD_OUT_SEED_OFFSET, identify
 from calibrate.storage import CACHE_ENV, cache_dir, save_calibration
 from calibrate.task_models import TaskModels
-from push_env.mechanics.geometry import SHAPES, Polygon, make_shape
+from push_env.mechanics.geometry import Polygon, make_shape
 from push_env.mechanics.models import make_model
 from push_env.mechanics.models.disc import DiscPushModel
 from push_env.mechanics.models.table import TabulatedModel
@@ -32,7 +32,6 @@ from push_env.world import WorldParams
 __all__ = [
     "CalibrationReport",
     "PointModel",
-    "add_parser",
     "calibration_report",
     "cmd_calibrate",
     "format_report",
@@ -187,29 +186,3 @@ class PointModel:
         return np.atleast_2d(
             self.model.predict(np.zeros(3), c, d, np.asarray(length), normal=normal)
         )
-
-
-def add_parser(subparsers: Any) -> None:
-    """The ``calibrate`` sub-command."""
-    p = subparsers.add_parser(
-        "calibrate",
-        help="identify the calibrated push model from world pushes; held-out errors",
-    )
-    p.add_argument("--shape", default="box", choices=list(SHAPES))
-    p.add_argument("--pushes", type=int, default=400, help="pushes to fit on (400)")
-    p.add_argument("--held-out", type=int, default=200, help="held-out pushes (200)")
-    p.add_argument("--step-size", type=float, default=0.18, help="push length [m] (0.18)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument(
-        "--no-residual",
-        dest="residual",
-        action="store_false",
-        help="skip the residual table (its ~20k grid pushes); report the fitted model only",
-    )
-    p.add_argument(
-        "--save",
-        action="store_true",
-        help=f"store the parameters and residual table in the user cache (${CACHE_ENV}, "
-        "default ~/.cache/sensorless-push), where planners look before the shipped data",
-    )
-    p.set_defaults(func=cmd_calibrate)
