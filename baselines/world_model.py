@@ -14,7 +14,8 @@ import numpy as np
 
 from push_env.mechanics.frames import compose
 from push_env.mechanics.geometry import Polygon
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams
 
 __all__ = ["WorldCloneModel"]
 

@@ -8,7 +8,7 @@ pymunk peer (it needs pymunk 6, so it runs in its own virtual environment).
     python benchmarks/bench_env.py [--pushes 3000] [--pusht-python /tmp/pusht/bin/python]
         [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}]
 
-``--floor-model coulomb`` runs the env's world with ``push_env.world.floor_params(...,
+``--floor-model coulomb`` runs the env's world with ``push_env.world_params.floor_params(...,
 "coulomb")`` (its cells and substep), the faithful floor of issue 11 that is not the default yet.
 """
 
@@ -26,12 +26,13 @@ import pymunk
 import push_env
 from push_env import world as W
 from push_env.config import PHYSICS
+from push_env.world_params import FLOOR_MODELS, floor_params
 
 
 def bench_push_env(pushes: int, floor_model: str = "joints", **env_kwargs) -> dict[str, float]:
     env = gym.make(push_env.ENV_ID, **env_kwargs).unwrapped
     # the world of every episode is built from env.world_params (the env has no floor option)
-    env.world_params = W.floor_params(env.world_params, floor_model)
+    env.world_params = floor_params(env.world_params, floor_model)
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, size=(pushes, 1)).astype(np.float32)
     stepping = [0.0]
@@ -103,7 +104,7 @@ def main() -> None:
         help="a Python with gym-pusht installed (python -m venv /tmp/pusht && "
         "/tmp/pusht/bin/pip install gym-pusht), to measure it in the same run",
     )
-    parser.add_argument("--floor-model", choices=W.FLOOR_MODELS, default="joints")
+    parser.add_argument("--floor-model", choices=FLOOR_MODELS, default="joints")
     parser.add_argument("--physics", choices=PHYSICS, default="pymunk")
     args = parser.parse_args()
     ours = bench_push_env(args.pushes, args.floor_model, physics=args.physics)

@@ -29,7 +29,8 @@ from pathlib import Path
 import numpy as np
 
 from push_env.mechanics.quasistatic import quasistatic_push
-from push_env.world import PushWorld, WorldParams, floor_params
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams, floor_params
 
 try:
     from push_env.mechanics.geometry import Polygon, make_shape

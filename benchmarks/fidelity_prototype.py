@@ -51,7 +51,8 @@ from scipy.optimize import brentq
 
 from push_env.constants import GRAVITY
 from push_env.mechanics.quasistatic import contact_on_outline, sweep_to_contact
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams
 
 try:
     from push_env.mechanics.geometry import Polygon, make_shape

@@ -13,7 +13,7 @@ from calibrate.fit import PushData, fit
 from calibrate.pushes import collect
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models.disc import CalibrationParams, DiscPushModel
-from push_env.world import WorldParams
+from push_env.world_params import WorldParams
 
 HELD_OUT_SEED_OFFSET = 10_000  # held-out pushes use seed + this, never a fitting seed
 

@@ -20,7 +20,8 @@ import numpy as np
 from calibrate.fit import PushData
 from push_env.mechanics.frames import rotate_vectors
 from push_env.mechanics.geometry import Polygon
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams
 
 MAX_ANGLE = math.radians(8.0)  # [rad] identification pushes within this of the inward normal
 SHORT_FRACTION = 0.3  # share of identification pushes shorter than the step

@@ -27,7 +27,7 @@ from push_env.mechanics.geometry import Polygon, make_shape
 from push_env.mechanics.models import make_model
 from push_env.mechanics.models.disc import DiscPushModel
 from push_env.mechanics.models.table import TabulatedModel
-from push_env.world import WorldParams
+from push_env.world_params import WorldParams
 
 __all__ = [
     "CalibrationReport",

@@ -27,7 +27,7 @@ import numpy as np
 
 from push_env.mechanics.models.disc import CalibrationParams
 from push_env.mechanics.models.table import TabulatedModel
-from push_env.world import WorldParams
+from push_env.world_params import WorldParams
 
 CACHE_ENV = "SENSORLESS_PUSH_CACHE"  # folder of the user cache; "off" disables it
 CACHE_FOLDER = "sensorless-push"  # the cache's name under $XDG_CACHE_HOME or ~/.cache

@@ -43,7 +43,7 @@ from calibrate.storage import (
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models.disc import DiscPushModel, NoMotion
 from push_env.mechanics.models.table import TabulatedModel
-from push_env.world import WorldParams
+from push_env.world_params import WorldParams
 
 RESIDUAL_SPACING = 0.025  # [m] residual-table nodes along each edge
 RESIDUAL_ANGLES = 17  # residual-table angles over +-TABLE_MAX_ANGLE

@@ -18,7 +18,8 @@ from push_env.quasistatic_world import QuasiStaticWorld
 from push_env.randomize import draw_world, perturb_push
 from push_env.tasks import Task
 from push_env.unicycle import UnicyclePush
-from push_env.world import PushResult, PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import PushResult, WorldParams
 
 RENDER_PAD = 0.8  # [m] margin around the path in rendered frames
 RENDER_MARGIN = 0.1  # [m] the object and pusher keep at least this far from the frame's edge

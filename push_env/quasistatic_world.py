@@ -25,7 +25,7 @@ from push_env.mechanics.quasistatic import (
     quasistatic_push,
     sweep_to_contact,
 )
-from push_env.world import PushResult, WorldParams
+from push_env.world_params import PushResult, WorldParams
 
 __all__ = ["QuasiStaticWorld"]
 

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from push_env.mechanics.frames import rotate_vectors
-from push_env.world import WorldParams
+from push_env.world_params import WorldParams
 
 __all__ = ["FloorPatches", "WorldDraw", "draw_world", "perturb_push"]
 

@@ -27,7 +27,7 @@ from push_env.mechanics.models import PushModel, make_model
 from push_env.mechanics.paths import Path, make_path
 
 if TYPE_CHECKING:  # pymunk is imported only when the world's parameters are asked for
-    from push_env.world import WorldParams
+    from push_env.world_params import WorldParams
 
 __all__ = ["OBS_POSITION_BOUND", "Task"]
 
@@ -135,7 +135,7 @@ class Task:
     @property
     def world_params(self) -> WorldParams:
         """The nominal world parameters (what the robot may assume of the physics)."""
-        from push_env.world import WorldParams
+        from push_env.world_params import WorldParams
 
         return WorldParams(
             floor_friction=self.floor_friction,

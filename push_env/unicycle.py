@@ -11,7 +11,8 @@ import numpy as np
 
 from push_env.mechanics.geometry import Polygon, to_local, to_world
 from push_env.mechanics.transit import UnicycleParams, reference_trajectory, transit_route
-from push_env.world import PushResult, PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import PushResult, WorldParams
 
 __all__ = ["UnicyclePush", "reverse_reference"]
 

@@ -23,7 +23,6 @@ The world knows nothing of rewards, observations or beliefs: it executes pushes 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pymunk
@@ -35,67 +34,13 @@ from push_env.mechanics.floor_cells import spread_anchors
 from push_env.mechanics.frames import to_local, wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.transit import UnicycleParams, outer_loop_control
+from push_env.world_params import PushResult, WorldParams
 
 _cp_step = _cp_lib.cpSpaceStep
 _OBJECT_TYPE, _PUSHER_TYPE = 1, 2  # pymunk collision types
 _OBJECT_CATEGORY = 0b01
 _PUSHER_CATEGORY = 0b10
 _PARK = (1e4, 1e4)  # [m] where the pusher waits between pushes, far from everything
-FLOOR_MODELS = ("joints", "coulomb")  # WorldParams.floor_model: see the module docstring
-# the cells and substep of each floor model (floor_params), with their sources in constants
-FLOOR_SETTINGS = {
-    "joints": {"min_friction_cells": C.MIN_FRICTION_CELLS, "dt": C.DT},
-    "coulomb": {"min_friction_cells": C.COULOMB_FRICTION_CELLS, "dt": C.COULOMB_DT},
-}
-
-
-@dataclass(frozen=True)
-class WorldParams:
-    """Physical parameters of the world (SI units). Validated by the env's config."""
-
-    floor_friction: float = C.FLOOR_FRICTION
-    contact_friction: float = C.CONTACT_FRICTION
-    mass: float = C.OBJECT_MASS
-    pusher_radius: float = C.PUSHER_RADIUS
-    push_speed: float = C.PUSH_SPEED
-    dt: float = C.DT
-    iterations: int = C.SOLVER_ITERATIONS
-    min_friction_cells: int = C.MIN_FRICTION_CELLS
-    approach_gap: float = C.APPROACH_GAP  # [m] pusher start outside the planned contact
-    backoff: float = 0.05  # [m] the pusher backs off this far after a push (unicycle mode)
-    floor_model: str = "joints"  # one of FLOOR_MODELS; "coulomb" is the faithful floor
-
-    def __post_init__(self) -> None:
-        if self.floor_model not in FLOOR_MODELS:
-            raise ValueError(f"floor_model must be one of {FLOOR_MODELS}, got {self.floor_model!r}")
-
-
-def floor_params(params: WorldParams, floor_model: str) -> WorldParams:
-    """``params`` with ``floor_model`` and that model's cell count and substep (FLOOR_SETTINGS)."""
-    if floor_model not in FLOOR_SETTINGS:
-        raise ValueError(f"floor_model must be one of {FLOOR_MODELS}, got {floor_model!r}")
-    return replace(params, floor_model=floor_model, **FLOOR_SETTINGS[floor_model])
-
-
-@dataclass
-class PushResult:
-    """What one push really did (world frame, SI units)."""
-
-    pose_before: np.ndarray
-    pose_after: np.ndarray
-    pusher_start: np.ndarray  # where the pusher centre actually started
-    pusher_end: np.ndarray  # where the pusher centre stopped
-    touched: bool  # the pusher made contact with the object
-    overlap: bool  # the planned start overlapped the true object; it was backed off until clear
-    missed: bool  # the pusher swept its whole stroke without touching the object
-    travel: float  # [m] distance the pusher travelled
-    pushed: float  # [m] distance travelled while past first contact
-    substeps: int  # pymunk steps simulated
-    sim_time: float  # [s] simulated time
-    robot_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    transit_contact: bool = False  # the robot touched the object outside the push (unicycle)
-    transit_escape: bool = False  # transit began or ended inside the believed safety margin
-    penetration: float = 0.0  # [m] how deep the pusher sat in the object when it stopped
 
 
 class PushWorld:

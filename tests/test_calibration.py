@@ -31,7 +31,7 @@ from push_env.mechanics.geometry import make_shape
 from push_env.mechanics.models import make_model
 from push_env.mechanics.models.disc import CalibrationParams, DiscPushModel, NoMotion
 from push_env.mechanics.models.table import TabulatedModel
-from push_env.world import WorldParams
+from push_env.world_params import WorldParams
 from sensorless_push.cli import main
 
 BOX = make_shape("box")

@@ -13,7 +13,8 @@ import pytest
 from calibrate.storage import residual_places, world_key, world_repr
 from calibrate.task_models import TaskModels
 from push_env.mechanics.geometry import make_shape
-from push_env.world import PushWorld, WorldParams, floor_params
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams, floor_params
 
 BOX = make_shape("box")
 COULOMB = floor_params(WorldParams(), "coulomb")

@@ -20,7 +20,8 @@ import pytest
 
 from push_env.mechanics.geometry import make_shape
 from push_env.mechanics.quasistatic import pressure_grid, quasistatic_push
-from push_env.world import PushWorld, WorldParams, floor_params
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams, floor_params
 
 SPEED = 0.02  # [m/s] quasi-static: the slide after the push is a fraction of a millimetre
 GRID, SUBSTEP = 60, 5e-3  # [-], [m] the reference's grid and substep (module docstring)

@@ -16,7 +16,8 @@ from push_env.mechanics.quasistatic import (
     quasistatic_push,
     solve_contact,
 )
-from push_env.world import WorldParams, _pressure_weights
+from push_env.world import _pressure_weights
+from push_env.world_params import WorldParams
 
 P = WorldParams()
 R, GAP, MU = P.pusher_radius, P.approach_gap, P.floor_friction

@@ -11,7 +11,8 @@ from gymnasium.utils.env_checker import check_env
 import push_env
 from push_env.mechanics.geometry import make_shape
 from push_env.quasistatic_world import QuasiStaticWorld
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams
 
 BOX = make_shape("box")
 P = WorldParams()

@@ -13,7 +13,8 @@ from calibrate.task_models import TaskModels
 from experiments.evaluation import run_episode
 from push_env.mechanics.geometry import make_shape
 from push_env.tasks import Task
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams
 from sensorless_push.cli import main
 
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from push_env.mechanics.geometry import make_shape
-from push_env.world import PushWorld, WorldParams
+from push_env.world import PushWorld
+from push_env.world_params import WorldParams
 
 BOX = make_shape("box")
 R = WorldParams().pusher_radius
