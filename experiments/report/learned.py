@@ -224,9 +224,14 @@ def reading(r: Results) -> str:
         f"{100 * max(learn_t):.0f} cm. The learned sensorless agent recovers part of what "
         "sensing gives, without sensing.\n"
         "- **The learned sensorless agent is consistent, not exact.** Its final error has a "
-        f"narrow interval ({m(c['final_error_m']['lo'])}–{m(c['final_error_m']['hi'])} m) and "
-        f"{c['success']['mean']:.0%} of its episodes reach the {SUCCESS_M:g} m success radius; "
-        f"the planner's error is spread ({a['success']['mean']:.0%} of its episodes succeed by "
+        f"narrow interval ({m(c['final_error_m']['lo'])}–{m(c['final_error_m']['hi'])} m) "
+        + (
+            f"but it never reaches the {SUCCESS_M:g} m success radius; "
+            if c["success"]["mean"] == 0
+            else f"and {c['success']['mean']:.0%} of its episodes reach the {SUCCESS_M:g} m "
+            "success radius; "
+        )
+        + f"the planner's error is spread ({a['success']['mean']:.0%} of its episodes succeed by "
         "luck, others end over 1 m away). The agent's episodes end when its *belief* reaches "
         "the goal (the env's sensorless termination), and it has learned to make the belief "
         f"arrive with the true box about {c['final_error_m']['mean']:.2f} m off.\n"
@@ -243,7 +248,7 @@ def reading(r: Results) -> str:
         f"- **Triangle, sensorless:** {len(near)} of the {len(tri)} episodes end "
         f"{near.min():.3f}–{near.max():.3f} m from the goal ({inside} inside the "
         f"{SUCCESS_M:g} m success radius), {len(far)} end {far_text} m away, hence the interval "
-        f"({tri_ci['final_error_m']['lo']:.2f}–{tri_ci['final_error_m']['hi']:.2f} m).\n"
+        f"({m(tri_ci['final_error_m']['lo'])}–{m(tri_ci['final_error_m']['hi'])} m).\n"
         "- **Start-pose randomization** (±10 cm, ±10 deg) costs the learned agent "
         f"{_mean(r, 'default', 'belief', 'learned'):.3f} -> "
         f"{_mean(r, 'random-start', 'belief', 'learned'):.3f} m (it was trained with it); it "
