@@ -9,7 +9,6 @@ and observation (the single-shape one first); a task without one shows no learne
 from __future__ import annotations
 
 import sys
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,8 +20,17 @@ from agents import pretrained
 from agents.tasks import RANDOM_START, StartPoses
 from baselines import registry
 from baselines.registry import PolicySpec
-from experiments.evaluation import SUCCESS_M, run_episode
+from experiments.evaluation import (
+    SUCCESS_M,
+    EpisodeResult,
+    EpisodeUnit,
+    episode_units,
+    run_episode_unit,
+    run_episodes,
+)
 from experiments.stats import mean_ci, proportion_ci
+from experiments.sweep import SweepInterrupted, run_units
+from push_env.mechanics.paths import make_path
 
 POLICIES = ("analytic", "analytic-ls", "learned", "random")
 OBSERVATIONS = ("belief", "true")
@@ -100,32 +108,29 @@ def interval(values: Sequence[float], proportion: bool = False) -> dict[str, flo
     return {"mean": mean, "lo": lo, "hi": hi}
 
 
-def run_cell(
-    task: Task,
-    observation: str,
-    policy: str,
-    episodes: int,
-    seed: int,
-) -> dict[str, Any] | None:
-    """One task x observation x policy: per-episode metrics, summary and the first episode."""
-    import gymnasium as gym
-
-    import push_env
-
+def cell_units(
+    task: Task, observation: str, policy: str, episodes: int, seed: int
+) -> tuple[str, list[EpisodeUnit]] | None:
+    """(agent label, sweep units) of one task x observation x policy (None: no agent)."""
     cell = cell_policy(policy, task.shape, observation)
     if cell is None:
         return None
-    label, spec = cell
-    kw = spec.env_kwargs(shape=task.shape, path=task.path, observation=observation)
-    env = gym.make(push_env.ENV_ID, **kw)
-    t = env.unwrapped.task
-    pol = spec.build(t)
-    t0 = time.perf_counter()
-    results = [
-        run_episode(env, pol, seed + k, options=task.start.options(seed + k, t.path.start))
-        for k in range(episodes)
-    ]
-    env.close()
+    label, _ = cell
+    kw = {"shape": task.shape, "path": task.path, "observation": observation}
+    return label, episode_units(label, kw, range(seed, seed + episodes), start=task.start)
+
+
+def cell_row(
+    task: Task,
+    observation: str,
+    policy: str,
+    label: str,
+    results: Sequence[EpisodeResult],
+    seed: int,
+) -> dict[str, Any]:
+    """The row of one cell from its episodes: per-episode metrics, summary, the first episode
+    (``wall_s``: the episodes' wall time, summed)."""
+    episodes = len(results)
     per = {
         "final_error_m": [r.final_error_m for r in results],
         "mean_lateral_error_m": [r.mean_lateral_error_m for r in results],
@@ -142,7 +147,7 @@ def run_cell(
         "agent": label,
         "episodes": episodes,
         "seeds": [seed, seed + episodes - 1],
-        "wall_s": time.perf_counter() - t0,
+        "wall_s": float(sum(r.wall_s for r in results)),
         "summary": {k: interval(v, proportion=k == "success") for k, v in per.items()},
         "per_episode": per,
         "example": {
@@ -150,9 +155,21 @@ def run_cell(
             "final_error_m": first.final_error_m,
             "true_xy": first.true_poses[:, :2].tolist(),
             "belief_xy": first.belief_poses[:, :2].tolist(),
-            "path_xy": t.path.waypoints.tolist(),
+            "path_xy": make_path(task.path).waypoints.tolist(),
         },
     }
+
+
+def run_cell(
+    task: Task, observation: str, policy: str, episodes: int, seed: int
+) -> dict[str, Any] | None:
+    """One task x observation x policy, in this process (None: no agent for it)."""
+    cu = cell_units(task, observation, policy, episodes, seed)
+    if cu is None:
+        return None
+    label, units = cu
+    results = run_episodes(units, progress=False)
+    return cell_row(task, observation, policy, label, results, seed)
 
 
 def compare(
@@ -163,22 +180,57 @@ def compare(
     episodes: int = 20,
     seed: int = 0,
     progress: bool = True,
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
 ) -> list[dict[str, Any]]:
     """Every cell of tasks (names of ``TASKS``, or :class:`Task` objects) x observations x
-    policies (learned cells without an agent skipped)."""
+    policies (learned cells without an agent skipped). Every episode is a sweep unit on
+    ``backend`` with ``workers`` (:mod:`experiments.sweep`): the rows are the same for any
+    (timing aside). On Ctrl-C, :class:`CompareInterrupted` carries the complete rows."""
     for t in tasks:
         if not isinstance(t, Task) and t not in TASKS:
             raise ValueError(f"unknown task {t!r}; known: {list(TASKS)}")
     chosen = [t if isinstance(t, Task) else TASKS[t] for t in tasks]
-    rows = []
-    cells = [(t, o, p) for t in chosen for o in observations for p in policies]
-    for k, (t, o, p) in enumerate(cells):
-        if progress:
-            print(f"[{k + 1}/{len(cells)}] {t.name} / {o} / {p}", file=sys.stderr, flush=True)
-        row = run_cell(t, o, p, episodes, seed)
-        if row is not None:
-            rows.append(row)
-    return rows
+    cells = []
+    units: list[EpisodeUnit] = []
+    for t, o, p in ((t, o, p) for t in chosen for o in observations for p in policies):
+        cu = cell_units(t, o, p, episodes, seed)
+        if cu is not None:
+            cells.append((t, o, p, cu[0], range(len(units), len(units) + len(cu[1]))))
+            units.extend(cu[1])
+    if progress:
+        print(f"{len(cells)} cells, {len(units)} units", file=sys.stderr, flush=True)
+
+    def rows_of(per_unit: Sequence[Any]) -> list[dict[str, Any]]:
+        rows = []
+        for t, o, p, label, span in cells:
+            if all(per_unit[i] is not None for i in span):
+                results = [r for i in span for r in per_unit[i]]
+                rows.append(cell_row(t, o, p, label, results, seed))
+        return rows
+
+    try:
+        per_unit = run_units(
+            run_episode_unit,
+            units,
+            backend=backend,
+            workers=workers,
+            address=address,
+            progress=progress,
+            desc="compare",
+        )
+    except SweepInterrupted as exc:
+        raise CompareInterrupted(rows_of(exc.results)) from exc
+    return rows_of(per_unit)
+
+
+class CompareInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`compare`: ``rows`` are the cells whose episodes all finished."""
+
+    def __init__(self, rows: list[dict[str, Any]]) -> None:
+        super().__init__(f"compare interrupted with {len(rows)} complete rows")
+        self.rows = rows
 
 
 def format_table(rows: Sequence[dict[str, Any]]) -> str:

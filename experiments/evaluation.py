@@ -2,25 +2,136 @@
 
 from __future__ import annotations
 
+import json
+from collections import OrderedDict
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 
 import push_env  # noqa: F401  (registers the env)
 from experiments.stats import mean_ci
+from experiments.sweep import run_units
 from push_env.rollout import METRICS, SUCCESS_M, EpisodeResult, run_episode
 from push_env.rollout import summarize as rollout_summary
 
 __all__ = [
+    "CHAINED",
     "METRICS",
     "SUCCESS_M",
     "EpisodeResult",
+    "EpisodeUnit",
+    "episode_units",
     "evaluate",
     "evaluate_spec",
     "run_episode",
+    "run_episode_unit",
+    "run_episodes",
     "summarize",
 ]
+
+#: Policies whose state carries from one episode to the next (the random policy's generator):
+#: their episodes run in order on one policy, as one unit, so that the numbers stay those of
+#: one sequential run whichever backend runs them.
+CHAINED = ("random",)
+
+
+@dataclass(frozen=True)
+class EpisodeUnit:
+    """Episodes of a registered policy on a task: one sweep unit (picklable, pure).
+
+    ``task_json`` is the task's ``gym.make`` keywords as JSON (before the policy's own);
+    ``seeds`` the episode seeds, run in order on one env and policy; ``start`` the believed
+    start poses (:class:`agents.tasks.StartPoses`; None: the task's start)."""
+
+    policy: str
+    task_json: str
+    seeds: tuple[int, ...]
+    start: Any = None
+
+    @property
+    def task(self) -> dict[str, Any]:
+        """The task's ``gym.make`` keywords."""
+        return json.loads(self.task_json)
+
+    @property
+    def name(self) -> str:
+        """How errors name the unit."""
+        seeds = f"seed {self.seeds[0]}" if len(self.seeds) == 1 else f"seeds {list(self.seeds)}"
+        return f"{self.policy} on {self.task_json}, {seeds}"
+
+
+def episode_units(
+    policy: str, task: dict[str, Any], seeds: Sequence[int], start: Any = None
+) -> list[EpisodeUnit]:
+    """One unit per seed, or one unit of every seed for a :data:`CHAINED` policy. A bad task
+    raises the env's ValueError here, before any unit runs."""
+    from push_env.config import PushTaskConfig
+
+    PushTaskConfig(**task)
+    task_json = json.dumps(task, sort_keys=True)
+    if policy in CHAINED:
+        return [EpisodeUnit(policy, task_json, tuple(seeds), start)]
+    return [EpisodeUnit(policy, task_json, (s,), start) for s in seeds]
+
+
+_CACHE: OrderedDict[tuple[str, str], tuple[gym.Env, Any]] = OrderedDict()
+_CACHE_SIZE = 4  # envs and policies kept per process (units arrive grouped by task)
+
+
+def _env_and_policy(unit: EpisodeUnit) -> tuple[gym.Env, Any]:
+    """The env and policy of a unit: kept per process for one-seed units (a reused env and
+    policy give the same episode as fresh ones), fresh for a chained unit."""
+    import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+    from baselines import registry
+
+    key = (unit.policy, unit.task_json)
+    if len(unit.seeds) == 1 and key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key]
+    spec = registry.make(unit.policy)
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs(**unit.task))
+    policy = spec.build(env.unwrapped.task)
+    if len(unit.seeds) == 1:
+        _CACHE[key] = (env, policy)
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.popitem(last=False)[1][0].close()
+    return env, policy
+
+
+def run_episode_unit(unit: EpisodeUnit) -> list[EpisodeResult]:
+    """The episodes of ``unit`` (module level, so that workers can run it)."""
+    env, policy = _env_and_policy(unit)
+    out = []
+    for seed in unit.seeds:
+        options = None if unit.start is None else unit.start.options(seed, env.unwrapped.path.start)
+        out.append(run_episode(env, policy, seed, options=options))
+    if len(unit.seeds) > 1:
+        env.close()
+    return out
+
+
+def run_episodes(
+    units: Sequence[EpisodeUnit],
+    *,
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
+    progress: bool = True,
+    desc: str = "episodes",
+) -> list[EpisodeResult]:
+    """Every episode of ``units`` (in their order) through :func:`experiments.sweep.run_units`."""
+    per_unit = run_units(
+        run_episode_unit,
+        units,
+        backend=backend,
+        workers=workers,
+        address=address,
+        progress=progress,
+        desc=desc,
+    )
+    return [r for rs in per_unit for r in rs]
 
 
 def evaluate(
@@ -57,19 +168,29 @@ def evaluate_spec(
     episodes: int = 20,
     seed: int = 0,
     progress: bool = True,
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
 ) -> dict[str, Any]:
     """``sensorless-push evaluate``'s document for the registry entry ``spec`` of policy
     ``name`` on ``task`` (gym.make keywords): ``policy``, ``task`` (the env keywords, a model
-    object as belief omitted), ``episodes`` (seed and :data:`METRICS` of each) and ``summary``."""
-    env_kwargs = spec.env_kwargs(**(task or {}))
-    results = evaluate(
-        lambda env: spec.build(env.unwrapped.task),
-        env_kwargs,
-        episodes=episodes,
-        seed=seed,
-        progress=progress,
-        desc=name,
+    object as belief omitted), ``episodes`` (seed and :data:`METRICS` of each) and ``summary``.
+
+    The episodes are sweep units (:func:`episode_units`) on ``backend`` with ``workers``; the
+    document is the same for any of them (timing fields aside)."""
+    task = task or {}
+    env_kwargs = spec.env_kwargs(**task)
+    units = episode_units(name, task, range(seed, seed + episodes))
+    results = run_episodes(
+        units, backend=backend, workers=workers, address=address, progress=progress, desc=name
     )
+    return episodes_document(name, env_kwargs, results)
+
+
+def episodes_document(
+    name: str, env_kwargs: dict[str, Any], results: Sequence[EpisodeResult]
+) -> dict[str, Any]:
+    """The evaluate document of ``results`` (also of the episodes a Ctrl-C left)."""
     shown = {k: v for k, v in env_kwargs.items() if k != "belief_model" or isinstance(v, str)}
     return {
         "policy": name,

@@ -41,14 +41,17 @@ __all__ = ["DEFAULT_EPISODES", "DEFAULT_OUT", "command_line", "render", "render_
 DEFAULT_OUT = "out/reproduction"
 
 
-def command_line(out: str, quick: bool, episodes: int | None, seed: int, workers: int) -> str:
+def command_line(
+    out: str, quick: bool, episodes: int | None, seed: int, workers: int, backend: str = "local"
+) -> str:
     """The canonical command that makes a run."""
     cmd = f"sensorless-push reproduce --out {out}"
     if quick:
         cmd += " --quick"
     if episodes is not None:
         cmd += f" --episodes {episodes}"
-    return cmd + f" --seed {seed} --workers {workers}"
+    cmd += f" --seed {seed} --workers {workers}"
+    return cmd if backend == "local" else cmd + f" --backend {backend}"
 
 
 def reproduce(
@@ -60,8 +63,11 @@ def reproduce(
     workers: int = 1,
     progress: bool = True,
     echo: Callable[[str], None] | None = print,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
-    """Run the reproduction into ``out``; returns the JSON document it writes."""
+    """Run the reproduction into ``out``; returns the JSON document it writes. The episodes run
+    as sweep units on ``backend`` (:mod:`experiments.sweep`): the results do not depend on it."""
     import matplotlib
     import pymunk
 
@@ -74,14 +80,18 @@ def reproduce(
     plan = Plan(episodes=n, seed=seed, quick=quick)
     groups = plan.groups()
     results = run_specs(
-        [s for specs in groups.values() for s in specs], workers=workers, progress=progress
+        [s for specs in groups.values() for s in specs],
+        workers=workers,
+        progress=progress,
+        backend=backend,
+        address=address,
     )
     rep = build_report(plan, groups, results)
     folder = FsPath(out)
     folder.mkdir(parents=True, exist_ok=True)
     figures = write_figures(folder, plan, groups, results, rep)
     meta = {
-        "command": command_line(os.fspath(out), quick, episodes, seed, workers),
+        "command": command_line(os.fspath(out), quick, episodes, seed, workers, backend),
         "quick": quick,
         "episodes": n,
         "seeds": plan.seeds,

@@ -1,15 +1,14 @@
 """Running the reproduction's episodes: one :class:`Outcome` per :class:`EpisodeSpec`.
 
-Every episode is seeded on its own, and a worker keeps a few envs and planners between episodes
-of one task (a reused env gives the same episode as a fresh one), so the results do not depend
-on the number of worker processes.
+Every episode is seeded on its own (a sweep unit of :mod:`experiments.sweep`), and a worker
+keeps a few envs and planners between episodes of one task (a reused env gives the same episode
+as a fresh one), so the results depend neither on the backend nor on the number of workers.
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
 from collections.abc import Iterable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -116,23 +115,39 @@ def run_spec(spec: EpisodeSpec) -> Outcome:
     )
 
 
+class ReproduceInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`run_specs`: ``done`` maps each finished spec to its outcome."""
+
+    def __init__(self, done: dict[EpisodeSpec, Outcome], total: int) -> None:
+        super().__init__(f"reproduce interrupted after {len(done)} of {total} episodes")
+        self.done = done
+        self.total = total
+
+
 def run_specs(
-    specs: Iterable[EpisodeSpec], *, workers: int = 1, progress: bool = True
+    specs: Iterable[EpisodeSpec],
+    *,
+    workers: int = 1,
+    progress: bool = True,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[EpisodeSpec, Outcome]:
-    """Run each distinct spec once, on ``workers`` processes; same results for any ``workers``."""
-    from tqdm.auto import tqdm
+    """Run each distinct spec once, as units of :func:`experiments.sweep.run_units` on
+    ``backend`` with ``workers``; the same results for any backend and ``workers``."""
+    from experiments.sweep import SweepInterrupted, run_units
 
     unique = list(dict.fromkeys(specs))
-    bar = tqdm(total=len(unique), desc="reproduce", unit="ep", disable=not progress)
-    out: dict[EpisodeSpec, Outcome] = {}
-    if workers <= 1:
-        for spec in unique:
-            out[spec] = run_spec(spec)
-            bar.update()
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for spec, res in zip(unique, pool.map(run_spec, unique, chunksize=4), strict=True):
-                out[spec] = res
-                bar.update()
-    bar.close()
-    return out
+    try:
+        outcomes = run_units(
+            run_spec,
+            unique,
+            backend=backend,
+            workers=workers,
+            address=address,
+            progress=progress,
+            desc="reproduce",
+        )
+    except SweepInterrupted as exc:
+        done = {unique[i]: exc.results[i] for i in sorted(exc.done)}
+        raise ReproduceInterrupted(done, len(unique)) from exc
+    return dict(zip(unique, outcomes, strict=True))

@@ -11,6 +11,7 @@ from experiments.compare import (
     OBSERVATIONS,
     POLICIES,
     TASKS,
+    CompareInterrupted,
     Task,
     check_names,
     compare,
@@ -18,6 +19,7 @@ from experiments.compare import (
     missing_extras,
     plot,
 )
+from sensorless_push.commands._backend import add_backend_options, backend_kwargs
 from sensorless_push.commands._common import MissingExtra, name_or_json
 
 
@@ -45,6 +47,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
     p.add_argument("--no-plot", action="store_true")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    add_backend_options(p)
     p.set_defaults(func=run)
     return p
 
@@ -58,13 +61,32 @@ def run(args: argparse.Namespace) -> int:
     check_names(obs, pols)
     for extra in missing_extras(pols):
         raise MissingExtra("sensorless-push compare", extra)
-    rows = compare(tasks, obs, pols, episodes=args.episodes, seed=args.seed, progress=not args.json)
+    sweep = backend_kwargs(args, "compare")
+    code = 0
+    try:
+        rows = compare(
+            tasks,
+            obs,
+            pols,
+            episodes=args.episodes,
+            seed=args.seed,
+            progress=not args.json,
+            **sweep,
+        )
+    except CompareInterrupted as exc:  # Ctrl-C: the rows whose episodes all finished
+        print(f"interrupted: {len(exc.rows)} complete rows", file=sys.stderr)
+        rows, code = exc.rows, 130
+        if not rows:
+            return code
     png = None if args.no_plot else plot(rows, args.out)
     if args.json:
         slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
-        json.dump({"rows": slim, "plot": str(png) if png else None}, sys.stdout)
+        doc: dict[str, Any] = {"rows": slim, "plot": str(png) if png else None}
+        if code:
+            doc["interrupted"] = True
+        json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
-        return 0
+        return code
     print(
         f"{args.episodes} episodes per row, seeds {args.seed}..{args.seed + args.episodes - 1}; "
         "mean [95% interval]"
@@ -72,4 +94,4 @@ def run(args: argparse.Namespace) -> int:
     print(format_table(rows))
     if png:
         print(f"plot: {png}")
-    return 0
+    return code

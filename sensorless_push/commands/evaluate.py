@@ -9,7 +9,9 @@ from typing import Any
 
 import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
 from baselines import registry
-from experiments.evaluation import SUCCESS_M, evaluate_spec
+from experiments.evaluation import SUCCESS_M, episodes_document, evaluate_spec
+from experiments.sweep import SweepInterrupted
+from sensorless_push.commands._backend import add_backend_options, backend_kwargs
 from sensorless_push.commands._common import MissingExtra, add_task_options, task_kwargs
 
 
@@ -24,6 +26,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     add_task_options(p)
+    add_backend_options(p)
     p.set_defaults(func=run)
     return p
 
@@ -33,18 +36,31 @@ def run(args: argparse.Namespace) -> int:
     spec = registry.make(args.policy)
     if not spec.installed:
         raise MissingExtra(f"sensorless-push evaluate --policy {args.policy}", spec.extra)
-    doc = evaluate_spec(
-        args.policy,
-        spec,
-        task_kwargs(args),
-        episodes=args.episodes,
-        seed=args.seed,
-        progress=not args.json,
-    )
+    sweep = backend_kwargs(args, "evaluate")
+    try:
+        doc = evaluate_spec(
+            args.policy,
+            spec,
+            task_kwargs(args),
+            episodes=args.episodes,
+            seed=args.seed,
+            progress=not args.json,
+            **sweep,
+        )
+    except SweepInterrupted as exc:  # Ctrl-C: the document of the episodes that finished
+        done = [r for i in sorted(exc.done) for r in exc.results[i]]
+        print(f"interrupted: {len(done)} of {args.episodes} episodes", file=sys.stderr)
+        if not done:
+            return 130
+        doc = episodes_document(args.policy, spec.env_kwargs(**task_kwargs(args)), done)
+        doc["interrupted"] = True
+        code = 130
+    else:
+        code = 0
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
-        return 0
+        return code
     print(f"policy {args.policy}, task {doc['task']}")
     print(f"{'seed':>5} {'pushes':>6} {'final m':>8} {'mean lat m':>10} {'max lat m':>9} term")
     for e in doc["episodes"]:
@@ -63,4 +79,4 @@ def run(args: argparse.Namespace) -> int:
         f" success (<= {SUCCESS_M:g} m) {s['success_rate']:.0%}, "
         f"{s['decision_ms']:.2f} ms per decision"
     )
-    return 0
+    return code

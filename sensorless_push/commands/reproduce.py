@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import sys
+from pathlib import Path
 from typing import Any
 
 from experiments.reproduce import DEFAULT_EPISODES, DEFAULT_OUT, reproduce
+from experiments.reproduce.run import ReproduceInterrupted
+from sensorless_push.commands._backend import add_backend_options, backend_kwargs
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -27,25 +32,46 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         f"{DEFAULT_EPISODES[1]} with --quick)",
     )
     p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
-    p.add_argument(
-        "--workers",
-        type=int,
-        default=min(2, os.cpu_count() or 1),
-        help="worker processes (default 2); results do not depend on it",
-    )
+    add_backend_options(p, workers=min(2, os.cpu_count() or 1))
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
     return p
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the reproduction into ``args.out``."""
-    reproduce(
-        args.out,
-        quick=args.quick,
-        episodes=args.episodes,
-        seed=args.seed,
-        workers=args.workers,
-        progress=not args.no_progress,
-    )
+    """Run the reproduction into ``args.out``; on Ctrl-C, the finished episodes go to
+    ``partial.json`` there (spec and scalar outcome of each) and the exit code is 130."""
+    try:
+        reproduce(
+            args.out,
+            quick=args.quick,
+            episodes=args.episodes,
+            seed=args.seed,
+            progress=not args.no_progress,
+            **backend_kwargs(args, "reproduce"),
+        )
+    except ReproduceInterrupted as exc:
+        path = write_partial(args.out, exc)
+        print(f"interrupted: {len(exc.done)} of {exc.total} episodes in {path}", file=sys.stderr)
+        return 130
     return 0
+
+
+def write_partial(out: str | os.PathLike, exc: ReproduceInterrupted) -> Path:
+    """``out/partial.json``: the episodes an interrupted run finished (no trajectories)."""
+    skip = {"true_poses", "belief_poses", "contacts"}
+    episodes = [
+        {
+            "model": spec.model,
+            "seed": spec.seed,
+            "task": json.loads(spec.task_json),
+            "criterion": spec.criterion,
+            **{k: v for k, v in vars(o).items() if k not in skip},
+        }
+        for spec, o in exc.done.items()
+    ]
+    path = Path(out) / "partial.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    doc = {"interrupted": True, "total": exc.total, "episodes": episodes}
+    path.write_text(json.dumps(doc, indent=1, default=lambda x: x.item()) + "\n")
+    return path

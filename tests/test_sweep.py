@@ -1,0 +1,222 @@
+"""The sweep layer (experiments.sweep): same results for any backend and number of workers,
+a retry per failed unit, failures named, partial results on Ctrl-C; and evaluate, compare and
+reproduce on Ray give the JSON of a local run (timing fields aside)."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from experiments import sweep
+from experiments.evaluation import episode_units, run_episodes
+from experiments.reproduce import plan, run
+from sensorless_push import cli
+
+TIMING = {"wall_s", "decision_s", "decision_ms"}  # keys whose values are wall times
+
+
+def _untimed(obj: Any) -> Any:
+    """A JSON document without its timing fields."""
+    if isinstance(obj, dict):
+        return {k: _untimed(v) for k, v in obj.items() if k not in TIMING}
+    if isinstance(obj, list):
+        return [_untimed(v) for v in obj]
+    return obj
+
+
+# ----------------------------------------------------------------- unit functions (module level)
+def _work(unit: tuple[int, float]) -> float:
+    """A small deterministic computation."""
+    k, x = unit
+    return sum(math.sin(x * i) for i in range(1000 + k))
+
+
+def _flaky(unit: tuple[str, int]) -> int:
+    """Fails the first time it sees its unit (a marker file says it was seen), then succeeds."""
+    marker, k = unit
+    path = Path(marker)
+    if not path.exists():
+        path.write_text("seen")
+        raise RuntimeError(f"first attempt of unit {k}")
+    return 10 * k
+
+
+def _bad_three(unit: int) -> int:
+    if unit == 3:
+        raise ValueError("unit 3 is broken")
+    return unit * unit
+
+
+def _interrupt_at_three(unit: int) -> int:
+    if unit == 3:
+        raise KeyboardInterrupt
+    return unit + 100
+
+
+# ----------------------------------------------------------------------------- local backend
+@pytest.mark.parametrize("workers", [1, 2])
+def test_local_results_are_those_of_a_loop_in_the_units_order(workers):
+    units = [(k, 0.1 * k) for k in range(12)]
+    expected = [_work(u) for u in units]
+    assert sweep.run_units(_work, units, workers=workers, progress=False) == expected
+
+
+def test_evaluate_episodes_are_the_same_on_one_or_two_workers():
+    # robust on the default step: its calibrated tables are shipped (a table built in this
+    # process and one reloaded from the cache differ in their last bits: see docs/sweeps.md)
+    for policy, task in (("analytic", {"step_size": 0.3}), ("random", {}), ("robust", {})):
+        units = episode_units(policy, task, range(3))
+        one, two = (
+            [_untimed(r.metrics()) for r in run_episodes(units, workers=w, progress=False)]
+            for w in (1, 2)
+        )
+        assert one == two and [e["seed"] for e in one] == [0, 1, 2]
+    assert len(episode_units("random", {}, range(3))) == 1  # chained: one unit, in order
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_unit_that_fails_once_is_retried(tmp_path, workers):
+    units = [(str(tmp_path / f"seen{k}"), k) for k in range(4)]
+    assert sweep.run_units(_flaky, units, workers=workers, progress=False) == [0, 10, 20, 30]
+    assert all((tmp_path / f"seen{k}").exists() for k in range(4))
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_unit_that_always_fails_is_named_and_the_others_are_kept(workers):
+    with pytest.raises(sweep.SweepFailed) as info:
+        sweep.run_units(_bad_three, list(range(6)), workers=workers, progress=False)
+    exc = info.value
+    assert list(exc.failures) == ["3"] and "unit 3 is broken" in exc.failures["3"]
+    assert "3: ValueError: unit 3 is broken" in str(exc)
+    assert exc.results == [0, 1, 4, None, 16, 25]
+
+
+def test_ctrl_c_leaves_the_results_gathered_so_far():
+    with pytest.raises(sweep.SweepInterrupted) as info:
+        sweep.run_units(_interrupt_at_three, list(range(6)), progress=False)
+    assert info.value.done == {0, 1, 2}
+    assert info.value.results == [100, 101, 102, None, None, None]
+    assert isinstance(info.value, KeyboardInterrupt)
+
+
+def test_evaluate_after_ctrl_c_prints_the_finished_episodes(monkeypatch, capsys):
+    from experiments import evaluation
+
+    real = evaluation.run_episode_unit
+
+    def interrupt_at_seed_2(unit):
+        if unit.seeds == (2,):
+            raise KeyboardInterrupt
+        return real(unit)
+
+    monkeypatch.setattr(evaluation, "run_episode_unit", interrupt_at_seed_2)
+    argv = ["evaluate", "--policy", "analytic", "--episodes", "4", "--step-size", "0.4", "--json"]
+    assert cli.main(argv) == 130
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["interrupted"] is True and [e["seed"] for e in doc["episodes"]] == [0, 1]
+
+
+def test_bad_backend_options():
+    with pytest.raises(ValueError, match="backend"):
+        sweep.run_units(_work, [(0, 0.0)], backend="slurm")
+    with pytest.raises(ValueError, match="workers"):
+        sweep.run_units(_work, [(0, 0.0)], workers=0)
+    argv = ["evaluate", "--policy", "analytic", "--episodes", "1", "--address", "auto"]
+    assert cli.main(argv) == 2
+
+
+def test_backend_ray_without_the_extra_is_one_line_and_exit_2(monkeypatch, capsys):
+    from sensorless_push.commands import _backend
+
+    monkeypatch.setattr(_backend, "ray_installed", lambda: False)
+    for command in (
+        ["evaluate", "--policy", "analytic", "--episodes", "1"],
+        ["compare", "--episodes", "1", "--no-plot"],
+        ["reproduce", "--quick", "--out", "unused"],
+    ):
+        assert cli.main([*command, "--backend", "ray"]) == 2
+        err = capsys.readouterr().err
+        assert err == (
+            f"sensorless-push {command[0]} --backend ray needs the ray extra: "
+            'pip install -e ".[ray]"\n'
+        )
+
+
+# ----------------------------------------------------------------------------------- Ray
+@pytest.fixture(scope="module")
+def local_ray():
+    """A local Ray of 2 CPUs for this module, shut down at the end."""
+    ray = pytest.importorskip("ray")
+    ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])  # this file's unit functions
+    t0 = time.perf_counter()
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    print(f"ray.init: {time.perf_counter() - t0:.1f} s")
+    yield ray
+    ray.shutdown()
+
+
+def test_ray_gives_the_local_results(local_ray, tmp_path):
+    units = [(k, 0.1 * k) for k in range(12)]
+    assert sweep.run_units(_work, units, backend="ray", progress=False) == [_work(u) for u in units]
+    flaky = [(str(tmp_path / f"seen{k}"), k) for k in range(3)]
+    assert sweep.run_units(_flaky, flaky, backend="ray", progress=False) == [0, 10, 20]
+    with pytest.raises(sweep.SweepFailed) as info:
+        sweep.run_units(_bad_three, list(range(5)), backend="ray", progress=False)
+    assert list(info.value.failures) == ["3"] and info.value.results == [0, 1, 4, None, 16]
+
+
+def _cli_json(capsys, *argv: str) -> dict:
+    assert cli.main(list(argv)) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_evaluate_on_ray_writes_the_local_json(local_ray, capsys):
+    argv = ("evaluate", "--policy", "robust", "--episodes", "3", "--json")
+    local = _cli_json(capsys, *argv)
+    ray_doc = _cli_json(capsys, *argv, "--backend", "ray", "--workers", "2")
+    assert _untimed(ray_doc) == _untimed(local)
+
+
+def test_compare_on_ray_writes_the_local_json(local_ray, capsys):
+    argv = ("compare", "--episodes", "2", "--tasks", "default,triangle", "--observations",
+            "belief", "--policies", "analytic,random", "--no-plot", "--json")  # fmt: skip
+    local = _cli_json(capsys, *argv, "--workers", "2")
+    ray_doc = _cli_json(capsys, *argv, "--backend", "ray")
+    assert len(local["rows"]) == 4 and _untimed(ray_doc) == _untimed(local)
+
+
+def test_reproduce_episodes_on_ray_are_the_local_ones(local_ray):
+    specs = [
+        plan.EpisodeSpec.make(m, s, plan.task(step_size=0.4, randomize=r))
+        for m in plan.PLANNERS
+        for r in ({}, {"push_angle_noise": math.radians(3)})
+        for s in (0, 1)
+    ]
+    local = run.run_specs(specs, workers=1, progress=False)
+    on_ray = run.run_specs(specs, backend="ray", workers=2, progress=False)
+    assert list(on_ray) == specs and all(local[s].same_as(on_ray[s]) for s in specs)
+
+
+def _reproduce_json(tmp_path: Path, name: str, *extra: str) -> dict:
+    out = tmp_path / name
+    argv = ["reproduce", "--quick", "--out", str(out), "--no-progress", *extra]
+    assert cli.main(argv) == 0
+    doc = json.loads((out / "results.json").read_text())
+    meta = doc.pop("meta")
+    return {
+        "meta": {k: meta[k] for k in ("quick", "episodes", "seeds", "distinct_episodes")},
+        **doc,
+    }
+
+
+@pytest.mark.slow
+def test_reproduce_quick_on_ray_writes_the_local_results(local_ray, tmp_path, capsys):
+    local = _reproduce_json(tmp_path, "local")
+    on_ray = _reproduce_json(tmp_path, "ray", "--backend", "ray")
+    assert _untimed(on_ray) == _untimed(local)
