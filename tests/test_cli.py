@@ -73,6 +73,14 @@ def test_evaluate_custom_shape_and_path_as_json(capsys):
     assert doc["episodes"][0]["pushes"] > 0
 
 
+
+def test_evaluate_on_the_quasistatic_world(capsys):
+    """``--physics quasistatic`` runs the same task on the exact quasi-static reference."""
+    doc = _evaluate_json(capsys, "--policy", "analytic", "--physics", "quasistatic")
+    assert doc["task"] == {"physics": "quasistatic", "belief_model": "paper"}
+    plain = _evaluate_json(capsys, "--policy", "analytic")
+    assert doc["episodes"][0]["final_error_m"] != plain["episodes"][0]["final_error_m"]
+
 def test_a_bad_custom_shape_gets_gym_makes_error(capsys):
     bad = [[0, 0], [0.8, 0]]
     with pytest.raises(ValueError) as direct:

@@ -7,9 +7,10 @@ import json
 from typing import Any
 
 from baselines.registry import EXTRAS
+from push_env.config import OBSERVATIONS, PHYSICS, TRANSITS
 
 #: ``--name`` -> gym.make keyword, for the task options of evaluate and demo.
-TASK_OPTIONS = ("shape", "path", "step_size", "transit", "observation")
+TASK_OPTIONS = ("shape", "path", "step_size", "transit", "observation", "physics")
 
 
 class MissingExtra(Exception):
@@ -53,8 +54,14 @@ def add_task_options(p: argparse.ArgumentParser) -> None:
         help="s_curve, straight, arc, or waypoints as JSON, e.g. '[[0,0],[2,1]]' (default s_curve)",
     )
     p.add_argument("--step-size", type=float, default=None, help="push length [m] (0.18)")
-    p.add_argument("--transit", default=None, choices=["teleport", "unicycle"])
-    p.add_argument("--observation", default=None, choices=["belief", "true"])
+    p.add_argument("--transit", default=None, choices=list(TRANSITS))
+    p.add_argument("--observation", default=None, choices=list(OBSERVATIONS))
+    p.add_argument(
+        "--physics",
+        default=None,
+        choices=list(PHYSICS),
+        help="the world: pymunk (default) or the exact quasi-static reference",
+    )
     p.add_argument("--seed", type=int, default=0)
 
 
