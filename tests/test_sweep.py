@@ -220,3 +220,62 @@ def test_reproduce_quick_on_ray_writes_the_local_results(local_ray, tmp_path, ca
     local = _reproduce_json(tmp_path, "local")
     on_ray = _reproduce_json(tmp_path, "ray", "--backend", "ray")
     assert _untimed(on_ray) == _untimed(local)
+
+
+def _curve(run: Path) -> list[list[str]]:
+    """A run's evaluations.csv without its wall-time column."""
+    rows = [line.split(",") for line in (run / "evaluations.csv").read_text().splitlines()]
+    drop = rows[0].index("wall_s")
+    return [r[:drop] + r[drop + 1 :] for r in rows]
+
+
+@pytest.mark.slow
+def test_training_seeds_as_tune_trials_are_the_local_runs(local_ray, tmp_path):
+    # about 35 s: two tiny DQN runs locally, the same two as Tune trials
+    from experiments import trials
+
+    argv = ["--algo", "dqn", "--timesteps", "256", "--n-envs", "1", "--eval-freq", "128",
+            "--eval-episodes", "1", "--no-analytic", "--no-progress",
+            "-params", "learning_starts:64", "batch_size:32"]  # fmt: skip
+    local = trials.run_seeds(argv, [0, 1], tmp_path / "local")
+    on_ray = trials.run_seeds(argv, [0, 1], tmp_path / "ray", backend="ray")
+    assert [r["seed"] for r in on_ray] == [0, 1] and (tmp_path / "ray" / "trials.csv").exists()
+    for a, b in zip(local, on_ray, strict=True):
+        for name in ("model.zip", "config.yml", "args.yml", "command.txt"):
+            assert (Path(b["run"]) / name).exists(), name
+        assert a["num_timesteps"] == b["num_timesteps"] == 256
+        assert _curve(Path(a["run"])) == _curve(Path(b["run"]))
+    assert _curve(Path(local[0]["run"])) != _curve(Path(local[1]["run"]))
+
+
+@pytest.mark.slow
+def test_the_rllib_example_trains_ppo_for_a_few_iterations(local_ray):
+    # about 20 s: examples/rllib_ppo.py, 3 iterations of 400 pushes on the new API stack
+    import importlib.util
+
+    pytest.importorskip("ray.rllib.algorithms.ppo")
+    path = Path(__file__).parents[1] / "examples" / "rllib_ppo.py"
+    spec = importlib.util.spec_from_file_location("rllib_ppo", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    rows = example.train(3, batch=400, max_pushes=60)
+    assert [r["iteration"] for r in rows] == [1, 2, 3]
+    assert all(math.isfinite(r["episode_return_mean"]) for r in rows)
+    assert all(0 < r["episode_len_mean"] <= 60 for r in rows)
+
+
+def test_train_seeds_options(monkeypatch, capsys):
+    from experiments import trials
+
+    args, rest = trials.split_argv(["--seeds", "0,1", "--algo", "dqn", "--timesteps", "9"])
+    assert (args.seeds, args.backend, rest) == (
+        "0,1",
+        "local",
+        ["--algo", "dqn", "--timesteps", "9"],
+    )
+    assert trials.seed_argv(rest, 1, Path("o"))[-4:] == ["--seed", "1", "--out", "o/seed1"]
+    with pytest.raises(SystemExit):
+        trials.split_argv(["--seeds", "0,1", "--seed", "3"])
+    monkeypatch.setattr(trials, "ray_installed", lambda: False)
+    assert trials.main(["--seeds", "0", "--backend", "ray"]) == 2
+    assert capsys.readouterr().err.endswith('needs the ray extra: pip install -e ".[ray]"\n')
