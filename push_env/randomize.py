@@ -16,9 +16,40 @@ import numpy as np
 from push_env.mechanics.frames import rotate_vectors
 from push_env.world_params import WorldParams
 
-__all__ = ["FloorPatches", "WorldDraw", "draw_world", "perturb_push"]
+__all__ = [
+    "PRESETS",
+    "FloorPatches",
+    "WorldDraw",
+    "draw_world",
+    "perturb_push",
+    "randomize_preset",
+]
 
 PATCH_BORDER = 3.0  # [m] floor patches cover the path's bounding box grown by this
+
+# Named mis-known worlds (issue 12's magnitudes), for `--randomize NAME` and
+# `gym.make(..., randomize=randomize_preset(NAME))`. Each is a value of the `randomize` option.
+_PRESET_PARTS: dict[str, dict[str, Any]] = {
+    "floor": {"floor_friction": (0.25, 0.45)},  # floor mu uniform in 0.35 +- 0.1
+    "contact": {"contact_friction": (0.25, 0.45)},  # pusher-object mu uniform in 0.35 +- 0.1
+    "com": {"com_offset": 0.03},  # [m] CoM anywhere within 3 cm of the centroid
+    "actuation": {  # the robot misses its push direction by 2 deg and its contact by 1 cm (std)
+        "push_angle_noise": float(np.radians(2.0)),
+        "contact_noise": 0.01,
+    },
+    "patches": {"floor_patches": (0.5, 0.3)},  # 0.5 m floor patches, mu * (1 +- 30 %)
+}
+PRESETS: dict[str, dict[str, Any]] = {
+    **_PRESET_PARTS,
+    "all": {k: v for part in _PRESET_PARTS.values() for k, v in part.items()},
+}
+
+
+def randomize_preset(name: str) -> dict[str, Any]:
+    """The ``randomize`` option of preset ``name`` (one of :data:`PRESETS`), a fresh dict."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown randomize preset {name!r}; known: {sorted(PRESETS)}")
+    return dict(PRESETS[name])
 
 
 @dataclass(frozen=True)

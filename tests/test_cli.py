@@ -81,6 +81,20 @@ def test_evaluate_on_the_quasistatic_world(capsys):
     plain = _evaluate_json(capsys, "--policy", "analytic")
     assert doc["episodes"][0]["final_error_m"] != plain["episodes"][0]["final_error_m"]
 
+
+def test_evaluate_takes_randomize_as_a_preset_or_json(capsys):
+    from push_env.randomize import PRESETS
+
+    doc = _evaluate_json(capsys, "--policy", "analytic", "--randomize", "com")
+    assert doc["task"]["randomize"] == {"com_offset": 0.03} == PRESETS["com"]
+    doc = _evaluate_json(capsys, "--policy", "analytic", "--randomize", '{"floor_friction": 0.3}')
+    assert doc["task"]["randomize"] == {"floor_friction": 0.3}
+    code = cli.main(["evaluate", "--policy", "analytic", "--episodes", "1",
+                     "--randomize", '{"com_ofset": 0.03}'])  # fmt: skip
+    assert code == 2 and "unknown randomize key 'com_ofset'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        cli.main(["evaluate", "--policy", "analytic", "--randomize", "bogus"])
+
 def test_a_bad_custom_shape_gets_gym_makes_error(capsys):
     bad = [[0, 0], [0.8, 0]]
     with pytest.raises(ValueError) as direct:

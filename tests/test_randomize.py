@@ -56,3 +56,17 @@ def test_unknown_or_bad_randomize_raises():
         gym.make(push_env.ENV_ID, randomize={"floor_friction": (0.5, 0.2)})
     with pytest.raises(ValueError, match="floor_patches"):
         gym.make(push_env.ENV_ID, randomize={"floor_patches": (0.3, 1.5)})
+
+
+
+def test_presets_are_valid_worlds_and_all_is_their_union():
+    from push_env.randomize import PRESETS, randomize_preset
+
+    assert set(PRESETS) == {"floor", "contact", "com", "actuation", "patches", "all"}
+    union = {k: v for name, part in PRESETS.items() if name != "all" for k, v in part.items()}
+    assert PRESETS["all"] == union
+    for name in PRESETS:
+        env = gym.make(push_env.ENV_ID, randomize=randomize_preset(name))
+        env.reset(seed=0)
+    with pytest.raises(ValueError, match="unknown randomize preset"):
+        randomize_preset("everything")

@@ -8,9 +8,10 @@ from typing import Any
 
 from baselines.registry import EXTRAS
 from push_env.config import OBSERVATIONS, PHYSICS, TRANSITS
+from push_env.randomize import PRESETS, randomize_preset
 
 #: ``--name`` -> gym.make keyword, for the task options of evaluate and demo.
-TASK_OPTIONS = ("shape", "path", "step_size", "transit", "observation", "physics")
+TASK_OPTIONS = ("shape", "path", "step_size", "transit", "observation", "physics", "randomize")
 
 
 class MissingExtra(Exception):
@@ -38,6 +39,22 @@ def name_or_json(value: str) -> str | list[Any]:
         raise argparse.ArgumentTypeError(f"not a JSON list of points: {value!r} ({exc})") from exc
 
 
+def preset_or_json(value: str) -> dict[str, Any]:
+    """``--randomize``: a preset name of :data:`push_env.randomize.PRESETS` or a JSON object
+    (its keys and values are validated by gym.make, with its errors)."""
+    if value in PRESETS:
+        return randomize_preset(value)
+    try:
+        out = json.loads(value)
+    except json.JSONDecodeError as exc:
+        raise argparse.ArgumentTypeError(
+            f"not a preset ({', '.join(PRESETS)}) nor a JSON object: {value!r} ({exc})"
+        ) from exc
+    if not isinstance(out, dict):
+        raise argparse.ArgumentTypeError(f"--randomize JSON must be an object, got {value!r}")
+    return out
+
+
 def add_task_options(p: argparse.ArgumentParser) -> None:
     """``--shape --path --step-size --transit --observation --seed``."""
     p.add_argument(
@@ -61,6 +78,13 @@ def add_task_options(p: argparse.ArgumentParser) -> None:
         default=None,
         choices=list(PHYSICS),
         help="the world: pymunk (default) or the exact quasi-static reference",
+    )
+    p.add_argument(
+        "--randomize",
+        type=preset_or_json,
+        default=None,
+        help=f"a world the robot does not know: a preset ({', '.join(PRESETS)}) or JSON, e.g. "
+        "'{\"com_offset\": 0.03}' (keys: push_env.config.RANDOMIZE_KEYS)",
     )
     p.add_argument("--seed", type=int, default=0)
 
