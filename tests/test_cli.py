@@ -73,7 +73,6 @@ def test_evaluate_custom_shape_and_path_as_json(capsys):
     assert doc["episodes"][0]["pushes"] > 0
 
 
-
 def test_evaluate_on_the_quasistatic_world(capsys):
     """``--physics quasistatic`` runs the same task on the exact quasi-static reference."""
     doc = _evaluate_json(capsys, "--policy", "analytic", "--physics", "quasistatic")
@@ -94,6 +93,7 @@ def test_evaluate_takes_randomize_as_a_preset_or_json(capsys):
     assert code == 2 and "unknown randomize key 'com_ofset'" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         cli.main(["evaluate", "--policy", "analytic", "--randomize", "bogus"])
+
 
 def test_a_bad_custom_shape_gets_gym_makes_error(capsys):
     bad = [[0, 0], [0.8, 0]]

@@ -58,7 +58,6 @@ def test_unknown_or_bad_randomize_raises():
         gym.make(push_env.ENV_ID, randomize={"floor_patches": (0.3, 1.5)})
 
 
-
 def test_presets_are_valid_worlds_and_all_is_their_union():
     from push_env.randomize import PRESETS, randomize_preset
 
