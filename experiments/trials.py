@@ -1,17 +1,23 @@
-"""Training seeds as trials: ``python -m experiments.trials --algo dqn --seeds 0,1,2``
+"""Training seeds and hyperparameter grids as trials:
+``python -m experiments.trials --algo dqn --seeds 0,1,2 [--grid learning_rate=1e-4,5e-4]``
 (``--backend ray`` for Ray Tune trials).
 
-Each seed is one ordinary ``train.py`` run (its folder ``OUT/seed<S>`` has the config, args,
-command, TensorBoard log, evaluations and model, as a single run's), with every other option
-passed through. ``--backend local`` runs the seeds as units of :mod:`experiments.sweep`
-(``--workers`` processes; 1: one after another here); ``--backend ray`` runs them as Ray Tune
-trials (one CPU each, on a local Ray of ``--workers`` CPUs or the cluster at ``--address``)
-and saves Tune's trial table as ``OUT/trials.csv``. ``OUT/trials.json`` lists the runs either way.
+Each trial is one ordinary ``train.py`` run (its folder ``OUT/seed<S>``, or
+``OUT/<key>=<value>_seed<S>`` with a grid, has the config, args, command, TensorBoard log,
+evaluations and model, as a single run's), with every other option passed through; a grid
+point's values go to training as ``-params key:value``. ``--backend local`` runs the trials as
+units of :mod:`experiments.sweep` (``--workers`` processes; 1: one after another);
+``--backend ray`` runs them as Ray Tune trials (one CPU each, on a local Ray of ``--workers``
+CPUs or the cluster at ``--address``) and saves Tune's trial table as ``OUT/trials.csv``.
+``OUT/trials.json`` lists the trials either way: seed, grid values, run folder, steps, and the
+learned policy's mean final error at the last evaluation.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+import itertools
 import json
 import sys
 from collections.abc import Sequence
@@ -20,19 +26,52 @@ from typing import Any
 
 from experiments.sweep import BACKENDS, RAY_EXTRA, ray_installed, run_units
 
+_TRAIN = "import sys; from agents.training import main; sys.exit(main(sys.argv[1:]))"
+
+
+def trial_argv(
+    argv: Sequence[str], seed: int, out: Path, params: dict[str, str] | None = None
+) -> list[str]:
+    """``argv`` (train.py options, without ``--seed``/``--out``) for one trial's run folder,
+    with the grid point ``params`` added to ``-params``."""
+    params = params or {}
+    name = "_".join([*(f"{k}={v}" for k, v in params.items()), f"seed{seed}"])
+    items = [f"{k}:{v}" for k, v in params.items()]
+    argv = list(argv)
+    if items:
+        at = next((i for i, a in enumerate(argv) if a in ("-params", "--set")), None)
+        if at is None:
+            argv += ["-params", *items]
+        else:
+            given = {a.partition(":")[0] for a in argv[at + 1 :] if not a.startswith("-")}
+            if given & set(params):
+                raise ValueError(f"-params and --grid both set {sorted(given & set(params))}")
+            argv[at + 1 : at + 1] = items
+    return [*argv, "--seed", str(seed), "--out", str(out / name)]
+
 
 def seed_argv(argv: Sequence[str], seed: int, out: Path) -> list[str]:
-    """``argv`` (train.py options, without ``--seed``/``--out``) for one seed's run folder."""
-    return [*argv, "--seed", str(seed), "--out", str(out / f"seed{seed}")]
+    """:func:`trial_argv` without a grid."""
+    return trial_argv(argv, seed, out)
 
 
-_TRAIN = "import sys; from agents.training import main; sys.exit(main(sys.argv[1:]))"
+def final_error(run: Path) -> float:
+    """The learned policy's mean final error [m] at the run's last evaluation (nan: none)."""
+    path = run / "evaluations.csv"
+    if not path.exists():
+        return float("nan")
+    rows = [r for r in csv.DictReader(path.open()) if r["policy"] == "learned"]
+    if not rows:
+        return float("nan")
+    last = max(int(r["timesteps"]) for r in rows)
+    errs = [float(r["final_error_m"]) for r in rows if int(r["timesteps"]) == last]
+    return sum(errs) / len(errs)
 
 
 def train_unit(argv: tuple[str, ...]) -> dict[str, Any]:
     """One training run (a sweep unit) in a process of its own, as ``python train.py ARGV``
     (training owns its process's Ctrl-C handler, which a Tune trial's thread cannot set): its
-    folder and the steps it trained."""
+    folder, the steps it trained and its final error."""
     import subprocess
 
     import yaml
@@ -41,15 +80,17 @@ def train_unit(argv: tuple[str, ...]) -> dict[str, Any]:
     subprocess.run([sys.executable, "-c", _TRAIN, *argv], check=True)
     run = Path(argv[argv.index("--out") + 1])
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    return {"run": str(run), "num_timesteps": int(cfg["training"]["num_timesteps"])}
+    steps = int(cfg["training"]["num_timesteps"])
+    return {"run": str(run), "num_timesteps": steps, "final_error_m": final_error(run)}
 
 
 def _trial(config: dict[str, Any]) -> None:
-    """A Tune trial: one seed's run, reported once at the end."""
+    """A Tune trial: one run, reported once at the end."""
     from ray import tune
 
-    argv = seed_argv(config["argv"], config["seed"], Path(config["out"]))
-    tune.report({"seed": config["seed"], **train_unit(tuple(argv))})
+    point = config["trial"]
+    argv = trial_argv(config["argv"], point["seed"], Path(config["out"]), point["params"])
+    tune.report({"seed": point["seed"], **point["params"], **train_unit(tuple(argv))})
 
 
 def run_seeds(
@@ -57,53 +98,68 @@ def run_seeds(
     seeds: Sequence[int],
     out: str | Path,
     *,
+    grid: dict[str, list[str]] | None = None,
     backend: str = "local",
     workers: int = 1,
     address: str | None = None,
 ) -> list[dict[str, Any]]:
-    """Train one run per seed into ``out/seed<S>``; a row (seed, run, num_timesteps) per seed."""
+    """Train one run per seed and grid point into ``out``; a row per trial (seed, the grid
+    values under ``params``, run, num_timesteps, final_error_m), seeds within grid points."""
     out = Path(out).resolve()  # Tune runs each trial in a folder of its own
     out.mkdir(parents=True, exist_ok=True)
+    keys = list(grid or {})
+    points = [dict(zip(keys, vs, strict=True)) for vs in itertools.product(*(grid or {}).values())]
+    trials = [{"seed": s, "params": p} for p in points for s in seeds]
     if backend == "local":
-        units = [tuple(seed_argv(argv, s, out)) for s in seeds]
-        rows = run_units(train_unit, units, workers=workers, desc="seeds")
-        rows = [{"seed": s, **r} for s, r in zip(seeds, rows, strict=True)]
+        units = [tuple(trial_argv(argv, t["seed"], out, t["params"])) for t in trials]
+        done = run_units(train_unit, units, workers=workers, desc="trials")
+        rows = [{**t, **r} for t, r in zip(trials, done, strict=True)]
     else:
-        import ray
-        from ray import tune
-
-        if not ray.is_initialized():
-            if address is not None:
-                ray.init(address=address, log_to_driver=False)
-            else:
-                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-        tuner = tune.Tuner(
-            tune.with_resources(_trial, {"cpu": 1}),
-            param_space={
-                "seed": tune.grid_search(list(seeds)),
-                "argv": list(argv),
-                "out": str(out),
-            },
-            run_config=tune.RunConfig(name="seeds", storage_path=str(out / "tune"), verbose=0),
-        )
-        grid = tuner.fit()
-        table = grid.get_dataframe()
-        table.to_csv(out / "trials.csv", index=False)
-        errors = [str(r.error) for r in grid if r.error is not None]
-        if errors:
-            raise RuntimeError(f"{len(errors)} trials failed: {errors}")
-        rows = sorted(
-            ({k: r.metrics[k] for k in ("seed", "run", "num_timesteps")} for r in grid),
-            key=lambda r: r["seed"],
-        )
+        rows = _tune(argv, trials, out, workers, address)
     (out / "trials.json").write_text(json.dumps(rows, indent=1) + "\n")
     return rows
 
 
+def _tune(
+    argv: Sequence[str],
+    trials: list[dict[str, Any]],
+    out: Path,
+    workers: int,
+    address: str | None,
+) -> list[dict[str, Any]]:
+    """The trials as a Tune grid; the trial table goes to ``out/trials.csv``."""
+    import ray
+    from ray import tune
+
+    if not ray.is_initialized():
+        if address is not None:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    tuner = tune.Tuner(
+        tune.with_resources(_trial, {"cpu": 1}),
+        param_space={"trial": tune.grid_search(trials), "argv": list(argv), "out": str(out)},
+        run_config=tune.RunConfig(name="trials", storage_path=str(out / "tune"), verbose=0),
+    )
+    results = tuner.fit()
+    results.get_dataframe().to_csv(out / "trials.csv", index=False)
+    errors = [str(r.error) for r in results if r.error is not None]
+    if errors:
+        raise RuntimeError(f"{len(errors)} trials failed: {errors}")
+    by_run = {r.metrics["run"]: r.metrics for r in results}
+    rows = []
+    for t in trials:
+        m = by_run[trial_argv(argv, t["seed"], out, t["params"])[-1]]
+        rows.append({**t, **{k: m[k] for k in ("run", "num_timesteps", "final_error_m")}})
+    return rows
+
+
 def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
-    """The trial options (``--seeds --backend --workers --address --out``) and the rest."""
+    """The trial options (``--seeds --grid --backend --workers --address --out``) and the
+    rest (train.py's)."""
     p = argparse.ArgumentParser(prog="experiments.trials", add_help=False, allow_abbrev=False)
     p.add_argument("--seeds", required=True, help="comma list of training seeds, e.g. 0,1,2")
+    p.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2")
     p.add_argument("--backend", choices=BACKENDS, default="local")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--address", default=None)
@@ -112,6 +168,9 @@ def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
     args, rest = p.parse_known_args(list(argv))
     if "--seed" in rest:
         p.error("--seeds replaces --seed")
+    for g in args.grid:
+        if "=" not in g or not g.partition("=")[2]:
+            p.error(f"--grid wants KEY=V1,V2,..., got {g!r}")
     return args, ["--algo", args.algo, *rest]
 
 
@@ -124,12 +183,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f'{what} needs the {RAY_EXTRA} extra: pip install -e ".[ray]"', file=sys.stderr)
         return 2
     seeds = [int(s) for s in args.seeds.split(",") if s.strip()]
-    out = args.out or f"runs/{args.algo}_seeds"
+    grid = {k: v.split(",") for k, _, v in (g.partition("=") for g in args.grid)}
+    out = args.out or f"runs/{args.algo}_trials"
     rows = run_seeds(
-        rest, seeds, out, backend=args.backend, workers=args.workers, address=args.address
+        rest,
+        seeds,
+        out,
+        grid=grid,
+        backend=args.backend,
+        workers=args.workers,
+        address=args.address,
     )
     for r in rows:
-        print(f"seed {r['seed']}: {r['num_timesteps']} steps, {r['run']}")
+        grid_s = "".join(f"{k}={v}, " for k, v in r["params"].items())
+        print(
+            f"{grid_s}seed {r['seed']}: {r['num_timesteps']} steps, final error "
+            f"{r['final_error_m']:.3f} m, {r['run']}"
+        )
     return 0
 
 

@@ -122,6 +122,23 @@ def test_evaluate_after_ctrl_c_prints_the_finished_episodes(monkeypatch, capsys)
     assert doc["interrupted"] is True and [e["seed"] for e in doc["episodes"]] == [0, 1]
 
 
+def test_evaluate_names_an_episode_that_fails_twice(monkeypatch, capsys):
+    from experiments import evaluation
+
+    real = evaluation.run_episode_unit
+
+    def broken_seed_1(unit):
+        if unit.seeds == (1,):
+            raise RuntimeError("the world exploded")
+        return real(unit)
+
+    monkeypatch.setattr(evaluation, "run_episode_unit", broken_seed_1)
+    argv = ["evaluate", "--policy", "analytic", "--episodes", "3", "--step-size", "0.4", "--json"]
+    assert cli.main(argv) == 1
+    err = capsys.readouterr().err
+    assert "1 of 3 units failed twice" in err and "seed 1: RuntimeError: the world exploded" in err
+
+
 def test_bad_backend_options():
     with pytest.raises(ValueError, match="backend"):
         sweep.run_units(_work, [(0, 0.0)], backend="slurm")
@@ -231,21 +248,26 @@ def _curve(run: Path) -> list[list[str]]:
 
 @pytest.mark.slow
 def test_training_seeds_as_tune_trials_are_the_local_runs(local_ray, tmp_path):
-    # about 35 s: two tiny DQN runs locally, the same two as Tune trials
+    # about 40 s: two seeds x two learning rates of tiny DQN runs, locally and as Tune trials
     from experiments import trials
 
     argv = ["--algo", "dqn", "--timesteps", "256", "--n-envs", "1", "--eval-freq", "128",
             "--eval-episodes", "1", "--no-analytic", "--no-progress",
             "-params", "learning_starts:64", "batch_size:32"]  # fmt: skip
-    local = trials.run_seeds(argv, [0, 1], tmp_path / "local")
-    on_ray = trials.run_seeds(argv, [0, 1], tmp_path / "ray", backend="ray")
-    assert [r["seed"] for r in on_ray] == [0, 1] and (tmp_path / "ray" / "trials.csv").exists()
+    grid = {"learning_rate": ["0.0005", "0.005"]}
+    local = trials.run_seeds(argv, [0, 1], tmp_path / "local", grid=grid, workers=2)
+    on_ray = trials.run_seeds(argv, [0, 1], tmp_path / "ray", grid=grid, backend="ray")
+    assert [(r["params"]["learning_rate"], r["seed"]) for r in on_ray] == [
+        ("0.0005", 0), ("0.0005", 1), ("0.005", 0), ("0.005", 1)]  # fmt: skip
+    assert (tmp_path / "ray" / "trials.csv").exists()
     for a, b in zip(local, on_ray, strict=True):
         for name in ("model.zip", "config.yml", "args.yml", "command.txt"):
             assert (Path(b["run"]) / name).exists(), name
         assert a["num_timesteps"] == b["num_timesteps"] == 256
         assert _curve(Path(a["run"])) == _curve(Path(b["run"]))
+        assert a["final_error_m"] == b["final_error_m"] > 0
     assert _curve(Path(local[0]["run"])) != _curve(Path(local[1]["run"]))
+    assert _curve(Path(local[0]["run"])) != _curve(Path(local[2]["run"]))
 
 
 @pytest.mark.slow
@@ -274,6 +296,11 @@ def test_train_seeds_options(monkeypatch, capsys):
         ["--algo", "dqn", "--timesteps", "9"],
     )
     assert trials.seed_argv(rest, 1, Path("o"))[-4:] == ["--seed", "1", "--out", "o/seed1"]
+    got = trials.trial_argv(["-params", "gamma:0.9"], 2, Path("o"), {"learning_rate": "1e-4"})
+    assert got == ["-params", "learning_rate:1e-4", "gamma:0.9", "--seed", "2",
+                   "--out", "o/learning_rate=1e-4_seed2"]  # fmt: skip
+    with pytest.raises(ValueError, match="gamma"):
+        trials.trial_argv(["-params", "gamma:0.9"], 0, Path("o"), {"gamma": "0.95"})
     with pytest.raises(SystemExit):
         trials.split_argv(["--seeds", "0,1", "--seed", "3"])
     monkeypatch.setattr(trials, "ray_installed", lambda: False)

@@ -19,6 +19,7 @@ from experiments.compare import (
     missing_extras,
     plot,
 )
+from experiments.sweep import SweepFailed
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
 from sensorless_push.commands._common import MissingExtra, name_or_json
 
@@ -73,6 +74,9 @@ def run(args: argparse.Namespace) -> int:
             progress=not args.json,
             **sweep,
         )
+    except SweepFailed as exc:  # units that failed twice, by name
+        print(f"sensorless-push compare: {exc}", file=sys.stderr)
+        return 1
     except CompareInterrupted as exc:  # Ctrl-C: the rows whose episodes all finished
         print(f"interrupted: {len(exc.rows)} complete rows", file=sys.stderr)
         rows, code = exc.rows, 130

@@ -10,7 +10,7 @@ from typing import Any
 import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
 from baselines import registry
 from experiments.evaluation import SUCCESS_M, episodes_document, evaluate_spec
-from experiments.sweep import SweepInterrupted
+from experiments.sweep import SweepFailed, SweepInterrupted
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
 from sensorless_push.commands._common import MissingExtra, add_task_options, task_kwargs
 
@@ -47,6 +47,9 @@ def run(args: argparse.Namespace) -> int:
             progress=not args.json,
             **sweep,
         )
+    except SweepFailed as exc:  # units that failed twice, by name
+        print(f"sensorless-push evaluate: {exc}", file=sys.stderr)
+        return 1
     except SweepInterrupted as exc:  # Ctrl-C: the document of the episodes that finished
         done = [r for i in sorted(exc.done) for r in exc.results[i]]
         print(f"interrupted: {len(done)} of {args.episodes} episodes", file=sys.stderr)

@@ -11,6 +11,7 @@ from typing import Any
 
 from experiments.reproduce import DEFAULT_EPISODES, DEFAULT_OUT, reproduce
 from experiments.reproduce.run import ReproduceInterrupted
+from experiments.sweep import SweepFailed
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
 
 
@@ -50,6 +51,9 @@ def run(args: argparse.Namespace) -> int:
             progress=not args.no_progress,
             **backend_kwargs(args, "reproduce"),
         )
+    except SweepFailed as exc:  # units that failed twice, by name
+        print(f"sensorless-push reproduce: {exc}", file=sys.stderr)
+        return 1
     except ReproduceInterrupted as exc:
         path = write_partial(args.out, exc)
         print(f"interrupted: {len(exc.done)} of {exc.total} episodes in {path}", file=sys.stderr)
