@@ -4,6 +4,9 @@
         [--shape box [triangle z_shape]] [--path s_curve] [--observation belief|true]
         [--start-xy M] [--start-theta DEG] [--out DIR] [--resume RUN_OR_ZIP]
 
+    python train.py --seeds 0,1,2 [--grid KEY=V1,V2] [--backend local|ray] ...   (one run per
+        seed and grid point: ``experiments.trials``, Ray Tune trials with --backend ray)
+
 ``python train.py --help`` lists every option. Ctrl-C saves the model before exiting.
 """
 
@@ -13,5 +16,15 @@ import sys
 
 from agents.training import main
 
+
+def _main(argv: list[str]) -> int:
+    """Several training seeds (``--seeds 0,1,2 [--backend ray]``) run as trials; else one run."""
+    if any(a == "--seeds" or a.startswith("--seeds=") for a in argv):
+        from experiments.trials import main as trials
+
+        return trials(argv)
+    return main(argv)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(_main(sys.argv[1:]))

@@ -48,3 +48,21 @@ def test_rl_zoo_trains_the_env(tmp_path: Path) -> None:
     res = _run(cmd, tmp_path)
     assert res.returncode == 0, res.stderr[-3000:]
     assert list(tmp_path.rglob("SensorlessPush-v0.zip")), sorted(tmp_path.rglob("*"))
+
+
+def test_train_py_runs_several_seeds_as_trials(tmp_path: Path) -> None:
+    """``train.py --seeds 0,1`` hands over to experiments.trials: one ordinary run per seed."""
+    pytest.importorskip("stable_baselines3")
+    import json
+
+    out = tmp_path / "trials"
+    cmd = [sys.executable, str(ROOT / "train.py"), "--seeds", "0,1", "--algo", "ppo",
+           "--timesteps", "128", "--n-envs", "1", "--eval-freq", "0", "--out", str(out),
+           "--no-progress", "-params", *SMALL_PPO]  # fmt: skip
+    res = _run(cmd, ROOT)
+    assert res.returncode == 0, res.stderr[-3000:]
+    for seed in (0, 1):
+        assert (out / f"seed{seed}" / "model.zip").exists()
+        assert f"--seed {seed}" in (out / f"seed{seed}" / "command.txt").read_text()
+    rows = json.loads((out / "trials.json").read_text())
+    assert sorted(r["seed"] for r in rows) == [0, 1]

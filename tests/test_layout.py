@@ -98,8 +98,9 @@ def test_the_checker_sees_lazy_and_string_imports(tmp_path: Path) -> None:
 
 
 def test_train_py_is_a_shim() -> None:
-    """train.py only hands over to the training module (the CLI floor's other door)."""
+    """train.py only hands over: to the training module, or with ``--seeds`` to the trials
+    runner (it stands on the top floor, beside the CLI)."""
     names = imported_names(ROOT / "train.py")
-    assert {n for n in names if n.split(".")[0] in PROJECT} <= {"agents.training", "agents"} | {
-        n for n in names if n.startswith("agents.training")
-    }
+    doors = ("agents.training", "experiments.trials")
+    project = {n for n in names if n.split(".")[0] in PROJECT}
+    assert project and all(n in ("agents", "experiments") or n.startswith(doors) for n in project)
