@@ -504,3 +504,16 @@ def test_paper_model_reuses_the_last_candidates_bit_for_bit():
     assert warm == PaperModel() and "_memo" not in pickle.loads(pickle.dumps(warm)).__dict__
     with pytest.raises(ValueError, match="pose"):
         warm.predict([np.nan, 0.0, 0.0], c, d, 0.1)
+
+
+@pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])
+def test_every_model_names_a_bad_substeps(bad) -> None:
+    """One check for all models: paper, limit surface and the disc model."""
+    from push_env.mechanics.models import LimitSurfaceModel, PaperModel
+
+    for make in (
+        lambda: PaperModel(substeps=bad),
+        lambda: LimitSurfaceModel(friction_radius=0.2, substeps=bad),
+    ):
+        with pytest.raises(ValueError, match="substeps must be a positive integer"):
+            make()

@@ -45,6 +45,12 @@ class _Batch:
         self.length, self.n, self.batched = length, n, batched
 
 
+def check_substeps(value: Any) -> None:
+    """The models' ``substeps``: a positive integer, else a ValueError naming it."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        raise ValueError(f"substeps must be a positive integer, got {value!r}")
+
+
 def _vector_input(label: str, value: ArrayLike, width: int) -> np.ndarray:
     arr = np.asarray(value, dtype=float)
     if (arr.ndim == 1 or arr.ndim == 2) and arr.shape[-1] == width:

@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, CONTACT_FRICTION, PUSHER_RADIUS
 from push_env.mechanics.frames import compose, wrap_angle_atan2
 from push_env.mechanics.geometry import Polygon
-from push_env.mechanics.models._inputs import _prepare, line_inputs, pose_rows
+from push_env.mechanics.models._inputs import _prepare, check_substeps, line_inputs, pose_rows
 
 __all__ = [
     "APPROACH_GAP",
@@ -264,8 +264,7 @@ class DiscPushModel(_LineModel):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"{name} must be finite and >= 0, got {v!r}")
-        if not isinstance(self.substeps, int | np.integer) or self.substeps < 1:
-            raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
+        check_substeps(self.substeps)
         object.__setattr__(self, "_outline", _Outline(self.polygon, self.pusher_radius))
 
     @classmethod

@@ -16,7 +16,13 @@ from numpy.typing import ArrayLike
 
 from push_env.constants import CONTACT_FRICTION
 from push_env.mechanics.frames import wrap_angle
-from push_env.mechanics.models._inputs import _prepare, _scalar_inputs, _to_world, _unchanged
+from push_env.mechanics.models._inputs import (
+    _prepare,
+    _scalar_inputs,
+    _to_world,
+    _unchanged,
+    check_substeps,
+)
 
 __all__ = ["LimitSurfaceModel", "square_friction_radius"]
 
@@ -70,8 +76,7 @@ class LimitSurfaceModel:
         mu = self.contact_friction
         if not (isinstance(mu, (int, float, np.floating)) and math.isfinite(mu) and mu >= 0):
             raise ValueError(f"contact_friction must be finite and >= 0, got {mu!r}")
-        if not isinstance(self.substeps, (int, np.integer)) or self.substeps < 1:
-            raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
+        check_substeps(self.substeps)
 
     def predict(
         self,

@@ -23,6 +23,7 @@ from push_env.mechanics.models._inputs import (
     _scalar_inputs,
     _to_world,
     _unchanged,
+    check_substeps,
 )
 
 __all__ = ["PaperModel"]
@@ -46,8 +47,7 @@ class PaperModel:
     name: ClassVar[str] = "paper"
 
     def __post_init__(self) -> None:
-        if not isinstance(self.substeps, (int, np.integer)) or self.substeps < 1:
-            raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
+        check_substeps(self.substeps)
 
     def predict(
         self,
