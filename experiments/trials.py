@@ -9,8 +9,12 @@ point's values go to training as ``-params key:value``. ``--backend local`` runs
 units of :mod:`experiments.sweep` (``--workers`` processes; 1: one after another);
 ``--backend ray`` runs them as Ray Tune trials (one CPU each, on a local Ray of ``--workers``
 CPUs or the cluster at ``--address``) and saves Tune's trial table as ``OUT/trials.csv``.
-``OUT/trials.json`` lists the trials either way: seed, grid values, run folder, steps, and the
-learned policy's mean final error at the last evaluation.
+``OUT/trials.json`` and ``OUT/trials.csv`` list the trials either way: seed, grid values, run
+folder, steps, wall time, and the learned policy's mean final error at the last evaluation
+(Tune's own trial table goes to ``OUT/tune/trials.csv``).
+
+``--search [FILE] --trials N [--search-seed S]`` searches ranges instead of a grid (Optuna's
+TPE sampler, through Tune's ``OptunaSearch`` on Ray): see :mod:`experiments.search`.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import csv
 import itertools
 import json
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -30,12 +35,16 @@ _TRAIN = "import sys; from agents.training import main; sys.exit(main(sys.argv[1
 
 
 def trial_argv(
-    argv: Sequence[str], seed: int, out: Path, params: dict[str, str] | None = None
+    argv: Sequence[str],
+    seed: int,
+    out: Path,
+    params: dict[str, str] | None = None,
+    name: str | None = None,
 ) -> list[str]:
-    """``argv`` (train.py options, without ``--seed``/``--out``) for one trial's run folder,
-    with the grid point ``params`` added to ``-params``."""
+    """``argv`` (train.py options, without ``--seed``/``--out``) for one trial's run folder
+    ``out/name`` (default ``<key>=<value>_seed<S>``), with ``params`` added to ``-params``."""
     params = params or {}
-    name = "_".join([*(f"{k}={v}" for k, v in params.items()), f"seed{seed}"])
+    name = name or "_".join([*(f"{k}={v}" for k, v in params.items()), f"seed{seed}"])
     items = [f"{k}:{v}" for k, v in params.items()]
     argv = list(argv)
     if items:
@@ -71,17 +80,24 @@ def final_error(run: Path) -> float:
 def train_unit(argv: tuple[str, ...]) -> dict[str, Any]:
     """One training run (a sweep unit) in a process of its own, as ``python train.py ARGV``
     (training owns its process's Ctrl-C handler, which a Tune trial's thread cannot set): its
-    folder, the steps it trained and its final error."""
+    folder, the steps it trained, its final error and the process's wall time [s]."""
     import subprocess
 
     import yaml
 
     argv = list(argv)
+    t0 = time.perf_counter()
     subprocess.run([sys.executable, "-c", _TRAIN, *argv], check=True)
+    wall = time.perf_counter() - t0
     run = Path(argv[argv.index("--out") + 1])
     cfg = yaml.safe_load((run / "config.yml").read_text())
     steps = int(cfg["training"]["num_timesteps"])
-    return {"run": str(run), "num_timesteps": steps, "final_error_m": final_error(run)}
+    return {
+        "run": str(run),
+        "num_timesteps": steps,
+        "final_error_m": final_error(run),
+        "wall_s": round(wall, 1),
+    }
 
 
 def _trial(config: dict[str, Any]) -> None:
@@ -116,8 +132,41 @@ def run_seeds(
         rows = [{**t, **r} for t, r in zip(trials, done, strict=True)]
     else:
         rows = _tune(argv, trials, out, workers, address)
-    (out / "trials.json").write_text(json.dumps(rows, indent=1) + "\n")
+    write_table(rows, out)
     return rows
+
+
+RUN_KEYS = ("run", "num_timesteps", "final_error_m", "wall_s")
+
+
+def write_table(rows: Sequence[dict[str, Any]], out: Path) -> None:
+    """``out/trials.json`` (the rows) and ``out/trials.csv`` (a column per parameter, lists
+    and mappings as JSON)."""
+    (out / "trials.json").write_text(json.dumps(list(rows), indent=1) + "\n")
+    keys = list(dict.fromkeys(k for r in rows for k in r["params"]))
+    head = [k for k in ("trial", "seed") if any(k in r for r in rows)]
+
+    def cell(v: Any) -> Any:
+        return json.dumps(v) if isinstance(v, dict | list) else v
+
+    with open(out / "trials.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow([*head, *keys, *RUN_KEYS])
+        for r in rows:
+            params = [cell(r["params"].get(k)) for k in keys]
+            w.writerow([*(r[k] for k in head), *params, *(r[k] for k in RUN_KEYS)])
+
+
+def init_ray(workers: int, address: str | None) -> None:
+    """A local Ray of ``workers`` CPUs, or the cluster at ``address`` (unless Ray is up)."""
+    import ray
+
+    if ray.is_initialized():
+        return
+    if address is not None:
+        ray.init(address=address, log_to_driver=False)
+    else:
+        ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
 
 
 def _tune(
@@ -127,22 +176,17 @@ def _tune(
     workers: int,
     address: str | None,
 ) -> list[dict[str, Any]]:
-    """The trials as a Tune grid; the trial table goes to ``out/trials.csv``."""
-    import ray
+    """The trials as a Tune grid; Tune's trial table goes to ``out/tune/trials.csv``."""
     from ray import tune
 
-    if not ray.is_initialized():
-        if address is not None:
-            ray.init(address=address, log_to_driver=False)
-        else:
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    init_ray(workers, address)
     tuner = tune.Tuner(
         tune.with_resources(_trial, {"cpu": 1}),
         param_space={"trial": tune.grid_search(trials), "argv": list(argv), "out": str(out)},
         run_config=tune.RunConfig(name="trials", storage_path=str(out / "tune"), verbose=0),
     )
     results = tuner.fit()
-    results.get_dataframe().to_csv(out / "trials.csv", index=False)
+    results.get_dataframe().to_csv(out / "tune" / "trials.csv", index=False)
     errors = [str(r.error) for r in results if r.error is not None]
     if errors:
         raise RuntimeError(f"{len(errors)} trials failed: {errors}")
@@ -150,41 +194,77 @@ def _tune(
     rows = []
     for t in trials:
         m = by_run[trial_argv(argv, t["seed"], out, t["params"])[-1]]
-        rows.append({**t, **{k: m[k] for k in ("run", "num_timesteps", "final_error_m")}})
+        rows.append({**t, **{k: m[k] for k in RUN_KEYS}})
     return rows
 
 
 def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
-    """The trial options (``--seeds --grid --backend --workers --address --out``) and the
-    rest (train.py's)."""
+    """The trial options (``--seeds --grid --search --trials --search-seed --backend --workers
+    --address --out``) and the rest (train.py's)."""
     p = argparse.ArgumentParser(prog="experiments.trials", add_help=False, allow_abbrev=False)
-    p.add_argument("--seeds", required=True, help="comma list of training seeds, e.g. 0,1,2")
+    p.add_argument("--seeds", default=None, help="comma list of training seeds, e.g. 0,1,2")
     p.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2")
+    p.add_argument(
+        "--search",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="FILE",
+        help="search the ranges of FILE (default agents/hyperparams/search/ALGO.yml)",
+    )
+    p.add_argument("--trials", type=int, default=10, help="configs a search tries")
+    p.add_argument("--search-seed", type=int, default=0, help="seed of the search's sampler")
     p.add_argument("--backend", choices=BACKENDS, default="local")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--address", default=None)
     p.add_argument("--out", default=None)
-    p.add_argument("--algo", default="ppo")
+    p.add_argument("--algo", default="ppo")  # fmt: skip
     args, rest = p.parse_known_args(list(argv))
     if "--seed" in rest:
         p.error("--seeds replaces --seed")
     for g in args.grid:
         if "=" not in g or not g.partition("=")[2]:
             p.error(f"--grid wants KEY=V1,V2,..., got {g!r}")
+    if args.search is None:
+        if args.seeds is None:
+            p.error("the following arguments are required: --seeds")
+    else:
+        if args.grid:
+            p.error("--search and --grid are alternatives")
+        if args.trials < 1:
+            p.error(f"--trials must be at least 1, got {args.trials}")
+        for flag in ("--eval-freq", "--eval-episodes"):
+            if flag in rest[:-1] and int(rest[rest.index(flag) + 1]) <= 0:
+                p.error(f"a search needs evaluations: {flag} must be positive")
+        args.seeds = args.seeds or "0"
     return args, ["--algo", args.algo, *rest]
 
 
+def _load_search(args: argparse.Namespace, rest: list[str], out: Path) -> dict[str, Any]:
+    """The checked ranges of ``--search`` (ValueError naming what is wrong)."""
+    from experiments import search
+
+    path = Path(args.search) if args.search else search.default_file(args.algo)
+    ranges = search.load_ranges(path)
+    hyperparams = rest[rest.index("--hyperparams") + 1] if "--hyperparams" in rest[:-1] else None
+    search.check_keys(ranges, args.algo, hyperparams)
+    trial_argv(rest, 0, out, {k: "" for k in ranges})  # a key also in -params: an error now
+    return ranges
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m experiments.trials ... --seeds 0,1,2``: exit 2 with one line when Ray is
-    asked for and missing."""
+    """``python -m experiments.trials ... --seeds 0,1,2`` (or ``--search``): exit 2 with one
+    line when Ray is asked for and missing, or a search's range file is wrong."""
     args, rest = split_argv(sys.argv[1:] if argv is None else argv)
     if args.backend == "ray" and not ray_installed():
         what = "python -m experiments.trials --backend ray"
         print(f'{what} needs the {RAY_EXTRA} extra: pip install -e ".[ray]"', file=sys.stderr)
         return 2
     seeds = [int(s) for s in args.seeds.split(",") if s.strip()]
+    out = Path(args.out or f"runs/{args.algo}_{'search' if args.search is not None else 'trials'}")
+    if args.search is not None:
+        return _main_search(args, rest, seeds, out.resolve())
     grid = {k: v.split(",") for k, _, v in (g.partition("=") for g in args.grid)}
-    out = args.out or f"runs/{args.algo}_trials"
     rows = run_seeds(
         rest,
         seeds,
@@ -200,6 +280,40 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{grid_s}seed {r['seed']}: {r['num_timesteps']} steps, final error "
             f"{r['final_error_m']:.3f} m, {r['run']}"
         )
+    return 0
+
+
+def _main_search(args: argparse.Namespace, rest: list[str], seeds: list[int], out: Path) -> int:
+    """``--search``: the trials, the table, the best config printed and in ``OUT/best.yml``."""
+    from experiments import search
+
+    try:
+        ranges = _load_search(args, rest, out)
+    except ValueError as exc:
+        print(f"experiments.trials: error: {exc}", file=sys.stderr)
+        return 2
+    out.mkdir(parents=True, exist_ok=True)
+    rows = search.run_search(
+        rest,
+        ranges,
+        args.trials,
+        seeds,
+        out,
+        search_seed=args.search_seed,
+        backend=args.backend,
+        workers=args.workers,
+        address=args.address,
+        progress="--no-progress" not in rest,
+    )
+    write_table(rows, out)
+    for r in rows:
+        params = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                           for k, v in r["params"].items())  # fmt: skip
+        print(
+            f"trial {r['trial']} ({params}), seed {r['seed']}: final error "
+            f"{r['final_error_m']:.3f} m, {r['wall_s']:.0f} s, {r['run']}"
+        )
+    print(search.summary(rows, search.write_best(rows, out)))
     return 0
 
 

@@ -1,0 +1,9 @@
+# Search ranges for SAC on SensorlessPush-v0 (python train.py --algo sac --search --trials N
+# --seeds 0; see docs/sweeps.md and dqn.yml for the format). The other hyperparameters are
+# those of ../sac.yml.
+learning_rate: {loguniform: [1.0e-5, 1.0e-3]}
+gamma: {uniform: [0.9, 0.999]}
+tau: {loguniform: [0.001, 0.05]}
+batch_size: {choice: [64, 128, 256, 512]}
+train_freq: {choice: [1, 2, 4]}
+policy_kwargs: {choice: [{net_arch: [64, 64]}, {net_arch: [128, 128]}, {net_arch: [256, 256]}]}

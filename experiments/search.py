@@ -1,0 +1,370 @@
+"""Hyperparameter search over ranges: ``python train.py --algo dqn --search [FILE] --trials N
+--seeds 0 [--backend ray]`` (through :mod:`experiments.trials`).
+
+The ranges are data, one YAML per algorithm (``agents/hyperparams/search/<algo>.yml``), a
+mapping of hyperparameter to one range::
+
+    learning_rate: {loguniform: [1.0e-5, 1.0e-3]}
+    gamma: {uniform: [0.9, 0.999]}
+    target_update_interval: {int: [500, 5000]}          # inclusive; logint: on a log scale
+    batch_size: {choice: [32, 64, 128]}                 # any YAML values, lists included
+
+Optuna's TPE sampler, seeded, suggests the configs: with ``--backend local`` directly (ask and
+tell, ``--workers`` trials at a time as sweep units), with ``--backend ray`` through Tune's
+``OptunaSearch`` (the same define-by-run function and sampler, ``--workers`` trials at a time).
+A trial trains one ordinary run per seed (``OUT/trial<K>_seed<S>``, the config as
+``-params key:value``); its objective is the mean over its seeds of the learned policy's final
+error at the run's last evaluation. Trials report once, at the end (the training runs in a
+process of its own), so there is no intermediate result for an ASHA scheduler or a pruner to
+act on. The best config goes to ``OUT/best.yml`` as a hyperparameter YAML for ``train.py
+--hyperparams``.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from experiments.sweep import run_units
+
+KINDS = ("uniform", "loguniform", "int", "logint", "choice")
+SCALARS = (type(None), bool, int, float, str)  # what Optuna stores as a categorical choice
+#: the SB3 constructor's own arguments, which a search may not set
+RESERVED = ("self", "env", "seed", "tensorboard_log", "verbose", "device", "_init_setup_model")
+
+
+def default_file(algo: str) -> Path:
+    """``agents/hyperparams/search/<algo>.yml``."""
+    from agents.models import HYPERPARAMS_DIR, check_algo
+
+    return HYPERPARAMS_DIR / "search" / f"{check_algo(algo)}.yml"
+
+
+def _number(key: str, value: Any, integer: bool) -> float | int:
+    """A bound as a number (``1e-5``, which YAML reads as a string, included)."""
+    if isinstance(value, bool):
+        raise ValueError(f"{key}: a bound must be a number, got {value!r}")
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise ValueError(f"{key}: a bound must be a number, got {value!r}") from None
+    if not isinstance(value, int | float) or not math.isfinite(value):
+        raise ValueError(f"{key}: a bound must be a finite number, got {value!r}")
+    if integer:
+        if value != int(value):
+            raise ValueError(f"{key}: an int range takes integer bounds, got {value!r}")
+        return int(value)
+    return float(value)
+
+
+def check_range(key: str, spec: Any) -> dict[str, Any]:
+    """One range, checked: ``{kind: [low, high]}`` or ``{choice: [values]}`` (bounds as
+    numbers); a ValueError names the key and the bad value."""
+    if not isinstance(spec, dict) or len(spec) != 1:
+        raise ValueError(f"{key}: a range is one of {{{'|'.join(KINDS)}: ...}}, got {spec!r}")
+    ((kind, value),) = spec.items()
+    if kind not in KINDS:
+        raise ValueError(f"{key}: unknown range {kind!r}, expected one of {', '.join(KINDS)}")
+    if kind == "choice":
+        if not isinstance(value, list) or not value:
+            raise ValueError(f"{key}: choice takes a non-empty list, got {value!r}")
+        codes = [_code(v) for v in value]
+        if len(set(codes)) != len(codes):
+            raise ValueError(f"{key}: choice lists a value twice: {value!r}")
+        return {"choice": list(value)}
+    if not isinstance(value, list) or len(value) != 2:
+        raise ValueError(f"{key}: {kind} takes [low, high], got {value!r}")
+    integer = kind in ("int", "logint")
+    low, high = (_number(key, v, integer) for v in value)
+    if not low < high:
+        raise ValueError(f"{key}: {kind} needs low < high, got {value!r}")
+    if kind in ("loguniform", "logint") and low <= 0:
+        raise ValueError(f"{key}: {kind} needs low > 0, got {value!r}")
+    return {kind: [low, high]}
+
+
+def check_ranges(table: Any, source: str = "ranges") -> dict[str, dict[str, Any]]:
+    """A whole range table (hyperparameter -> range), checked."""
+    if not isinstance(table, dict) or not table:
+        raise ValueError(f"{source}: expected a mapping of hyperparameter to range, got {table!r}")
+    for key in table:
+        if not isinstance(key, str) or not key:
+            raise ValueError(f"{source}: a hyperparameter name must be a string, got {key!r}")
+    return {k: check_range(k, v) for k, v in table.items()}
+
+
+def load_ranges(path: str | Path) -> dict[str, dict[str, Any]]:
+    """The range table of a search YAML, checked."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"no search range file {str(path)!r}")
+    return check_ranges(yaml.safe_load(path.read_text()), str(path))
+
+
+def check_keys(ranges: dict[str, Any], algo: str, hyperparams: str | None = None) -> None:
+    """Every searched key is a hyperparameter of ``algo``: in its hyperparameter YAML or an
+    argument of its SB3 class (imports torch)."""
+    import inspect
+
+    from agents.models import algo_class, load_hyperparams
+
+    known = set(load_hyperparams(algo, path=hyperparams))
+    known |= set(inspect.signature(algo_class(algo).__init__).parameters) - set(RESERVED)
+    bad = sorted(set(ranges) - known)
+    if bad:
+        raise ValueError(f"not {algo} hyperparameters: {', '.join(bad)}")
+
+
+# ------------------------------------------------------------------------------ suggestions
+def _code(value: Any) -> str:
+    """``value`` as the YAML text ``-params key:VALUE`` takes (exact for floats)."""
+    text = yaml.safe_dump(value, default_flow_style=True, width=math.inf).strip()
+    return text.removesuffix("...").strip()
+
+
+def _encoded(choices: list[Any]) -> bool:
+    """Whether a choice list goes to Optuna as YAML strings (it has non-scalar values)."""
+    return not all(isinstance(v, SCALARS) for v in choices)
+
+
+def define(trial: Any, ranges: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """The define-by-run search space (Optuna, and Tune's ``OptunaSearch``): suggests every
+    range in the file's order; returns the trial's number, for its run folders."""
+    for key, spec in ranges.items():
+        ((kind, value),) = spec.items()
+        if kind == "choice":
+            choices = [_code(v) for v in value] if _encoded(value) else value
+            trial.suggest_categorical(key, choices)
+        elif kind in ("int", "logint"):
+            trial.suggest_int(key, value[0], value[1], log=kind == "logint")
+        else:
+            trial.suggest_float(key, value[0], value[1], log=kind == "loguniform")
+    return {"trial_number": trial.number}
+
+
+def decode(ranges: dict[str, dict[str, Any]], suggested: dict[str, Any]) -> dict[str, Any]:
+    """The hyperparameter values of Optuna's suggested params (choices decoded)."""
+    out = {}
+    for key, spec in ranges.items():
+        value = suggested[key]
+        if "choice" in spec and _encoded(spec["choice"]):
+            value = yaml.safe_load(value)
+        out[key] = value
+    return out
+
+
+def contains(spec: dict[str, Any], value: Any) -> bool:
+    """Whether ``value`` lies in the range ``spec``."""
+    ((kind, bounds),) = spec.items()
+    if kind == "choice":
+        return any(_code(value) == _code(v) for v in bounds)
+    if kind in ("int", "logint") and not isinstance(value, int):
+        return False
+    return bounds[0] <= value <= bounds[1]
+
+
+def sampler(seed: int) -> Any:
+    """The seeded TPE sampler of both backends."""
+    import optuna
+
+    return optuna.samplers.TPESampler(seed=seed)
+
+
+# ----------------------------------------------------------------------------------- trials
+def trial_units(
+    argv: Sequence[str], number: int, params: dict[str, Any], seeds: Sequence[int], out: Path
+) -> list[tuple[str, ...]]:
+    """A trial's training runs, one per seed: ``OUT/trial<K>_seed<S>``."""
+    from experiments.trials import trial_argv
+
+    text = {k: _code(v) for k, v in params.items()}
+    return [tuple(trial_argv(argv, s, out, text, name=f"trial{number:03d}_seed{s}")) for s in seeds]
+
+
+def objective(runs: Sequence[dict[str, Any]]) -> float:
+    """A trial's objective: its runs' mean final error [m]; a run without evaluations is an
+    error (a search needs ``--eval-freq`` <= ``--timesteps``)."""
+    for r in runs:
+        if not math.isfinite(r["final_error_m"]):
+            raise RuntimeError(f"{r['run']} made no evaluation: use --eval-freq <= --timesteps")
+    return sum(r["final_error_m"] for r in runs) / len(runs)
+
+
+def _rows(number: int, params: dict[str, Any], seeds: Sequence[int], runs: list[dict]) -> list:
+    """The table rows of one trial (a row per seed)."""
+    return [
+        {"trial": number, "seed": s, "params": params, **r}
+        for s, r in zip(seeds, runs, strict=True)
+    ]
+
+
+def search_local(
+    ranges: dict[str, dict[str, Any]],
+    n_trials: int,
+    seed: int,
+    run: Callable[[list[tuple[int, dict[str, Any]]]], list[float]],
+    batch: int = 1,
+) -> list[tuple[int, dict[str, Any], float]]:
+    """Optuna's ask and tell: ``batch`` trials at a time, ``run([(number, config), ...])``
+    gives their objectives; (number, config, objective) per trial."""
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(direction="minimize", sampler=sampler(seed))
+    done = []
+    while len(done) < n_trials:
+        asked = [study.ask() for _ in range(min(batch, n_trials - len(done)))]
+        for t in asked:
+            define(t, ranges)
+        points = [(t.number, decode(ranges, t.params)) for t in asked]
+        for t, (_, config), value in zip(asked, points, run(points), strict=True):
+            study.tell(t, value)
+            done.append((t.number, config, value))
+    return done
+
+
+def run_search(
+    argv: Sequence[str],
+    ranges: dict[str, dict[str, Any]],
+    n_trials: int,
+    seeds: Sequence[int],
+    out: Path,
+    *,
+    search_seed: int = 0,
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
+    progress: bool = True,
+) -> list[dict[str, Any]]:
+    """Search ``n_trials`` configs, training each on ``seeds``; a row per run (trial, seed,
+    params, run, num_timesteps, final_error_m, wall_s), in trial order."""
+    from experiments.trials import train_unit
+
+    if n_trials < 1:
+        raise ValueError(f"--trials must be at least 1, got {n_trials}")
+    if backend != "local":
+        return _search_tune(argv, ranges, n_trials, seeds, out, search_seed, workers, address)
+    from tqdm import tqdm
+
+    rows: list[dict[str, Any]] = []
+    bar = tqdm(total=n_trials * len(seeds), desc="search", unit="run", disable=not progress)
+
+    def run(points: list[tuple[int, dict[str, Any]]]) -> list[float]:
+        units = [u for k, c in points for u in trial_units(argv, k, c, seeds, out)]
+        done = iter(run_units(train_unit, units, workers=workers, progress=False))
+        values = []
+        for k, config in points:
+            runs = [next(done) for _ in seeds]
+            rows.extend(_rows(k, config, seeds, runs))
+            values.append(objective(runs))
+        bar.update(len(units))
+        return values
+
+    with bar:
+        search_local(ranges, n_trials, search_seed, run, batch=workers)
+    return rows
+
+
+def _search_trial(config: dict[str, Any]) -> None:
+    """A Tune trial of the search: its runs, one after another, reported once at the end."""
+    from ray import tune
+
+    from experiments.trials import train_unit
+
+    ranges, seeds, number = config["ranges"], config["seeds"], config["trial_number"]
+    params = decode(ranges, config)
+    units = trial_units(config["argv"], number, params, seeds, Path(config["out"]))
+    runs = [train_unit(u) for u in units]
+    rows = _rows(number, params, seeds, runs)
+    tune.report({"objective": objective(runs), "trial_number": number, "rows": json.dumps(rows)})
+
+
+def _search_tune(
+    argv: Sequence[str],
+    ranges: dict[str, dict[str, Any]],
+    n_trials: int,
+    seeds: Sequence[int],
+    out: Path,
+    seed: int,
+    workers: int,
+    address: str | None,
+) -> list[dict[str, Any]]:
+    """The search as Tune trials, suggested by ``OptunaSearch`` (``workers`` at a time)."""
+    from ray import tune
+    from ray.tune.search import ConcurrencyLimiter
+    from ray.tune.search.optuna import OptunaSearch
+
+    from experiments.trials import init_ray
+
+    init_ray(workers, address)
+    searcher = OptunaSearch(
+        space=functools.partial(define, ranges=ranges),
+        metric="objective",
+        mode="min",
+        sampler=sampler(seed),
+    )
+    tuner = tune.Tuner(
+        tune.with_resources(_search_trial, {"cpu": 1}),
+        param_space={"argv": list(argv), "out": str(out), "seeds": list(seeds), "ranges": ranges},
+        tune_config=tune.TuneConfig(
+            search_alg=ConcurrencyLimiter(searcher, max_concurrent=max(1, workers)),
+            num_samples=n_trials,
+        ),
+        run_config=tune.RunConfig(name="search", storage_path=str(out / "tune"), verbose=0),
+    )
+    results = tuner.fit()
+    results.get_dataframe().to_csv(out / "tune" / "trials.csv", index=False)
+    errors = [str(r.error) for r in results if r.error is not None]
+    if errors:
+        raise RuntimeError(f"{len(errors)} trials failed: {errors}")
+    by_number = {r.metrics["trial_number"]: json.loads(r.metrics["rows"]) for r in results}
+    return [row for k in sorted(by_number) for row in by_number[k]]
+
+
+# --------------------------------------------------------------------------------- the best
+def best_trial(rows: Sequence[dict[str, Any]]) -> tuple[int, float, list[dict[str, Any]]]:
+    """(number, objective, rows) of the trial of lowest mean final error (first on ties)."""
+    trials: dict[int, list[dict[str, Any]]] = {}
+    for r in rows:
+        trials.setdefault(r["trial"], []).append(r)
+    scores = {k: objective(v) for k, v in trials.items()}
+    best = min(scores, key=lambda k: (scores[k], k))
+    return best, scores[best], trials[best]
+
+
+def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
+    """``OUT/best.yml``: the best trial's hyperparameters (as its run trained with them), in
+    the hyperparameter YAML's form."""
+    from agents.models import dump_yaml
+
+    number, score, runs = best_trial(rows)
+    config = yaml.safe_load((Path(runs[0]["run"]) / "config.yml").read_text())
+    seeds = ", ".join(str(r["seed"]) for r in runs)
+    header = (
+        f"# Best of {len({r['trial'] for r in rows})} search trials: trial {number}, mean final "
+        f"error {score:.4f} m over training seeds {seeds}\n"
+        f"# after {runs[0]['num_timesteps']} steps (evaluation episodes: the training "
+        "callback's seeds, 10000 on).\n"
+        f"# Searched: {', '.join(runs[0]['params'])}.\n"
+        "# n_timesteps is the base YAML's. Train with\n"
+        f"# python train.py --algo {config['algo']} --hyperparams {out / 'best.yml'}\n"
+    )
+    path = out / "best.yml"
+    with open(path, "w") as f:
+        f.write(header)
+        dump_yaml({config["env_id"]: config["hyperparams"]}, f)
+    return path
+
+
+def summary(rows: Sequence[dict[str, Any]], path: Path) -> str:
+    """What the command prints at the end: the best trial and where its YAML is."""
+    number, score, runs = best_trial(rows)
+    params = ", ".join(f"{k}: {_code(v)}" for k, v in runs[0]["params"].items())
+    return f"best: trial {number}, final error {score:.3f} m ({params}); wrote {path}"
