@@ -1,9 +1,14 @@
-"""``sensorless-push compare``: analytic planners, shipped learned agents and a random policy
-on the same tasks and seeds, sensorless and sensing; a table, JSON, and a PNG.
+"""``sensorless-push compare``, the arena: every policy of the registry (planners, the robust
+ones included, and the shipped learned agents) on the same tasks and seeds, over observations x
+``randomize`` presets x physics; rows of per-episode metrics (JSON), a table and a PNG. The
+statistics of the rows (IQM, profiles, probability of improvement) are
+:mod:`experiments.arena_stats`.
 
 Every policy of a task row runs on the same episode seeds ``seed, seed+1, ...`` (hence the same
-start poses). Which learned agent runs on a task is the shipped agent trained for that shape
-and observation (the single-shape one first); a task without one shows no learned row.
+start poses and, randomized, the same drawn worlds). ``learned`` is the shipped agent trained
+for the task's shape and observation (the single-shape one first); a task without one shows no
+learned row. A learned row's runs are its training seeds (:func:`training_runs`: one model per
+seed), each over the same episodes; a planner's are its episodes.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ from agents import pretrained
 from agents.tasks import RANDOM_START, StartPoses
 from baselines import registry
 from baselines.registry import PolicySpec
+from experiments import arena_stats
 from experiments.evaluation import (
     SUCCESS_M,
     EpisodeResult,
@@ -30,10 +36,15 @@ from experiments.evaluation import (
 )
 from experiments.stats import mean_ci, proportion_ci
 from experiments.sweep import SweepInterrupted, run_units
+from push_env.config import PHYSICS
 from push_env.mechanics.paths import make_path
+from push_env.randomize import PRESETS, randomize_preset
 
-POLICIES = ("analytic", "analytic-ls", "learned", "random")
+LEARNED = "learned"  # the shipped agent for each task's shape and observation
+SLOW = ("world-model",)  # ~1 s per decision: hours as a default; name it to run it
 OBSERVATIONS = ("belief", "true")
+NOMINAL = "nominal"  # no randomization: the world the planners were built for
+RANDOMIZE = (NOMINAL, *PRESETS)
 METRICS = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes", "success")
 
 
@@ -67,6 +78,33 @@ TASKS: dict[str, Task] = {
 }
 
 
+def planners() -> list[str]:
+    """The registry's planners (every name but the shipped agents), ``random`` last."""
+    names = [n for n in registry.names() if n not in pretrained.AGENTS]
+    return [n for n in names if n != "random"] + ["random"] * ("random" in names)
+
+
+def default_policies() -> list[str]:
+    """What ``compare`` runs by default: every planner but :data:`SLOW` ones, and ``learned``
+    before ``random``."""
+    names = [n for n in planners() if n not in SLOW]
+    return [n for n in names if n != "random"] + [LEARNED] + ["random"] * ("random" in names)
+
+
+def is_learned(policy: str) -> bool:
+    """Whether ``policy`` is a learned agent (``learned``, a shipped one or a model path)."""
+    return policy == LEARNED or registry.make(policy).extra == "rl"
+
+
+def training_runs(agent: str) -> list[tuple[int | None, str]]:
+    """(training seed, registry name) of every trained model of ``agent``: one per seed. Each
+    shipped agent is one model (one seed, from its yml) today; more seeds slot in here as more
+    names. A planner has none."""
+    if agent in pretrained.AGENTS:
+        return [(pretrained.config_of(agent).get("seed"), agent)]
+    return [(None, agent)] if is_learned(agent) else []
+
+
 def learned_agent_for(shape: Any, observation: str) -> str | None:
     """The shipped agent to run on ``shape`` with ``observation`` (None if there is none)."""
     fits = []
@@ -79,27 +117,43 @@ def learned_agent_for(shape: Any, observation: str) -> str | None:
 
 def cell_policy(policy: str, shape: Any, observation: str) -> tuple[str, PolicySpec] | None:
     """(label, registry entry) of a comparison policy on a task; ``learned`` is the shipped agent
-    for that shape and observation (None if there is none)."""
-    if policy not in POLICIES:
-        raise ValueError(f"unknown policy {policy!r}; known: {list(POLICIES)}")
-    name = learned_agent_for(shape, observation) if policy == "learned" else policy
-    return None if name is None else (name, registry.make(name))
+    for that shape and observation, a named agent runs only with the observation it needs (None:
+    no agent for the cell)."""
+    check_names([observation], [policy])
+    name = learned_agent_for(shape, observation) if policy == LEARNED else policy
+    if name is None:
+        return None
+    spec = registry.make(name)
+    return None if spec.env.get("observation", observation) != observation else (name, spec)
 
 
 def missing_extras(policies: Sequence[str]) -> list[str]:
-    """The pip extras that ``policies`` need and that are not installed here."""
-    names = [n for p in policies for n in (pretrained.available() if p == "learned" else [p])]
-    return sorted({s.extra for s in map(registry.make, names) if not s.installed})
+    """The pip extras that ``policies`` need and that are not installed here (``arena``, for
+    the statistics, included)."""
+    names = [n for p in policies for n in (pretrained.available() if p == LEARNED else [p])]
+    extras = {s.extra for s in map(registry.make, names) if not s.installed}
+    return sorted(extras) + ([] if arena_stats.installed() else [arena_stats.ARENA_EXTRA])
 
 
-def check_names(observations: Sequence[str], policies: Sequence[str]) -> None:
-    """ValueError naming a comparison observation or policy that does not exist."""
-    for o in observations:
-        if o not in OBSERVATIONS:
-            raise ValueError(f"observations must be among {list(OBSERVATIONS)}, got {o!r}")
+def check_names(
+    observations: Sequence[str],
+    policies: Sequence[str],
+    randomize: Sequence[str] = (NOMINAL,),
+    physics: Sequence[str] = ("pymunk",),
+) -> None:
+    """ValueError naming a comparison observation, policy, randomize preset or physics that
+    does not exist."""
+    for what, given, known in (
+        ("observations", observations, OBSERVATIONS),
+        ("randomize", randomize, RANDOMIZE),
+        ("physics", physics, PHYSICS),
+    ):
+        for v in given:
+            if v not in known:
+                raise ValueError(f"{what} must be among {list(known)}, got {v!r}")
     for p in policies:
-        if p not in POLICIES:
-            raise ValueError(f"policies must be among {list(POLICIES)}, got {p!r}")
+        if p != LEARNED:
+            registry.make(p)  # ValueError naming the known policies
 
 
 def interval(values: Sequence[float], proportion: bool = False) -> dict[str, float]:
@@ -108,16 +162,51 @@ def interval(values: Sequence[float], proportion: bool = False) -> dict[str, flo
     return {"mean": mean, "lo": lo, "hi": hi}
 
 
+@dataclass(frozen=True)
+class Cell:
+    """One row of the arena: a task, an observation, a world (``randomize`` preset or
+    ``nominal``, ``physics``) and a policy."""
+
+    task: Task
+    observation: str
+    policy: str
+    randomize: str = NOMINAL
+    physics: str = "pymunk"
+
+    @property
+    def env(self) -> dict[str, Any]:
+        """The task's gym.make keywords (nominal pymunk worlds as before the arena had axes)."""
+        kw: dict[str, Any] = {
+            "shape": self.task.shape,
+            "path": self.task.path,
+            "observation": self.observation,
+        }
+        if self.randomize != NOMINAL:
+            kw["randomize"] = randomize_preset(self.randomize)
+        if self.physics != "pymunk":
+            kw["physics"] = self.physics
+        return kw
+
+
 def cell_units(
-    task: Task, observation: str, policy: str, episodes: int, seed: int
+    task: Task,
+    observation: str,
+    policy: str,
+    episodes: int,
+    seed: int,
+    randomize: str = NOMINAL,
+    physics: str = "pymunk",
 ) -> tuple[str, list[EpisodeUnit]] | None:
-    """(agent label, sweep units) of one task x observation x policy (None: no agent)."""
+    """(agent label, sweep units) of one cell (None: no agent): the episodes of every training
+    run of a learned agent, run after run; a planner's episodes."""
     cell = cell_policy(policy, task.shape, observation)
     if cell is None:
         return None
     label, _ = cell
-    kw = {"shape": task.shape, "path": task.path, "observation": observation}
-    return label, episode_units(label, kw, range(seed, seed + episodes), start=task.start)
+    kw = Cell(task, observation, policy, randomize, physics).env
+    names = [name for _, name in training_runs(label)] or [label]
+    seeds = range(seed, seed + episodes)
+    return label, [u for n in names for u in episode_units(n, kw, seeds, start=task.start)]
 
 
 def cell_row(
@@ -127,28 +216,40 @@ def cell_row(
     label: str,
     results: Sequence[EpisodeResult],
     seed: int,
+    randomize: str = NOMINAL,
+    physics: str = "pymunk",
 ) -> dict[str, Any]:
-    """The row of one cell from its episodes: per-episode metrics, summary, the first episode
+    """The row of one cell from its episodes: per-episode metrics (a learned agent's training
+    runs one after the other, ``training_seed`` beside them), summary, the first episode
     (``wall_s``: the episodes' wall time, summed)."""
-    episodes = len(results)
-    per = {
+    runs = training_runs(label)
+    episodes = len(results) // max(len(runs), 1)
+    per: dict[str, list[Any]] = {
         "final_error_m": [r.final_error_m for r in results],
         "mean_lateral_error_m": [r.mean_lateral_error_m for r in results],
         "max_lateral_error_m": [r.max_lateral_error_m for r in results],
         "pushes": [r.pushes for r in results],
         "success": [float(r.final_error_m <= SUCCESS_M) for r in results],
     }
+    if runs:
+        per["training_seed"] = [s for s, _ in runs for _ in range(episodes)]
     first = results[0]
     return {
         "task": task.name,
         "shape": task.shape,
         "observation": observation,
+        "randomize": randomize,
+        "physics": physics,
         "policy": policy,
         "agent": label,
+        "kind": "learned" if runs else "planner",
+        "training_runs": [{"training_seed": s, "agent": n} for s, n in runs],
         "episodes": episodes,
         "seeds": [seed, seed + episodes - 1],
         "wall_s": float(sum(r.wall_s for r in results)),
-        "summary": {k: interval(v, proportion=k == "success") for k, v in per.items()},
+        "summary": {
+            k: interval(v, proportion=k == "success") for k, v in per.items() if k in METRICS
+        },
         "per_episode": per,
         "example": {
             "seed": first.seed,
@@ -161,53 +262,73 @@ def cell_row(
 
 
 def run_cell(
-    task: Task, observation: str, policy: str, episodes: int, seed: int
+    task: Task,
+    observation: str,
+    policy: str,
+    episodes: int,
+    seed: int,
+    randomize: str = NOMINAL,
+    physics: str = "pymunk",
 ) -> dict[str, Any] | None:
-    """One task x observation x policy, in this process (None: no agent for it)."""
-    cu = cell_units(task, observation, policy, episodes, seed)
+    """One cell, in this process (None: no agent for it)."""
+    cu = cell_units(task, observation, policy, episodes, seed, randomize, physics)
     if cu is None:
         return None
     label, units = cu
     results = run_episodes(units, progress=False)
-    return cell_row(task, observation, policy, label, results, seed)
+    return cell_row(task, observation, policy, label, results, seed, randomize, physics)
 
 
 def compare(
     tasks: Sequence[str | Task] = tuple(TASKS),
     observations: Sequence[str] = OBSERVATIONS,
-    policies: Sequence[str] = POLICIES,
+    policies: Sequence[str] | None = None,
     *,
     episodes: int = 20,
     seed: int = 0,
+    randomize: Sequence[str] = (NOMINAL,),
+    physics: Sequence[str] = ("pymunk",),
     progress: bool = True,
     backend: str = "local",
     workers: int = 1,
     address: str | None = None,
 ) -> list[dict[str, Any]]:
     """Every cell of tasks (names of ``TASKS``, or :class:`Task` objects) x observations x
-    policies (learned cells without an agent skipped). Every episode is a sweep unit on
-    ``backend`` with ``workers`` (:mod:`experiments.sweep`): the rows are the same for any
-    (timing aside). On Ctrl-C, :class:`CompareInterrupted` carries the complete rows."""
+    randomize presets x physics x policies (:func:`default_policies` if None; learned cells
+    without an agent skipped). Every episode is a sweep unit on ``backend`` with ``workers``
+    (:mod:`experiments.sweep`): the rows are the same for any (timing aside). On Ctrl-C,
+    :class:`CompareInterrupted` carries the complete rows."""
     for t in tasks:
         if not isinstance(t, Task) and t not in TASKS:
             raise ValueError(f"unknown task {t!r}; known: {list(TASKS)}")
+    if episodes < 1:
+        raise ValueError(f"episodes must be at least 1, got {episodes}")
+    policies = default_policies() if policies is None else list(policies)
+    check_names(observations, policies, randomize, physics)
     chosen = [t if isinstance(t, Task) else TASKS[t] for t in tasks]
     cells = []
     units: list[EpisodeUnit] = []
-    for t, o, p in ((t, o, p) for t in chosen for o in observations for p in policies):
-        cu = cell_units(t, o, p, episodes, seed)
+    for t, o, r, ph, p in (
+        (t, o, r, ph, p)
+        for t in chosen
+        for o in observations
+        for r in randomize
+        for ph in physics
+        for p in policies
+    ):
+        cu = cell_units(t, o, p, episodes, seed, r, ph)
         if cu is not None:
-            cells.append((t, o, p, cu[0], range(len(units), len(units) + len(cu[1]))))
+            cells.append((t, o, p, cu[0], range(len(units), len(units) + len(cu[1])), r, ph))
             units.extend(cu[1])
     if progress:
         print(f"{len(cells)} cells, {len(units)} units", file=sys.stderr, flush=True)
 
     def rows_of(per_unit: Sequence[Any]) -> list[dict[str, Any]]:
         rows = []
-        for t, o, p, label, span in cells:
+        for t, o, p, label, span, r, ph in cells:
             if all(per_unit[i] is not None for i in span):
-                results = [r for i in span for r in per_unit[i]]
-                rows.append(cell_row(t, o, p, label, results, seed))
+                results = [x for i in span for x in per_unit[i]]
+                rows.append(cell_row(t, o, p, label, results, seed, r, ph))
         return rows
 
     try:
@@ -233,6 +354,14 @@ class CompareInterrupted(KeyboardInterrupt):
         self.rows = rows
 
 
+def group_name(row: dict[str, Any]) -> str:
+    """``task`` with its world when that is not the nominal pymunk one: ``default, all``."""
+    extra = [
+        v for v, plain in ((row["randomize"], NOMINAL), (row["physics"], "pymunk")) if v != plain
+    ]
+    return ", ".join([row["task"], *extra])
+
+
 def format_table(rows: Sequence[dict[str, Any]]) -> str:
     """The comparison as a Markdown table: mean [95% interval] over episodes (Student t; Wilson
     interval for the success rate)."""
@@ -248,12 +377,20 @@ def format_table(rows: Sequence[dict[str, Any]]) -> str:
     for r in rows:
         s = r["summary"]
         lines.append(
-            f"| {r['task']} | {r['observation']} | {r['agent']} | "
+            f"| {group_name(r)} | {r['observation']} | {r['agent']} | "
             f"{cell(s['final_error_m'], '.3f')} | {cell(s['mean_lateral_error_m'], '.3f')} | "
             f"{cell(s['max_lateral_error_m'], '.3f')} | {cell(s['pushes'], '.1f')} | "
             f"{cell(s['success'], '.0f', 100.0)} |"
         )
     return "\n".join(lines)
+
+
+def colours_of(policies: Sequence[str]) -> dict[str, Any]:
+    """One colour per policy, in order (matplotlib's tab20)."""
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab20"]
+    return {p: cmap(k % 20) for k, p in enumerate(policies)}
 
 
 def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
@@ -267,9 +404,9 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    groups = list(dict.fromkeys((r["task"], r["observation"]) for r in rows))
+    groups = list(dict.fromkeys((group_name(r), r["observation"]) for r in rows))
     pols = list(dict.fromkeys(r["policy"] for r in rows))
-    colours = {p: c for p, c in zip(POLICIES, ("C0", "C2", "C3", "C7"), strict=True)}
+    colours = colours_of(pols)
     fig = plt.figure(figsize=(14, 9))
     grid = fig.add_gridspec(2, 2, height_ratios=[1, 1.1])
     for col, metric in enumerate(("final_error_m", "mean_lateral_error_m")):
@@ -278,7 +415,9 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
         for j, p in enumerate(pols):
             xs, ys, lo, hi = [], [], [], []
             for i, g in enumerate(groups):
-                hit = [r for r in rows if (r["task"], r["observation"]) == g and r["policy"] == p]
+                hit = [
+                    r for r in rows if (group_name(r), r["observation"]) == g and r["policy"] == p
+                ]
                 if not hit:
                     continue
                 s = hit[0]["summary"][metric]
@@ -296,13 +435,13 @@ def plot(rows: Sequence[dict[str, Any]], out: str | Path) -> Path:
         ax.grid(axis="y", alpha=0.3)
         if col == 0:
             fig.legend(*ax.get_legend_handles_labels(), loc="upper center", ncol=len(pols))
-    shown = "default" if any(r["task"] == "default" for r in rows) else rows[0]["task"]
-    path = np.asarray(next(r for r in rows if r["task"] == shown)["example"]["path_xy"])
+    shown = "default" if any(group_name(r) == "default" for r in rows) else group_name(rows[0])
+    path = np.asarray(next(r for r in rows if group_name(r) == shown)["example"]["path_xy"])
     for col, obs in enumerate(OBSERVATIONS):
         ax = fig.add_subplot(grid[1, col])
         ax.plot(path[:, 0], path[:, 1], color="0.6", lw=6, alpha=0.5, label="path")
         for r in rows:
-            if r["task"] != shown or r["observation"] != obs:
+            if group_name(r) != shown or r["observation"] != obs:
                 continue
             xy = np.asarray(r["example"]["true_xy"])
             ax.plot(

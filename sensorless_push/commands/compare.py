@@ -1,4 +1,5 @@
-"""``sensorless-push compare``: analytic planners vs shipped learned agents vs random."""
+"""``sensorless-push compare``: the arena. Every policy of the registry over tasks x
+observations x randomize presets x physics, with rliable's statistics (the ``arena`` extra)."""
 
 from __future__ import annotations
 
@@ -7,14 +8,18 @@ import json
 import sys
 from typing import Any
 
+from experiments import arena_stats
 from experiments.compare import (
+    NOMINAL,
     OBSERVATIONS,
-    POLICIES,
+    RANDOMIZE,
+    SLOW,
     TASKS,
     CompareInterrupted,
     Task,
     check_names,
     compare,
+    default_policies,
     format_table,
     missing_extras,
     plot,
@@ -31,7 +36,9 @@ def _list(value: str) -> list[str]:
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``compare``."""
     p = subparsers.add_parser(
-        "compare", help="analytic planners vs shipped learned agents vs random, with a plot"
+        "compare",
+        help="the arena: every planner and learned agent on the same tasks, with rliable's IQM, "
+        "performance profiles and probability of improvement",
     )
     p.add_argument("--episodes", type=int, default=20, help="episodes per task and policy")
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
@@ -44,7 +51,30 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
             help=f"a custom task instead of --tasks: {option} name or {what} as JSON",
         )
     p.add_argument("--observations", default=",".join(OBSERVATIONS), help="belief,true")
-    p.add_argument("--policies", default=",".join(POLICIES), help=f"comma list of {list(POLICIES)}")
+    p.add_argument(
+        "--policies",
+        default=None,
+        help="comma list of registry names (learned: the shipped agent for each task); default "
+        f"every planner but {', '.join(SLOW)}, and learned",
+    )
+    p.add_argument(
+        "--randomize",
+        default=NOMINAL,
+        help=f"comma list of worlds: {', '.join(RANDOMIZE)} (default {NOMINAL})",
+    )
+    p.add_argument("--physics", default="pymunk", help="comma list of worlds: pymunk, quasistatic")
+    p.add_argument(
+        "--reps",
+        type=int,
+        default=arena_stats.REPS,
+        help=f"bootstrap replications of every interval (default {arena_stats.REPS})",
+    )
+    p.add_argument(
+        "--bootstrap-seed",
+        type=int,
+        default=arena_stats.SEED,
+        help="seed of the bootstraps (the intervals are reproducible bit for bit)",
+    )
     p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
     p.add_argument("--no-plot", action="store_true")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
@@ -58,8 +88,11 @@ def run(args: argparse.Namespace) -> int:
     tasks: list[str | Task] = _list(args.tasks)
     if args.shape is not None or args.path is not None:
         tasks = [Task.custom(args.shape, args.path)]
-    obs, pols = _list(args.observations), _list(args.policies)
-    check_names(obs, pols)
+    obs, rand, phys = _list(args.observations), _list(args.randomize), _list(args.physics)
+    pols = default_policies() if args.policies is None else _list(args.policies)
+    check_names(obs, pols, rand, phys)
+    if args.reps < 1:
+        raise ValueError(f"--reps must be at least 1, got {args.reps}")
     for extra in missing_extras(pols):
         raise MissingExtra("sensorless-push compare", extra)
     sweep = backend_kwargs(args, "compare")
@@ -71,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
             pols,
             episodes=args.episodes,
             seed=args.seed,
+            randomize=rand,
+            physics=phys,
             progress=not args.json,
             **sweep,
         )
@@ -83,9 +118,12 @@ def run(args: argparse.Namespace) -> int:
         if not rows:
             return code
     png = None if args.no_plot else plot(rows, args.out)
+    slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
+    doc = arena_stats.with_statistics(
+        slim, reps=args.reps, seed=args.bootstrap_seed, progress=not args.json
+    )
     if args.json:
-        slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
-        doc: dict[str, Any] = {"rows": slim, "plot": str(png) if png else None}
+        doc["plot"] = str(png) if png else None
         if code:
             doc["interrupted"] = True
         json.dump(doc, sys.stdout)
@@ -96,6 +134,8 @@ def run(args: argparse.Namespace) -> int:
         "mean [95% interval]"
     )
     print(format_table(rows))
+    print()
+    print(arena_stats.format_iqm(doc))
     if png:
         print(f"plot: {png}")
     return code

@@ -1,0 +1,261 @@
+"""The arena's statistics, computed with rliable (the ``arena`` extra) from the per-episode
+final errors that ``compare`` keeps: IQM with stratified-bootstrap intervals, performance
+profiles, probability of improvement.
+
+rliable's scores are "higher is better"; ours are final errors [m], lower is better. Each
+statistic handles the direction as follows:
+
+- **IQM** (``rliable.metrics.aggregate_iqm``, the 25 % trimmed mean) is computed on the
+  errors directly: trimming is symmetric, so IQM(-e) = -IQM(e) and nothing needs negating;
+- **performance profiles** are tau-profiles on the error directly: the share of runs whose
+  final error is <= tau (``rliable.library.create_performance_profile`` with a custom profile
+  function), tau log-spaced from 5 mm to 1 m;
+- **probability of improvement** (``rliable.metrics.probability_of_improvement``) is given
+  the *negated* errors, so that P(X > Y) reads P(X's final error < Y's), ties counted 1/2.
+
+The score matrices are (runs x 1): one task per cell. For a planner the runs are its episodes;
+for a learned agent every (training seed, episode) pair is a run, so several model zips of an
+agent (several training seeds) pool into one matrix.
+
+rliable 1.2 draws its bootstrap indices from numpy's *global* generator (``np.random.choice``)
+and ignores the ``random_state`` it takes, so every bootstrap here runs inside :func:`seeded`:
+the global generator is seeded with ``seed`` and restored afterwards. The intervals are then a
+function of the errors, ``reps`` and ``seed`` only, bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+
+ARENA_EXTRA = "arena"  # the pip extra that installs rliable
+TAUS = tuple(float(t) for t in np.geomspace(0.005, 1.0, 24))  # [m] profile thresholds
+REPS = 2000  # bootstrap replications of every interval (rliable's default for profiles)
+SEED = 0  # seed of numpy's global generator during each bootstrap
+CONFIDENCE = 0.95  # [-] coverage of every interval
+METHOD = "percentile"  # rliable's interval method
+PROFILE = "share of runs with final error <= tau (errors used directly)"
+IMPROVEMENT = "P(X's final error < Y's), ties 1/2 (rliable on negated errors)"
+
+
+def installed() -> bool:
+    """Whether rliable (and its bootstrap, arch) can be imported here."""
+    try:
+        import rliable.library  # noqa: F401
+        import rliable.metrics  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+@contextmanager
+def seeded(seed: int) -> Iterator[None]:
+    """numpy's global generator seeded with ``seed`` inside, its old state restored after."""
+    state = np.random.get_state()  # noqa: NPY002  (rliable draws from the global one)
+    np.random.seed(seed)  # noqa: NPY002
+    try:
+        yield
+    finally:
+        np.random.set_state(state)  # noqa: NPY002
+
+
+def score_matrix(errors: Sequence[float] | np.ndarray) -> np.ndarray:
+    """The (runs x 1) matrix rliable takes; ValueError for no runs or a non-finite error."""
+    x = np.asarray(errors, dtype=float).reshape(-1, 1)
+    if x.size == 0:
+        raise ValueError("errors must hold at least one run, got none")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"errors must be finite, got {x[~np.isfinite(x)].tolist()}")
+    return x
+
+
+def _check(reps: int) -> None:
+    if reps < 1:
+        raise ValueError(f"reps must be at least 1, got {reps}")
+
+
+def iqm(
+    errors: Sequence[float] | np.ndarray, *, reps: int = REPS, seed: int = SEED
+) -> dict[str, float]:
+    """IQM of ``errors`` and its stratified-bootstrap interval: ``point``, ``lo``, ``hi``."""
+    from rliable import library, metrics
+
+    _check(reps)
+    x = score_matrix(errors)
+    with seeded(seed):
+        point, ci = library.get_interval_estimates(
+            {"x": x},
+            lambda s: np.array([metrics.aggregate_iqm(s)]),
+            method=METHOD,
+            reps=reps,
+            confidence_interval_size=CONFIDENCE,
+        )
+    return {"point": float(point["x"][0]), "lo": float(ci["x"][0, 0]), "hi": float(ci["x"][1, 0])}
+
+
+def _share_within(scores: np.ndarray, taus: Sequence[float]) -> np.ndarray:
+    return np.array([np.mean(scores <= t) for t in taus])
+
+
+def profile(
+    errors: Sequence[float] | np.ndarray,
+    taus: Sequence[float] = TAUS,
+    *,
+    reps: int = REPS,
+    seed: int = SEED,
+) -> dict[str, list[float]]:
+    """The share of runs with final error <= tau for every tau, and its bootstrap interval:
+    ``share``, ``lo``, ``hi`` (one value per tau)."""
+    from rliable import library
+
+    _check(reps)
+    x = score_matrix(errors)
+    with seeded(seed):
+        share, ci = library.create_performance_profile(
+            {"x": x},
+            np.asarray(taus, dtype=float),
+            custom_profile_func=_share_within,
+            method=METHOD,
+            reps=reps,
+            confidence_interval_size=CONFIDENCE,
+        )
+    return {
+        "share": [float(v) for v in share["x"]],
+        "lo": [float(v) for v in ci["x"][0]],
+        "hi": [float(v) for v in ci["x"][1]],
+    }
+
+
+def improvement(
+    errors_x: Sequence[float] | np.ndarray,
+    errors_y: Sequence[float] | np.ndarray,
+    *,
+    reps: int = REPS,
+    seed: int = SEED,
+) -> dict[str, float]:
+    """Probability that X ends closer than Y (:data:`IMPROVEMENT`) and its interval (X and Y
+    resampled independently, stratified): ``point``, ``lo``, ``hi``."""
+    from rliable import library, metrics
+
+    _check(reps)
+    x, y = -score_matrix(errors_x), -score_matrix(errors_y)
+    with seeded(seed):
+        point, ci = library.get_interval_estimates(
+            {"xy": [x, y]},
+            lambda a, b: np.array([metrics.probability_of_improvement(a, b)]),
+            method=METHOD,
+            reps=reps,
+            confidence_interval_size=CONFIDENCE,
+        )
+    return {
+        "point": float(point["xy"][0]),
+        "lo": float(ci["xy"][0, 0]),
+        "hi": float(ci["xy"][1, 0]),
+    }
+
+
+def settings(reps: int = REPS, seed: int = SEED) -> dict[str, Any]:
+    """What the statistics of a document were made with (stored beside them)."""
+    from importlib import metadata
+
+    return {
+        "library": f"rliable {metadata.version('rliable')}",
+        "reps": reps,
+        "seed": seed,
+        "method": METHOD,
+        "confidence": CONFIDENCE,
+        "aggregate": "IQM of final error [m] (25 % trimmed mean, rliable.metrics.aggregate_iqm)",
+        "profile": PROFILE,
+        "improvement": IMPROVEMENT,
+        "taus_m": list(TAUS),
+        "runs": "planners: episodes; learned agents: training seeds x episodes",
+    }
+
+
+GROUP = ("task", "observation", "randomize", "physics")  # rows run on the same episodes
+
+
+def group_key(row: dict[str, Any]) -> tuple[Any, ...]:
+    """The rows that ran on the same episodes: :data:`GROUP` of the row."""
+    return tuple(row.get(k) for k in GROUP)
+
+
+def with_statistics(
+    rows: Sequence[dict[str, Any]],
+    *,
+    reps: int = REPS,
+    seed: int = SEED,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """The arena document of ``rows`` (``compare``'s): each row with ``iqm`` (of the final
+    error) and ``profile``; ``improvement``: for each learned row, the probability that it
+    ends closer than the best planner of its group (the planner of lowest IQM, ``random``
+    included); ``statistics``: :func:`settings`. Every bootstrap uses ``seed`` afresh, so a
+    row's numbers do not depend on the other rows."""
+    from tqdm.auto import tqdm
+
+    out = []
+    for row in tqdm(rows, desc="statistics", disable=not progress, leave=False):
+        errors = row["per_episode"]["final_error_m"]
+        stats = {
+            "iqm": {"final_error_m": iqm(errors, reps=reps, seed=seed)},
+            "profile": profile(errors, reps=reps, seed=seed),
+        }
+        out.append({**row, **stats})
+    best: dict[tuple[Any, ...], dict[str, Any]] = {}
+    for row in out:
+        key = group_key(row)
+        if row["kind"] == "planner" and (
+            key not in best
+            or row["iqm"]["final_error_m"]["point"] < best[key]["iqm"]["final_error_m"]["point"]
+        ):
+            best[key] = row
+    improvements = []
+    for row in out:
+        planner = best.get(group_key(row))
+        if row["kind"] != "learned" or planner is None:
+            continue
+        p = improvement(
+            row["per_episode"]["final_error_m"],
+            planner["per_episode"]["final_error_m"],
+            reps=reps,
+            seed=seed,
+        )
+        improvements.append(
+            {
+                **dict(zip(GROUP, group_key(row), strict=True)),
+                "agent": row["agent"],
+                "training_seeds": len(row["training_runs"]),
+                "best_planner": planner["agent"],
+                "probability": p,
+            }
+        )
+    return {"rows": out, "improvement": improvements, "statistics": settings(reps, seed)}
+
+
+def format_iqm(doc: dict[str, Any]) -> str:
+    """The document's statistics as a Markdown table: IQM of the final error [95% bootstrap
+    interval] per row, the runs it is over, and a learned row's probability of ending closer
+    than the best planner of its group."""
+    p_of = {
+        (*(i[k] for k in GROUP), i["agent"]): i["probability"] for i in doc.get("improvement", [])
+    }
+    lines = [
+        "| task | obs | randomize | physics | policy | runs | IQM final error m | "
+        "P(closer than best planner) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in doc["rows"]:
+        q = r["iqm"]["final_error_m"]
+        n = len(r["training_runs"])
+        runs = f"{n} seed{'s' * (n != 1)} x {r['episodes']} ep" if n else f"{r['episodes']} ep"
+        p = p_of.get((*group_key(r), r["agent"]))
+        pi = "" if p is None else f"{p['point']:.2f} [{p['lo']:.2f}, {p['hi']:.2f}]"
+        lines.append(
+            f"| {r['task']} | {r['observation']} | {r.get('randomize')} | {r.get('physics')} | "
+            f"{r['agent']} | {runs} | {q['point']:.3f} [{q['lo']:.3f}, {q['hi']:.3f}] | {pi} |"
+        )
+    return "\n".join(lines)
