@@ -1,0 +1,199 @@
+"""Hyperparameter search (experiments.search through experiments.trials --search): range files
+checked with errors that name the bad key, seeded suggestions (same seed, same configs) drawn
+inside the ranges, the trial table and best.yml of a tiny search, and (-m slow) Tune's
+OptunaSearch on Ray suggesting the configs of the local search."""
+
+from __future__ import annotations
+
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from experiments import search, trials
+
+pytest.importorskip("optuna")
+
+RANGES = {
+    "learning_rate": {"loguniform": [1.0e-5, 1.0e-3]},
+    "gamma": {"uniform": [0.9, 0.999]},
+    "target_update_interval": {"logint": [100, 1000]},
+    "exploration_fraction": {"uniform": [0.1, 0.5]},
+    "batch_size": {"choice": [16, 32]},
+    "policy_kwargs": {"choice": [{"net_arch": [16]}, {"net_arch": [32, 32]}]},
+}
+TINY = ["--algo", "dqn", "--timesteps", "128", "--n-envs", "1", "--eval-freq", "128",
+        "--eval-episodes", "1", "--no-analytic", "--no-progress",
+        "-params", "learning_starts:32", "buffer_size:1000",
+        "env_kwargs:{action_type: discrete, n_actions: 16, max_pushes: 20}"]  # fmt: skip
+
+
+def _fake(points):
+    """An objective without training: smaller learning rates are better."""
+    return [c["learning_rate"] * (1 + c["gamma"]) for _, c in points]
+
+
+def _configs(seed: int, n: int = 12, batch: int = 1) -> list[dict]:
+    return [c for _, c, _ in search.search_local(RANGES, n, seed, _fake, batch=batch)]
+
+
+# ------------------------------------------------------------------------- range files
+@pytest.mark.parametrize(
+    ("table", "match"),
+    [
+        ({"gamma": 0.98}, "gamma: a range is one of"),
+        ({"gamma": {"uniform": [0.9, 0.99], "int": [1, 2]}}, "gamma: a range is one of"),
+        ({"gamma": {"normal": [0.9, 0.01]}}, "gamma: unknown range 'normal'"),
+        ({"gamma": {"uniform": [0.99, 0.9]}}, r"gamma: uniform needs low < high, got \[0.99"),
+        ({"gamma": {"uniform": [0.9]}}, r"gamma: uniform takes \[low, high\], got \[0.9\]"),
+        ({"gamma": {"uniform": [0.9, "high"]}}, "gamma: a bound must be a number, got 'high'"),
+        ({"gamma": {"uniform": [0.9, float("inf")]}}, "gamma: a bound must be a finite"),
+        ({"learning_rate": {"loguniform": [0, 1e-3]}}, "learning_rate: loguniform needs low > 0"),
+        ({"n_epochs": {"int": [3.5, 10]}}, "n_epochs: an int range takes integer bounds, got 3.5"),
+        ({"n_epochs": {"int": [True, 10]}}, "n_epochs: a bound must be a number, got True"),
+        ({"batch_size": {"choice": []}}, "batch_size: choice takes a non-empty list"),
+        ({"batch_size": {"choice": [32, 32]}}, "batch_size: choice lists a value twice"),
+        ({}, "expected a mapping of hyperparameter to range"),
+        ([1, 2], "expected a mapping of hyperparameter to range"),
+        ({3: {"uniform": [0, 1]}}, "a hyperparameter name must be a string, got 3"),
+    ],
+)
+def test_bad_ranges_are_named(table, match):
+    with pytest.raises(ValueError, match=match):
+        search.check_ranges(table)
+
+
+def test_range_files_load_and_name_what_is_wrong(tmp_path):
+    for algo in ("dqn", "ppo", "sac"):  # the shipped files are valid, every key a hyperparameter
+        ranges = search.load_ranges(search.default_file(algo))
+        search.check_keys(ranges, algo)
+    path = tmp_path / "r.yml"
+    path.write_text("learning_rate: {loguniform: [1e-5, 1e-3]}\n")  # YAML reads 1e-5 as a string
+    assert search.load_ranges(path) == {"learning_rate": {"loguniform": [1e-5, 1e-3]}}
+    with pytest.raises(ValueError, match="no search range file"):
+        search.load_ranges(tmp_path / "missing.yml")
+    with pytest.raises(ValueError, match="not dqn hyperparameters: gama"):
+        search.check_keys({"gama": {"uniform": [0.9, 0.99]}}, "dqn")
+    with pytest.raises(ValueError, match="not dqn hyperparameters: env"):
+        search.check_keys({"env": {"choice": [1, 2]}}, "dqn")
+
+
+def test_search_options_and_one_line_errors(tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        trials.split_argv(["--search", "--grid", "gamma=0.9,0.95"])
+    with pytest.raises(SystemExit):
+        trials.split_argv(["--search", "--trials", "0"])
+    with pytest.raises(SystemExit):
+        trials.split_argv(["--search", "--eval-freq", "0"])
+    with pytest.raises(SystemExit):
+        trials.split_argv(["--algo", "dqn"])  # neither --seeds nor --search
+    args, rest = trials.split_argv(["--search", "--algo", "dqn", "--timesteps", "9"])
+    assert (args.search, args.seeds, args.trials, rest) == ("", "0", 10, rest)
+    bad = tmp_path / "bad.yml"
+    bad.write_text("gamma: {uniform: [0.99, 0.9]}\n")
+    out = str(tmp_path / "out")
+    capsys.readouterr()
+    assert trials.main(["--algo", "dqn", "--search", str(bad), "--out", out]) == 2
+    assert capsys.readouterr().err == (
+        "experiments.trials: error: gamma: uniform needs low < high, got [0.99, 0.9]\n"
+    )
+    argv = ["--algo", "dqn", "--search", "--out", out, "-params", "gamma:0.9"]
+    assert trials.main(argv) == 2  # searched and fixed at once
+    assert capsys.readouterr().err.count("\n") == 1
+    assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------------- suggestions
+def test_same_seed_same_configs_inside_the_ranges():
+    first, again, other = _configs(0), _configs(0), _configs(1)
+    assert first == again  # past TPE's 10 random start-up trials, so both phases are seeded
+    assert first != other
+    assert len({json.dumps(c, sort_keys=True) for c in first}) == len(first)
+    for config in first + other:
+        assert list(config) == list(RANGES)
+        assert all(search.contains(RANGES[k], v) for k, v in config.items()), config
+    assert {json.dumps(c["policy_kwargs"]) for c in first} == {
+        '{"net_arch": [16]}',
+        '{"net_arch": [32, 32]}',
+    }  # non-scalar choices come back as the YAML values
+    # TPE's start-up trials are random draws in order: trials at a time (as --workers runs
+    # them, locally or on Tune) change nothing there
+    assert _configs(0, batch=3)[:10] == first[:10]
+
+
+def test_suggested_values_reach_training_exactly():
+    from agents.training import parse_set
+
+    for config in _configs(2, n=5):
+        items = [f"{k}:{search._code(v)}" for k, v in config.items()]
+        assert parse_set(items) == config
+
+
+# ------------------------------------------------------------------------ a tiny search
+def test_a_tiny_search_writes_the_table_and_the_best_config(tmp_path, capsys):
+    # about 20 s on 2 busy cores: 2 trials of 128 DQN steps, 2 at a time
+    pytest.importorskip("stable_baselines3")
+    from agents.models import load_hyperparams
+
+    path = tmp_path / "ranges.yml"
+    path.write_text(yaml.safe_dump(RANGES, sort_keys=False))
+    out = tmp_path / "search"
+    argv = ["--search", str(path), "--trials", "2", "--workers", "2", "--out", str(out), *TINY]
+    assert trials.main(argv) == 0
+    printed = capsys.readouterr().out
+    rows = json.loads((out / "trials.json").read_text())
+    assert [(r["trial"], r["seed"]) for r in rows] == [(0, 0), (1, 0)]
+    assert rows[0]["params"] != rows[1]["params"]
+    assert [r["params"] for r in rows] == _configs(0, n=2)  # the suggestions of the seed
+    for r in rows:
+        assert all(search.contains(RANGES[k], v) for k, v in r["params"].items())
+        assert Path(r["run"]) == out / f"trial{r['trial']:03d}_seed0"
+        trained = yaml.safe_load((Path(r["run"]) / "config.yml").read_text())["hyperparams"]
+        assert {k: trained[k] for k in RANGES} == r["params"]  # what the run trained with
+        assert r["num_timesteps"] == 128 and r["final_error_m"] > 0 and r["wall_s"] > 0
+    with open(out / "trials.csv") as f:
+        table = list(csv.DictReader(f))
+    assert list(table[0]) == ["trial", "seed", *RANGES, *trials.RUN_KEYS]
+    assert [json.loads(t["policy_kwargs"]) for t in table] == [
+        r["params"]["policy_kwargs"] for r in rows
+    ]
+    best = min(rows, key=lambda r: r["final_error_m"])
+    assert f"best: trial {best['trial']}, final error" in printed
+    entry = load_hyperparams("dqn", path=out / "best.yml")
+    assert entry == yaml.safe_load((Path(best["run"]) / "config.yml").read_text())["hyperparams"]
+    assert {k: entry[k] for k in RANGES} == best["params"]
+
+
+# ----------------------------------------------------------------------------------- Ray
+@pytest.fixture(scope="module")
+def local_ray():
+    """A local Ray of 2 CPUs for this module, shut down at the end."""
+    ray = pytest.importorskip("ray")
+    ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    t0 = time.perf_counter()
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    print(f"ray.init: {time.perf_counter() - t0:.1f} s")
+    yield ray
+    ray.shutdown()
+
+
+@pytest.mark.slow
+def test_optuna_search_on_tune_suggests_the_local_configs(local_ray, tmp_path):
+    # about 60 s: 3 trials of 128 DQN steps on Tune (2 at a time) and locally (1 at a time)
+    pytest.importorskip("ray.tune.search.optuna")
+    argv = TINY
+    on_ray = search.run_search(argv, RANGES, 3, [0], tmp_path / "ray", search_seed=4,
+                               backend="ray", workers=2)  # fmt: skip
+    local = search.run_search(argv, RANGES, 3, [0], tmp_path / "local", search_seed=4,
+                              progress=False)  # fmt: skip
+    assert [r["trial"] for r in on_ray] == [0, 1, 2]
+    assert [r["params"] for r in on_ray] == [r["params"] for r in local]
+    assert [r["final_error_m"] for r in on_ray] == [r["final_error_m"] for r in local]
+    assert (tmp_path / "ray" / "tune" / "trials.csv").exists()
+    for r in on_ray:
+        assert Path(r["run"]) == tmp_path / "ray" / f"trial{r['trial']:03d}_seed0"
+        assert (Path(r["run"]) / "model.zip").exists()
