@@ -1,4 +1,5 @@
-"""The ``sensorless-push`` command line: demo, evaluate, reproduce, calibrate, compare, report.
+"""The ``sensorless-push`` command line: demo, evaluate, reproduce, calibrate, compare, report,
+robustness.
 
 Every sub-command is a module of :mod:`sensorless_push.commands` (``add_parser`` and ``run``),
 imported here by name. None imports torch or stable-baselines3 at start-up, so every
@@ -12,10 +13,18 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from sensorless_push.commands import calibrate, compare, demo, evaluate, report, reproduce
+from sensorless_push.commands import (
+    calibrate,
+    compare,
+    demo,
+    evaluate,
+    report,
+    reproduce,
+    robustness,
+)
 from sensorless_push.commands._common import MissingExtra, extra_of
 
-COMMANDS = (demo, evaluate, reproduce, calibrate, compare, report)
+COMMANDS = (demo, evaluate, reproduce, calibrate, compare, report, robustness)
 
 
 def build_parser() -> argparse.ArgumentParser:

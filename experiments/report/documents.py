@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from experiments.report import learned, readme, robust
+from experiments.report import learned, readme, robust, robustness
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
 
@@ -43,6 +43,9 @@ SECTIONS: dict[str, Section] = {
     "learned-summary": Section(learned.summary),
     "learned-table": Section(learned.full_table),
     "learned-reading": Section(learned.reading),
+    "robustness-summary": Section(robustness.summary_section),
+    "robustness-median": Section(robustness.median_section),
+    "robustness-cells": Section(robustness.cells_section),
 }
 #: Document -> the generated sections it must hold (in any order).
 DOCUMENTS: dict[str, tuple[str, ...]] = {
@@ -62,6 +65,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robust-z-tail",
     ),
     "docs/learned.md": ("learned-summary", "learned-table", "learned-reading"),
+    "docs/robustness/README.md": ("robustness-summary", "robustness-median", "robustness-cells"),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 

@@ -112,6 +112,23 @@ MANIFEST: tuple[Result, ...] = (
         )
     ),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
+    # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds. The
+    # committed file is a --quick placeholder: drop "--quick" after the physics change and run
+    # `sensorless-push report --run robustness` (the full run: every policy, 20 seeds).
+    Result(
+        "robustness",
+        (
+            "robustness",
+            "--quick",
+            "--seed",
+            str(HELD_OUT_SEED),
+            "--json",
+            "--out",
+            "docs/robustness",
+            "--no-progress",
+        ),
+        slow=True,
+    ),
 )
 _BY_NAME = {r.name: r for r in MANIFEST}
 assert len(_BY_NAME) == len(MANIFEST), "two results share a name"

@@ -1,0 +1,221 @@
+"""The robustness tables and figure, from a ``sensorless-push robustness`` document alone.
+
+Used twice: by the command (``robustness.md`` and ``robustness.png`` in its ``--out``) and by
+``sensorless-push report`` (the generated sections of ``docs/robustness/README.md``, from the
+committed ``docs/results/robustness.json``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from experiments.report.manifest import EPISODES, HELD_OUT_SEED, get
+from experiments.report.tables import Results, bold, m, seeds_text, table
+from push_env.config import RANDOMIZE_KEYS
+
+RESULT = "robustness"  # its name in the manifest
+FLOOR_M = 1e-4  # [m] final errors below this are drawn at it (log axis)
+
+
+def _cell(doc: dict[str, Any], policy: str, preset: str) -> dict[str, Any] | None:
+    hits = [r for r in doc["rows"] if (r["policy"], r["preset"]) == (policy, preset)]
+    return hits[0] if hits else None
+
+
+def seeds_phrase(doc: dict[str, Any]) -> str:
+    """``seeds 1000-1019 (reporting seeds, never used for tuning)`` or the tuning seeds."""
+    lo, hi = doc["seeds"]
+    if lo >= HELD_OUT_SEED:
+        kind = "the reporting seeds, never used for tuning"
+    elif hi < EPISODES:
+        kind = "the tuning seeds of the planners"
+    else:
+        kind = "partly the tuning seeds 0-19 of the planners"
+    return f"{seeds_text(lo, hi)} ({kind})"
+
+
+def preset_list(doc: dict[str, Any]) -> str:
+    """Each preset: the ``randomize`` it means, each key with what it draws
+    (:data:`push_env.config.RANDOMIZE_KEYS`)."""
+    lines = []
+    for name in doc["presets"]:
+        value = doc["randomize"][name]
+        if not value:
+            lines.append(f"- `{name}`: nothing drawn, the planners' own world")
+            continue
+        parts = [f"`{k}` = {_value(v)} ({RANDOMIZE_KEYS[k]})" for k, v in value.items()]
+        lines.append(f"- `{name}`: " + "; ".join(parts))
+    return "\n".join(lines)
+
+
+def _value(v: Any) -> str:
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+    return f"{v:.4g}"
+
+
+def median_table(doc: dict[str, Any]) -> str:
+    """Median final error [m] per policy (rows) and preset (columns); the best of each
+    preset in bold."""
+    presets = doc["presets"]
+    best = {}
+    for q in presets:
+        values = [c["summary"]["final_error_median_m"] for c in doc["rows"] if c["preset"] == q]
+        best[q] = min(values) if values else None
+    rows = []
+    for p in doc["policies"]:
+        line = [f"`{p}`"]
+        for q in presets:
+            c = _cell(doc, p, q)
+            if c is None:
+                line.append("–")
+                continue
+            v = c["summary"]["final_error_median_m"]
+            line.append(bold(m(v), v == best[q]))
+        rows.append(line)
+    return table(["policy", *presets], rows)
+
+
+def full_table(doc: dict[str, Any]) -> str:
+    """Every (policy, preset): median, p90, mean [95 % interval], success [95 % interval]."""
+    rows = []
+    for c in doc["rows"]:
+        s = c["summary"]
+        lo, hi = s["final_error_ci95_m"]
+        slo, shi = s["success_ci95"]
+        rows.append(
+            [
+                f"`{c['policy']}`",
+                c["preset"],
+                m(s["final_error_median_m"]),
+                m(s["final_error_p90_m"]),
+                f"{m(s['final_error_mean_m'])} [{m(lo)}, {m(hi)}]",
+                f"{100 * s['success_rate']:.0f} [{100 * slo:.0f}, {100 * shi:.0f}]",
+                f"{c['pushes_mean']:.1f}",
+            ]
+        )
+    head = ["policy", "preset", "median [m]", "p90 [m]", "mean [95 % CI] [m]"]
+    return table([*head, f"success ≤ {doc['success_m']:g} m [%]", "pushes"], rows)
+
+
+def provenance(doc: dict[str, Any], full_command: str | None = None) -> str:
+    """What the document is: the command, the task, the seeds, quick or full."""
+    task = ", ".join(f"{k} {v}" for k, v in doc["task"].items()) or "the default task"
+    text = (
+        f"`{doc['command']}`: {len(doc['policies'])} policies x {len(doc['presets'])} worlds, "
+        f"{doc['episodes']} episodes each on {seeds_phrase(doc)}; {task}, observation "
+        f"`{doc['observation']}`. Final error: distance of the true CoM from the path's end "
+        f"when the episode ends; success: within {doc['success_m']:g} m. Intervals: "
+        f"{doc['interval']}."
+    )
+    if doc["quick"]:
+        text += (
+            "\n\n**This is a `--quick` run** (a placeholder: few policies and seeds), not the "
+            "full robustness table."
+        )
+        if full_command:
+            text += (
+                " The full one: drop `--quick` from its entry in experiments/report/manifest.py "
+                f"and run `sensorless-push report --run robustness` (it runs `{full_command}`)."
+            )
+    return text
+
+
+def markdown(doc: dict[str, Any], figure: str | None = None) -> str:
+    """The command's ``robustness.md``: provenance, worlds, both tables, the figure."""
+    parts = [
+        "# Robustness: every policy in worlds it does not know",
+        provenance(doc),
+        "Worlds (`randomize` drawn at each reset from the episode seed):\n\n" + preset_list(doc),
+        "## Median final error [m]",
+        median_table(doc),
+        "## Every cell",
+        full_table(doc),
+    ]
+    if figure:
+        parts.append(f"![Final error per world and policy]({figure})")
+    return "\n\n".join(parts) + "\n"
+
+
+# ------------------------------------------------------ sections of docs/robustness/README.md
+def _doc(r: Results) -> dict[str, Any]:
+    return r.output(RESULT)
+
+
+def summary_section(r: Results) -> str:
+    """How the committed document was made (and, for a quick one, how to make the full one)."""
+    doc = _doc(r)
+    full = get(RESULT).command.replace(" --quick", "") if doc["quick"] else None
+    return provenance(doc, full) + "\n\nWorlds:\n\n" + preset_list(doc)
+
+
+def median_section(r: Results) -> str:
+    """The median table."""
+    return median_table(_doc(r))
+
+
+def cells_section(r: Results) -> str:
+    """The full table."""
+    return full_table(_doc(r))
+
+
+# ------------------------------------------------------------------------------ the figure
+def figure(doc: dict[str, Any], path: str | Path) -> Path:
+    """One panel per world: each policy's final errors (box and points, log axis), the success
+    radius dashed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    presets, policies = doc["presets"], doc["policies"]
+    cols = min(4, len(presets))
+    rows = int(np.ceil(len(presets) / cols))
+    height = 0.9 + 0.32 * len(policies)
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(3.4 * cols + 1.2, height * rows), sharex=True, sharey=True
+    )
+    axes = np.atleast_1d(axes).ravel()
+    finals = [e["final_error_m"] for c in doc["rows"] for e in c["episodes"]]
+    lo, hi = max(min(finals), FLOOR_M), max(max(finals), 1.0)
+    for ax, preset in zip(axes, presets, strict=False):
+        data, ys = [], []
+        for k, p in enumerate(policies):
+            c = _cell(doc, p, preset)
+            if c is None:
+                continue
+            v = np.maximum([e["final_error_m"] for e in c["episodes"]], FLOOR_M)
+            data.append(v)
+            ys.append(k)
+        if data:
+            ax.boxplot(data, positions=ys, vert=False, widths=0.6, showfliers=False)
+        for k, v in zip(ys, data, strict=True):
+            jitter = (np.arange(len(v)) % 5 - 2) * 0.07
+            ax.plot(v, k + jitter, ".", color="C0", ms=4, alpha=0.7, zorder=3)
+        ax.axvline(doc["success_m"], color="C3", ls="--", lw=1)
+        ax.set_xscale("log")
+        ax.set_xlim(lo * 0.5, hi * 2)
+        ax.set_title(preset)
+        ax.grid(axis="x", alpha=0.3)
+    for ax in axes[len(presets) :]:
+        ax.axis("off")
+    axes[0].set_yticks(range(len(policies)))
+    axes[0].set_yticklabels(policies)
+    axes[0].invert_yaxis()
+    for ax in axes[(rows - 1) * cols :]:
+        ax.set_xlabel("final error [m]")
+    fig.suptitle(
+        f"Final error per world, {doc['episodes']} episodes each ({seeds_text(*doc['seeds'])}); "
+        f"dashed: success radius {doc['success_m']:g} m"
+        + ("; --quick run" if doc["quick"] else ""),
+        fontsize=10,
+    )
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,295 @@
+"""``sensorless-push robustness``: every policy in every mis-known world of issue 12.
+
+Each policy of the registry runs on one task in the nominal world and in each preset of
+:data:`push_env.randomize.PRESETS` (a world the robot does not know: floor or contact friction,
+a CoM offset, actuation errors, floor patches, all of them), on the same episode seeds. Every
+episode is a sweep unit (:mod:`experiments.sweep`), so the document is the same on any backend
+and any number of workers (its ``run`` part aside: timing and how it ran).
+
+The document keeps every episode's final error (anyone can recompute any statistic) and, per
+(policy, preset), the median, the 90th percentile, the mean with its Student-t interval and the
+success rate with its Wilson interval (:mod:`experiments.stats`).
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import shlex
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from agents import pretrained
+from agents.tasks import StartPoses
+from baselines import registry
+from experiments.evaluation import SUCCESS_M, EpisodeUnit, episode_units, run_episode_unit
+from experiments.stats import CONFIDENCE, MEAN_INTERVAL, mean_ci, proportion_ci
+from experiments.sweep import SweepInterrupted, run_units
+from push_env.config import OBSERVATIONS
+from push_env.randomize import PRESETS, randomize_preset
+
+__all__ = [
+    "NOMINAL",
+    "QUICK",
+    "RobustnessInterrupted",
+    "Setup",
+    "all_presets",
+    "command_line",
+    "default_policies",
+    "robustness",
+    "untimed",
+]
+
+NOMINAL = "nominal"  # the world the robot's model assumes (randomize={})
+DEFAULT_EPISODES = 20  # seeds per (policy, preset)
+
+
+@dataclass(frozen=True)
+class Quick:
+    """What ``--quick`` runs (a minute or so on 2 workers): these policies, every preset."""
+
+    policies: tuple[str, ...] = ("analytic", "robust")
+    episodes: int = 5
+
+
+QUICK = Quick()
+#: What each episode keeps in the document (per-episode values: the statistics are made from
+#: these; the wall time is in the ``run`` part).
+EPISODE_KEYS = (
+    "seed",
+    "final_error_m",
+    "pushes",
+    "mean_lateral_error_m",
+    "max_lateral_error_m",
+    "terminated",
+)
+
+
+def all_presets() -> list[str]:
+    """``nominal`` and every preset of :data:`push_env.randomize.PRESETS`, in order."""
+    return [NOMINAL, *PRESETS]
+
+
+def preset_randomize(name: str) -> dict[str, Any]:
+    """The env's ``randomize`` of preset ``name`` (``nominal``: none); ValueError if unknown."""
+    if name == NOMINAL:
+        return {}
+    if name not in PRESETS:
+        raise ValueError(f"unknown preset {name!r}; known: {all_presets()}")
+    return randomize_preset(name)
+
+
+def _fits(name: str, shape: Any, observation: str) -> str | None:
+    """Why policy ``name`` cannot run sensibly on ``shape`` with ``observation`` (None: it can).
+    A shipped agent runs only on the shapes and the observation it was trained for."""
+    spec = registry.make(name)
+    needs = spec.env.get("observation")
+    if needs is not None and needs != observation:
+        return f"it needs observation {needs!r}"
+    if name in pretrained.available():
+        shapes, trained = pretrained.trained_for(name)
+        if trained != observation:
+            return f"it was trained with observation {trained!r}"
+        if shape not in shapes:
+            return f"it was trained on shapes {list(shapes)}"
+    return None
+
+
+def default_policies(shape: Any = "box", observation: str = "belief") -> list[str]:
+    """Every registered policy whose extra is installed and that fits the task (a shipped
+    agent only on its training shapes and observation), in registration order."""
+    return [n for n in registry.installed() if _fits(n, shape, observation) is None]
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What a run measures: policies x presets on one task, ``episodes`` seeds from ``seed``.
+
+    ``task`` are ``gym.make`` keywords (shape, path, step_size, ...) without ``randomize`` and
+    ``observation``; ``start`` the believed start poses (:class:`agents.tasks.StartPoses`)."""
+
+    policies: tuple[str, ...]
+    presets: tuple[str, ...]
+    episodes: int
+    seed: int
+    observation: str = "belief"
+    task: tuple[tuple[str, Any], ...] = ()
+    start: StartPoses | None = None
+    quick: bool = False
+
+    def __post_init__(self) -> None:
+        if self.episodes < 1:
+            raise ValueError(f"episodes must be at least 1, got {self.episodes}")
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(
+                f"observation must be one of {list(OBSERVATIONS)}, got {self.observation!r}"
+            )
+        if not self.policies or not self.presets:
+            raise ValueError("robustness needs at least one policy and one preset")
+        for p in self.presets:
+            preset_randomize(p)
+        shape = dict(self.task).get("shape", "box")
+        for name in self.policies:
+            why = _fits(name, shape, self.observation)
+            if why is not None:
+                raise ValueError(f"policy {name!r} cannot run on this task: {why}")
+
+    @property
+    def seeds(self) -> list[int]:
+        """The episode seeds of every (policy, preset)."""
+        return list(range(self.seed, self.seed + self.episodes))
+
+    def task_of(self, preset: str) -> dict[str, Any]:
+        """The ``gym.make`` keywords of the task in preset ``preset``'s world."""
+        kw = {**dict(self.task), "observation": self.observation}
+        randomize = preset_randomize(preset)
+        return {**kw, "randomize": randomize} if randomize else kw
+
+    def cells(self) -> list[tuple[str, str, list[EpisodeUnit]]]:
+        """``(policy, preset, units)`` of every cell (a bad task raises gym.make's ValueError)."""
+        return [
+            (p, q, episode_units(p, self.task_of(q), self.seeds, start=self.start))
+            for p in self.policies
+            for q in self.presets
+        ]
+
+
+def command_line(setup: Setup, out: str | None = None) -> str:
+    """The command that makes ``setup``'s document (without how it runs: backend, workers)."""
+    args = ["sensorless-push", "robustness"]
+    if setup.quick:
+        args.append("--quick")
+    args += ["--policies", ",".join(setup.policies), "--presets", ",".join(setup.presets)]
+    args += ["--episodes", str(setup.episodes), "--seed", str(setup.seed)]
+    if setup.observation != "belief":
+        args += ["--observation", setup.observation]
+    for key, value in setup.task:
+        text = value if isinstance(value, str) else _json(value)
+        args += [f"--{key.replace('_', '-')}", str(text)]
+    if out is not None:
+        args += ["--out", out]
+    return shlex.join(args)
+
+
+def _json(value: Any) -> str:
+    import json
+
+    return json.dumps(value, separators=(",", ":"))
+
+
+def cell_summary(final: Sequence[float]) -> dict[str, Any]:
+    """Median, p90, mean with its interval, and the success rate with its interval."""
+    v = np.asarray(final, dtype=float)
+    mean, lo, hi = mean_ci(v)
+    rate, slo, shi = proportion_ci((v <= SUCCESS_M).astype(float))
+    return {
+        "final_error_median_m": float(np.median(v)),
+        "final_error_p90_m": float(np.percentile(v, 90)),
+        "final_error_mean_m": mean,
+        "final_error_ci95_m": [lo, hi],
+        "success_rate": rate,
+        "success_ci95": [slo, shi],
+    }
+
+
+def _row(policy: str, preset: str, results: Sequence[Any]) -> dict[str, Any]:
+    episodes = [{k: r.metrics()[k] for k in EPISODE_KEYS} for r in results]
+    return {
+        "policy": policy,
+        "preset": preset,
+        "randomize": preset_randomize(preset),
+        "episodes": episodes,
+        "pushes_mean": float(np.mean([e["pushes"] for e in episodes])),
+        "summary": cell_summary([e["final_error_m"] for e in episodes]),
+    }
+
+
+class RobustnessInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`robustness`: ``doc`` holds the cells whose episodes all finished."""
+
+    def __init__(self, doc: dict[str, Any]) -> None:
+        super().__init__(f"robustness interrupted with {len(doc['rows'])} complete cells")
+        self.doc = doc
+
+
+def robustness(
+    setup: Setup,
+    *,
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Run every cell of ``setup``; the JSON document (``rows`` in policy x preset order)."""
+    t0 = time.perf_counter()
+    cells = setup.cells()
+    units = [u for _, _, us in cells for u in us]
+    spans, at = [], 0
+    for _, _, us in cells:
+        spans.append(range(at, at + len(us)))
+        at += len(us)
+
+    def document(per_unit: Sequence[Any]) -> dict[str, Any]:
+        rows, wall = [], {}
+        for (policy, preset, _), span in zip(cells, spans, strict=True):
+            if all(per_unit[i] is not None for i in span):
+                results = [r for i in span for r in per_unit[i]]
+                rows.append(_row(policy, preset, results))
+                wall.setdefault(policy, []).extend(r.wall_s for r in results)
+        return _document(setup, rows, wall, backend, workers, time.perf_counter() - t0)
+
+    try:
+        per_unit = run_units(
+            run_episode_unit,
+            units,
+            backend=backend,
+            workers=workers,
+            address=address,
+            progress=progress,
+            desc="robustness",
+        )
+    except SweepInterrupted as exc:
+        raise RobustnessInterrupted(document(exc.results)) from exc
+    return document(per_unit)
+
+
+def _document(
+    setup: Setup,
+    rows: list[dict[str, Any]],
+    wall: dict[str, list[float]],
+    backend: str,
+    workers: int,
+    wall_s: float,
+) -> dict[str, Any]:
+    return {
+        "command": command_line(setup),
+        "quick": setup.quick,
+        "policies": list(setup.policies),
+        "presets": list(setup.presets),
+        "randomize": {p: preset_randomize(p) for p in setup.presets},
+        "task": dict(setup.task),
+        "start": None if setup.start is None else [setup.start.xy, setup.start.theta],
+        "observation": setup.observation,
+        "episodes": setup.episodes,
+        "seeds": [setup.seeds[0], setup.seeds[-1]],
+        "success_m": SUCCESS_M,
+        "interval": f"{MEAN_INTERVAL} (mean), Wilson (success rate), {CONFIDENCE:.0%}",
+        "rows": rows,
+        "run": {  # how it ran: the only part that differs between backends and runs
+            "backend": backend,
+            "workers": workers,
+            "wall_s": wall_s,
+            "episode_wall_s": {p: float(np.mean(w)) for p, w in wall.items()},
+            "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+            "python": platform.python_version(),
+        },
+    }
+
+
+def untimed(doc: dict[str, Any]) -> dict[str, Any]:
+    """``doc`` without its ``run`` part: what any backend and worker count must reproduce."""
+    return {k: v for k, v in doc.items() if k != "run"}

@@ -1,0 +1,157 @@
+"""``sensorless-push robustness``: every policy x every randomize preset (and nominal)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+from baselines import registry
+from experiments.compare import TASKS
+from experiments.report.robustness import figure, markdown, median_table
+from experiments.robustness import (
+    DEFAULT_EPISODES,
+    QUICK,
+    RobustnessInterrupted,
+    Setup,
+    all_presets,
+    default_policies,
+    robustness,
+)
+from experiments.sweep import SweepFailed
+from push_env.config import OBSERVATIONS
+from sensorless_push.commands._backend import add_backend_options, backend_kwargs
+from sensorless_push.commands._common import MissingExtra, name_or_json
+
+DEFAULT_OUT = "out/robustness"
+FILES = ("robustness.json", "robustness.md", "robustness.png")
+
+
+def _list(value: str) -> list[str]:
+    return [v.strip() for v in value.split(",") if v.strip()]
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``robustness``."""
+    p = subparsers.add_parser(
+        "robustness",
+        help="every policy in the nominal world and every randomize preset: JSON, table, figure",
+    )
+    p.add_argument(
+        "--policies",
+        default=None,
+        help="comma list of registered policies (default: every installed one that fits the "
+        f"task and observation; --quick: {','.join(QUICK.policies)})",
+    )
+    p.add_argument(
+        "--presets",
+        default=",".join(all_presets()),
+        help=f"comma list of {all_presets()} (default all)",
+    )
+    p.add_argument(
+        "--episodes",
+        type=int,
+        default=None,
+        help=f"seeds per policy and world (default {DEFAULT_EPISODES}, {QUICK.episodes} with "
+        "--quick)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"policies {', '.join(QUICK.policies)}, {QUICK.episodes} seeds, every world "
+        "(about a minute on 2 workers)",
+    )
+    p.add_argument("--task", default=None, choices=list(TASKS), help="a comparison task")
+    p.add_argument("--shape", type=name_or_json, default=None, help="shape name or JSON vertices")
+    p.add_argument("--path", type=name_or_json, default=None, help="path name or JSON waypoints")
+    p.add_argument("--step-size", type=float, default=None, help="push length [m] (0.18)")
+    p.add_argument("--observation", default="belief", choices=list(OBSERVATIONS))
+    p.add_argument(
+        "--out",
+        default=DEFAULT_OUT,
+        help=f"folder for {', '.join(FILES)} (default {DEFAULT_OUT}); with --json only the "
+        "figure goes there",
+    )
+    p.add_argument("--json", action="store_true", help="the JSON document on stdout")
+    p.add_argument("--no-plot", action="store_true", help="no figure")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_backend_options(p, workers=min(2, os.cpu_count() or 1))
+    p.set_defaults(func=run)
+    return p
+
+
+def setup_of(args: argparse.Namespace) -> Setup:
+    """The :class:`Setup` of the parsed options (ValueError naming a bad one)."""
+    task: dict[str, Any] = {}
+    start = None
+    if args.task is not None:
+        t = TASKS[args.task]
+        task.update(shape=t.shape, path=t.path)
+        start = t.start if t.start.active else None
+    for key in ("shape", "path", "step_size"):
+        if getattr(args, key) is not None:
+            task[key] = getattr(args, key)
+    task = {k: v for k, v in task.items() if (k, v) not in (("shape", "box"), ("path", "s_curve"))}
+    if args.policies is not None:
+        policies = _list(args.policies)
+    elif args.quick:
+        policies = list(QUICK.policies)
+    else:
+        policies = default_policies(task.get("shape", "box"), args.observation)
+    for name in policies:
+        spec = registry.make(name)  # ValueError naming the known ones
+        if not spec.installed:
+            raise MissingExtra(f"sensorless-push robustness --policies {name}", spec.extra)
+    episodes = (
+        args.episodes
+        if args.episodes is not None
+        else (QUICK.episodes if args.quick else DEFAULT_EPISODES)
+    )
+    return Setup(
+        policies=tuple(policies),
+        presets=tuple(_list(args.presets)),
+        episodes=episodes,
+        seed=args.seed,
+        observation=args.observation,
+        task=tuple(task.items()),
+        start=start,
+        quick=args.quick,
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the grid; write the JSON, the Markdown table and the figure (or JSON on stdout)."""
+    setup = setup_of(args)
+    sweep = backend_kwargs(args, "robustness")
+    out = Path(args.out)
+    if not args.no_progress and not args.json:
+        cells = len(setup.policies) * len(setup.presets)
+        print(f"{cells} cells x {setup.episodes} episodes", file=sys.stderr, flush=True)
+    code = 0
+    try:
+        doc = robustness(setup, progress=not args.no_progress, **sweep)
+    except SweepFailed as exc:  # units that failed twice, by name
+        print(f"sensorless-push robustness: {exc}", file=sys.stderr)
+        return 1
+    except RobustnessInterrupted as exc:  # Ctrl-C: the cells whose episodes all finished
+        print(f"interrupted: {len(exc.doc['rows'])} complete cells", file=sys.stderr)
+        doc, code = {**exc.doc, "interrupted": True}, 130
+        if not doc["rows"]:
+            return code
+    png = None if args.no_plot else figure(doc, out / FILES[2])
+    if args.json:
+        json.dump(doc, sys.stdout)
+        sys.stdout.write("\n")
+        return code
+    out.mkdir(parents=True, exist_ok=True)
+    (out / FILES[0]).write_text(json.dumps(doc, indent=1) + "\n")
+    (out / FILES[1]).write_text(markdown(doc, png.name if png else None))
+    written = [out / FILES[0], out / FILES[1], *([png] if png else [])]
+    print(median_table(doc))
+    print(f"wrote {', '.join(map(str, written))}")
+    return code
