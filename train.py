@@ -2,7 +2,8 @@
 
     python train.py --algo {ppo,sac,dqn} --timesteps N [--n-envs K] [--seed S]
         [--shape box [triangle z_shape]] [--path s_curve] [--observation belief|true]
-        [--start-xy M] [--start-theta DEG] [--out DIR] [--resume RUN_OR_ZIP]
+        [--start-xy M] [--start-theta DEG] [--randomize PRESET_OR_JSON] [--out DIR]
+        [--resume RUN_OR_ZIP]
 
     python train.py --seeds 0,1,2 [--grid KEY=V1,V2] [--backend local|ray] ...   (one run per
         seed and grid point: ``experiments.trials``, Ray Tune trials with --backend ray)

@@ -15,6 +15,7 @@ Every run folder says how its model was made::
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import multiprocessing
 import platform
@@ -31,6 +32,7 @@ import yaml
 import push_env
 from agents.models import ALGOS, algo_kwargs, check_algo, dump_yaml, load_hyperparams
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
+from push_env.randomize import PRESETS, randomize_preset
 
 TASK_KEYS = ("shape", "path", "observation")
 
@@ -54,6 +56,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--path", default="s_curve", help="s_curve, straight or arc")
     p.add_argument("--observation", choices=["belief", "true"], default="belief")
+    p.add_argument(
+        "--randomize",
+        default=None,
+        help=f"train in a world the robot does not know: a preset ({', '.join(PRESETS)}) or "
+        "JSON, e.g. '{\"com_offset\": 0.03}' (keys: push_env.config.RANDOMIZE_KEYS); the "
+        "periodic evaluations run in the same world",
+    )
     p.add_argument(
         "--start-xy", type=float, default=0.0, help="[m] half-width of the random start offset"
     )
@@ -95,6 +104,37 @@ def parse_set(items: list[str]) -> dict[str, Any]:
     return out
 
 
+def randomize_option(value: str | None) -> dict[str, Any]:
+    """``--randomize``: a preset name or a JSON object, validated as gym.make validates it
+    (ValueError naming the bad value); its plain-data form (ranges as lists)."""
+    if value is None:
+        return {}
+    if value in PRESETS:
+        out: Any = randomize_preset(value)
+    else:
+        try:
+            out = json.loads(value)
+        except json.JSONDecodeError as exc:
+            raise ValueError(
+                f"--randomize: not a preset ({', '.join(PRESETS)}) nor a JSON object: "
+                f"{value!r} ({exc})"
+            ) from exc
+        if not isinstance(out, dict):
+            raise ValueError(f"--randomize JSON must be an object, got {value!r}")
+    return push_env.PushTaskConfig(randomize=out).to_dict()["randomize"]
+
+
+def check_args(args: argparse.Namespace) -> None:
+    """ValueError naming a bad option before anything is written or trained: ``--randomize``
+    on every training shape as gym.make checks it (a CoM offset a shape's floor cannot carry)."""
+    if args.resume and args.randomize is not None:
+        raise ValueError("--randomize cannot change a resumed run (its config.yml has the world)")
+    randomize = randomize_option(args.randomize)
+    if randomize:
+        for shape in args.shape:
+            gym.make(push_env.ENV_ID, shape=shape, randomize=randomize).close()
+
+
 def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[str, Any]:
     """What a model was made from: the plain-data content of ``config.yml``."""
     shapes = list(args.shape)
@@ -104,6 +144,9 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         env_kwargs["max_episode_steps"] = args.max_episode_steps
     task = {k: v for k, v in env_kwargs.items() if k != "max_episode_steps"}
     task.update(path=args.path, observation=args.observation)
+    randomize = randomize_option(getattr(args, "randomize", None))
+    if randomize:  # the training world (and the periodic evaluations' world)
+        task["randomize"] = randomize
     if args.algo == "dqn":
         task.setdefault("action_type", "discrete")
     multi = len(shapes) > 1 or start.active
@@ -212,9 +255,16 @@ def _write_yaml(path: Path, data: dict[str, Any]) -> None:
         dump_yaml(data, f)
 
 
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """The parsed and checked options (:func:`check_args`: ValueError naming a bad one)."""
+    args = build_parser().parse_args(argv)
+    check_args(args)
+    return args
+
+
 def train(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> Path:
     """Parse ``argv``, train, save; returns the run folder. ``callbacks``: extra SB3 callbacks."""
-    args = build_parser().parse_args(argv)
+    args = parse_args(argv)
     if argv is None:  # the process's own command line, exactly
         command = shlex.join(getattr(sys, "orig_argv", [sys.executable, *sys.argv]))
     else:
@@ -349,9 +399,15 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
 
 def main(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> int:
     """Entry point of ``train.py``; exit code 130 after Ctrl-C (the model is saved), 2 with one
+    line for a bad option (``--randomize``'s key or value, say), 2 with one
     line naming the ``rl`` extra when torch or stable-baselines3 is not installed."""
     from baselines.registry import EXTRAS
 
+    try:
+        parse_args(argv)
+    except ValueError as exc:  # a bad option: one line, as argparse's exit code
+        print(f"train.py: error: {exc}", file=sys.stderr)
+        return 2
     try:
         out = train(argv, callbacks)
     except ModuleNotFoundError as exc:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import shlex
 import time
 from collections.abc import Callable
 from pathlib import Path as FsPath
@@ -31,7 +32,7 @@ import numpy as np
 
 from experiments.reproduce.document import render
 from experiments.reproduce.figures import write_figures
-from experiments.reproduce.plan import DEFAULT_EPISODES, Plan
+from experiments.reproduce.plan import DEFAULT_EPISODES, OBJECTS, Plan
 from experiments.reproduce.report import build_report, tables
 from experiments.reproduce.run import run_specs
 from experiments.stats import MEAN_INTERVAL
@@ -42,7 +43,13 @@ DEFAULT_OUT = "out/reproduction"
 
 
 def command_line(
-    out: str, quick: bool, episodes: int | None, seed: int, workers: int, backend: str = "local"
+    out: str,
+    quick: bool,
+    episodes: int | None,
+    seed: int,
+    workers: int,
+    backend: str = "local",
+    randomize: dict[str, Any] | None = None,
 ) -> str:
     """The canonical command that makes a run."""
     cmd = f"sensorless-push reproduce --out {out}"
@@ -50,6 +57,8 @@ def command_line(
         cmd += " --quick"
     if episodes is not None:
         cmd += f" --episodes {episodes}"
+    if randomize:
+        cmd += " --randomize " + shlex.quote(json.dumps(randomize, separators=(",", ":")))
     cmd += f" --seed {seed} --workers {workers}"
     return cmd if backend == "local" else cmd + f" --backend {backend}"
 
@@ -65,11 +74,16 @@ def reproduce(
     echo: Callable[[str], None] | None = print,
     backend: str = "local",
     address: str | None = None,
+    randomize: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Run the reproduction into ``out``; returns the JSON document it writes. The episodes run
-    as sweep units on ``backend`` (:mod:`experiments.sweep`): the results do not depend on it."""
+    as sweep units on ``backend`` (:mod:`experiments.sweep`): the results do not depend on it.
+    ``randomize`` (the env's option, validated as gym.make does) is the world under every
+    configuration; each assumption's sweep sets its own keys on top."""
     import matplotlib
     import pymunk
+
+    from push_env.config import PushTaskConfig
 
     t0 = time.perf_counter()
     n = episodes if episodes is not None else DEFAULT_EPISODES[1 if quick else 0]
@@ -77,7 +91,15 @@ def reproduce(
         raise ValueError(f"episodes must be at least 1, got {n}")
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
-    plan = Plan(episodes=n, seed=seed, quick=quick)
+    randomize = PushTaskConfig(randomize=dict(randomize or {})).to_dict()["randomize"]
+    if randomize:  # what gym.make refuses for a shape (a CoM offset its floor cannot carry)
+        import gymnasium as gym
+
+        import push_env
+
+        for shape in OBJECTS:
+            gym.make(push_env.ENV_ID, shape=shape, randomize=randomize).close()
+    plan = Plan(episodes=n, seed=seed, quick=quick, randomize=randomize)
     groups = plan.groups()
     results = run_specs(
         [s for specs in groups.values() for s in specs],
@@ -91,8 +113,9 @@ def reproduce(
     folder.mkdir(parents=True, exist_ok=True)
     figures = write_figures(folder, plan, groups, results, rep)
     meta = {
-        "command": command_line(os.fspath(out), quick, episodes, seed, workers, backend),
+        "command": command_line(os.fspath(out), quick, episodes, seed, workers, backend, randomize),
         "quick": quick,
+        "randomize": randomize,
         "episodes": n,
         "seeds": plan.seeds,
         "workers": workers,

@@ -94,6 +94,18 @@ def _fig7_mapping(rep: dict[str, Any]) -> list[str]:
     ]
 
 
+def _randomized(meta: dict[str, Any]) -> str:
+    """The sentence of a run in a randomized world (``--randomize``; none: nominal)."""
+    randomize = meta.get("randomize")
+    if not randomize:
+        return ""
+    return (
+        f" **Every configuration runs in a randomized world**, `randomize={randomize}` (the "
+        "command's `--randomize`, drawn at each reset from the episode seed); an assumption's "
+        "sweep sets its own keys on top."
+    )
+
+
 def render(doc: dict[str, Any]) -> str:
     """The Markdown of ``results.md`` from the JSON document ``results.json``."""
     meta = {k: v for k, v in doc["meta"].items()}
@@ -154,7 +166,7 @@ def render(doc: dict[str, Any]) -> str:
         '`model="limit_surface"` on `belief_model="limit_surface"`. Task unless stated: the '
         f"{facts['box']} box on the {length:.1f} m S-curve, floor and contact friction "
         f"{facts['friction']}, start noise {facts['noise']} (default), teleport transit, "
-        "sensorless (belief observation).",
+        "sensorless (belief observation)." + _randomized(meta),
         "",
         "## 1. Step size (paper IV.A, Fig. 7)",
         "",

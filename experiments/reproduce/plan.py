@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from push_env import constants as C
@@ -163,11 +163,13 @@ class EpisodeSpec:
 
 @dataclass(frozen=True)
 class Plan:
-    """Which episodes a run makes."""
+    """Which episodes a run makes. ``randomize``: a world the planners do not know under every
+    configuration (``--randomize``; an assumption's sweep sets its own keys on top)."""
 
     episodes: int
     seed: int = 0
     quick: bool = False
+    randomize: dict[str, Any] = field(default_factory=dict)
 
     @property
     def seeds(self) -> list[int]:
@@ -190,23 +192,28 @@ class Plan:
         def add(name: str, model: str, kw: dict[str, Any], seeds: list[int], **extra: Any) -> None:
             g[f"{name}/{model}"] = [EpisodeSpec.make(model, s, kw, **extra) for s in seeds]
 
+        base = self.randomize
+
+        def t(randomize: dict[str, Any] | None = None, **kw: Any) -> dict[str, Any]:
+            return task(**kw, randomize={**base, **(randomize or {})})
+
         for model in PLANNERS:
-            kw = task(step_size=LITERAL_STEP)
+            kw = t(step_size=LITERAL_STEP)
             add("literal", model, kw, self.literal_seeds, criterion=LITERAL_CRITERION)
             for margin in MARGINS:
                 add(
                     f"margin/{margin}",
                     model,
-                    task(transit="unicycle", safety_margin=margin),
+                    t(transit="unicycle", safety_margin=margin),
                     self.seeds,
                 )
             for transit in TRANSITS:
-                add(f"transit/{transit}", model, task(transit=transit), self.seeds)
+                add(f"transit/{transit}", model, t(transit=transit), self.seeds)
             for step in STEP_SIZES:
-                add(f"step/{step}", model, task(step_size=step), self.seeds)
+                add(f"step/{step}", model, t(step_size=step), self.seeds)
             for shape in OBJECTS:
-                add(f"object/{shape}", model, task(shape=shape, step_size=OBJECT_STEP), self.seeds)
+                add(f"object/{shape}", model, t(shape=shape, step_size=OBJECT_STEP), self.seeds)
             for a in ASSUMPTIONS:
                 for v in self.values(a):
-                    add(f"{a.name}/{v}", model, task(randomize=a.randomize(v)), self.seeds)
+                    add(f"{a.name}/{v}", model, t(randomize=a.randomize(v)), self.seeds)
         return g

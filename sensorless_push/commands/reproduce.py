@@ -12,7 +12,20 @@ from typing import Any
 from experiments.reproduce import DEFAULT_EPISODES, DEFAULT_OUT, reproduce
 from experiments.reproduce.run import ReproduceInterrupted
 from experiments.sweep import SweepFailed
+from push_env.randomize import PRESETS
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
+from sensorless_push.commands._common import preset_or_json
+
+
+def randomize_option(value: str | None) -> dict[str, Any]:
+    """``--randomize`` as :func:`preset_or_json` reads it, but a bad one is a ValueError (one
+    line and exit 2 from the CLI, as gym.make's errors for a bad key or value)."""
+    if value is None:
+        return {}
+    try:
+        return preset_or_json(value)
+    except argparse.ArgumentTypeError as exc:
+        raise ValueError(f"--randomize: {exc}") from exc
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -33,6 +46,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         f"{DEFAULT_EPISODES[1]} with --quick)",
     )
     p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
+    p.add_argument(
+        "--randomize",
+        default=None,
+        help=f"every configuration in a world the planners do not know: a preset "
+        f"({', '.join(PRESETS)}) or JSON, e.g. '{{\"com_offset\": 0.03}}' (an assumption's "
+        "sweep sets its own keys on top)",
+    )
     add_backend_options(p, workers=min(2, os.cpu_count() or 1))
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -42,9 +62,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction into ``args.out``; on Ctrl-C, the finished episodes go to
     ``partial.json`` there (spec and scalar outcome of each) and the exit code is 130."""
+    randomize = randomize_option(args.randomize)
     try:
         reproduce(
             args.out,
+            randomize=randomize,
             quick=args.quick,
             episodes=args.episodes,
             seed=args.seed,
