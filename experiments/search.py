@@ -245,7 +245,7 @@ def run_search(
 ) -> list[dict[str, Any]]:
     """Search ``n_trials`` configs, training each on ``seeds``; a row per run (trial, seed,
     params, run, num_timesteps, final_error_m, wall_s), in trial order."""
-    from experiments.trials import train_unit
+    from experiments.trials import train_unit, write_table
 
     if n_trials < 1:
         raise ValueError(f"--trials must be at least 1, got {n_trials}")
@@ -264,6 +264,7 @@ def run_search(
             runs = [next(done) for _ in seeds]
             rows.extend(_rows(k, config, seeds, runs))
             values.append(objective(runs))
+        write_table(rows, out)  # the table so far, should a later trial fail
         bar.update(len(units))
         return values
 

@@ -54,7 +54,9 @@ def trial_argv(
         else:
             given = {a.partition(":")[0] for a in argv[at + 1 :] if not a.startswith("-")}
             if given & set(params):
-                raise ValueError(f"-params and --grid both set {sorted(given & set(params))}")
+                raise ValueError(
+                    f"-params and --grid/--search both set {sorted(given & set(params))}"
+                )
             argv[at + 1 : at + 1] = items
     return [*argv, "--seed", str(seed), "--out", str(out / name)]
 
@@ -233,22 +235,29 @@ def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
             p.error("--search and --grid are alternatives")
         if args.trials < 1:
             p.error(f"--trials must be at least 1, got {args.trials}")
-        for flag in ("--eval-freq", "--eval-episodes"):
-            if flag in rest[:-1] and int(rest[rest.index(flag) + 1]) <= 0:
-                p.error(f"a search needs evaluations: {flag} must be positive")
         args.seeds = args.seeds or "0"
     return args, ["--algo", args.algo, *rest]
 
 
 def _load_search(args: argparse.Namespace, rest: list[str], out: Path) -> dict[str, Any]:
-    """The checked ranges of ``--search`` (ValueError naming what is wrong)."""
+    """The checked ranges of ``--search``; a ValueError names what is wrong, the ranges or a
+    training that would end without an evaluation (a trial's result)."""
+    from agents.models import load_hyperparams
+    from agents.training import build_parser, parse_set
     from experiments import search
 
+    train, _ = build_parser().parse_known_args(rest)
     path = Path(args.search) if args.search else search.default_file(args.algo)
     ranges = search.load_ranges(path)
-    hyperparams = rest[rest.index("--hyperparams") + 1] if "--hyperparams" in rest[:-1] else None
-    search.check_keys(ranges, args.algo, hyperparams)
+    search.check_keys(ranges, args.algo, train.hyperparams)
     trial_argv(rest, 0, out, {k: "" for k in ranges})  # a key also in -params: an error now
+    hp = {**load_hyperparams(args.algo, path=train.hyperparams), **parse_set(train.set)}
+    steps = train.timesteps or int(hp["n_timesteps"])
+    if train.eval_episodes <= 0 or not 0 < train.eval_freq <= steps:
+        raise ValueError(
+            "a search needs an evaluation: --eval-episodes > 0 and 0 < --eval-freq <= "
+            f"--timesteps, got {train.eval_episodes}, {train.eval_freq} and {steps}"
+        )
     return ranges
 
 

@@ -88,8 +88,6 @@ def test_search_options_and_one_line_errors(tmp_path, capsys):
     with pytest.raises(SystemExit):
         trials.split_argv(["--search", "--trials", "0"])
     with pytest.raises(SystemExit):
-        trials.split_argv(["--search", "--eval-freq", "0"])
-    with pytest.raises(SystemExit):
         trials.split_argv(["--algo", "dqn"])  # neither --seeds nor --search
     args, rest = trials.split_argv(["--search", "--algo", "dqn", "--timesteps", "9"])
     assert (args.search, args.seeds, args.trials, rest) == ("", "0", 10, rest)
@@ -103,7 +101,14 @@ def test_search_options_and_one_line_errors(tmp_path, capsys):
     )
     argv = ["--algo", "dqn", "--search", "--out", out, "-params", "gamma:0.9"]
     assert trials.main(argv) == 2  # searched and fixed at once
-    assert capsys.readouterr().err.count("\n") == 1
+    assert capsys.readouterr().err.endswith("-params and --grid/--search both set ['gamma']\n")
+    for extra, got in [(["--timesteps", "300"], "10, 20000 and 300"),  # no evaluation in 300 steps
+                       (["--eval-freq", "0"], "10, 0 and 200000"),
+                       (["--eval-episodes", "0"], "0, 20000 and 200000")]:  # fmt: skip
+        assert trials.main(["--algo", "dqn", "--search", "--out", out, *extra]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and err.startswith("experiments.trials: error: a search ")
+        assert err.endswith(f"got {got}\n")
     assert not (tmp_path / "out").exists()
 
 
