@@ -163,6 +163,15 @@ def cells_section(r: Results) -> str:
 
 
 # ------------------------------------------------------------------------------ the figure
+def _boxes(ax: Any, data: list[np.ndarray], ys: list[int]) -> None:
+    """Horizontal box plots (matplotlib 3.10 names it ``orientation``; before, ``vert``)."""
+    kw = {"positions": ys, "widths": 0.6, "showfliers": False}
+    try:
+        ax.boxplot(data, orientation="horizontal", **kw)
+    except TypeError:  # matplotlib < 3.10
+        ax.boxplot(data, vert=False, **kw)
+
+
 def figure(doc: dict[str, Any], path: str | Path) -> Path:
     """One panel per world: each policy's final errors (box and points, log axis), the success
     radius dashed."""
@@ -176,7 +185,7 @@ def figure(doc: dict[str, Any], path: str | Path) -> Path:
     presets, policies = doc["presets"], doc["policies"]
     cols = min(4, len(presets))
     rows = int(np.ceil(len(presets) / cols))
-    height = 0.9 + 0.32 * len(policies)
+    height = 1.5 + 0.3 * len(policies)  # [in] per row of panels
     fig, axes = plt.subplots(
         rows, cols, figsize=(3.4 * cols + 1.2, height * rows), sharex=True, sharey=True
     )
@@ -193,7 +202,7 @@ def figure(doc: dict[str, Any], path: str | Path) -> Path:
             data.append(v)
             ys.append(k)
         if data:
-            ax.boxplot(data, positions=ys, vert=False, widths=0.6, showfliers=False)
+            _boxes(ax, data, ys)
         for k, v in zip(ys, data, strict=True):
             jitter = (np.arange(len(v)) % 5 - 2) * 0.07
             ax.plot(v, k + jitter, ".", color="C0", ms=4, alpha=0.7, zorder=3)
@@ -207,8 +216,10 @@ def figure(doc: dict[str, Any], path: str | Path) -> Path:
     axes[0].set_yticks(range(len(policies)))
     axes[0].set_yticklabels(policies)
     axes[0].invert_yaxis()
-    for ax in axes[(rows - 1) * cols :]:
-        ax.set_xlabel("final error [m]")
+    for i, ax in enumerate(axes[: len(presets)]):
+        if i + cols >= len(presets):  # no panel below: this one carries the axis
+            ax.xaxis.set_tick_params(labelbottom=True)
+            ax.set_xlabel("final error [m]")
     fig.suptitle(
         f"Final error per world, {doc['episodes']} episodes each ({seeds_text(*doc['seeds'])}); "
         f"dashed: success radius {doc['success_m']:g} m"
