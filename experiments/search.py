@@ -364,6 +364,39 @@ def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     return path
 
 
+def plot(rows: Sequence[dict[str, Any]], out: Path) -> Path:
+    """``OUT/search.png``: each trial's objective in trial order, and the best so far."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import ticker
+
+    trials: dict[int, list[dict[str, Any]]] = {}
+    for r in rows:
+        trials.setdefault(r["trial"], []).append(r)
+    numbers = sorted(trials)
+    scores = [objective(trials[k]) for k in numbers]
+    best = [min(scores[: i + 1]) for i in range(len(scores))]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for r in rows:  # each run, when a trial has several seeds
+        ax.plot(r["trial"], r["final_error_m"], ".", color="0.7", zorder=1)
+    ax.plot(numbers, scores, "o", label="trial (mean over its seeds)", zorder=2)
+    ax.step(numbers, best, where="post", color="C3", label="best so far")
+    errors = [r["final_error_m"] for r in rows]
+    wide = min(errors) > 0 and max(errors) > 10 * min(errors)  # a log axis only when it helps
+    ax.set(xlabel="trial", ylabel="final error [m]", yscale="log" if wide else "linear")
+    ax.yaxis.set_major_formatter(ticker.ScalarFormatter())
+    ax.xaxis.set_major_locator(ticker.MaxNLocator(integer=True))
+    ax.set_title("Hyperparameter search: final error at the last evaluation", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = out / "search.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def summary(rows: Sequence[dict[str, Any]], path: Path) -> str:
     """What the command prints at the end: the best trial and where its YAML is."""
     number, score, runs = best_trial(rows)

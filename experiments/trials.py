@@ -323,6 +323,7 @@ def _main_search(args: argparse.Namespace, rest: list[str], seeds: list[int], ou
             f"{r['final_error_m']:.3f} m, {r['wall_s']:.0f} s, {r['run']}"
         )
     print(search.summary(rows, search.write_best(rows, out)))
+    print(f"plot: {search.plot(rows, out)}")
     return 0
 
 

@@ -171,6 +171,7 @@ def test_a_tiny_search_writes_the_table_and_the_best_config(tmp_path, capsys):
     entry = load_hyperparams("dqn", path=out / "best.yml")
     assert entry == yaml.safe_load((Path(best["run"]) / "config.yml").read_text())["hyperparams"]
     assert {k: entry[k] for k in RANGES} == best["params"]
+    assert (out / "search.png").stat().st_size > 0
 
 
 # ----------------------------------------------------------------------------------- Ray
