@@ -50,7 +50,7 @@ DEFAULT_EPISODES = 20  # seeds per (policy, preset)
 
 @dataclass(frozen=True)
 class Quick:
-    """What ``--quick`` runs (a minute or so on 2 workers): these policies, every preset."""
+    """What ``--quick`` runs (under a minute on 2 free cores): these policies, every preset."""
 
     policies: tuple[str, ...] = ("analytic", "robust")
     episodes: int = 5

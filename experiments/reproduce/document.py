@@ -7,6 +7,7 @@ the task is stated once), so the committed Markdown can be regenerated from the 
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
@@ -100,7 +101,8 @@ def _randomized(meta: dict[str, Any]) -> str:
     if not randomize:
         return ""
     return (
-        f" **Every configuration runs in a randomized world**, `randomize={randomize}` (the "
+        f" **Every configuration runs in a randomized world**, `randomize={json.dumps(randomize)}` "
+        "(the "
         "command's `--randomize`, drawn at each reset from the episode seed); an assumption's "
         "sweep sets its own keys on top."
     )

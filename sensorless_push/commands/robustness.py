@@ -64,7 +64,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--quick",
         action="store_true",
         help=f"policies {', '.join(QUICK.policies)}, {QUICK.episodes} seeds, every world "
-        "(about a minute on 2 workers)",
+        "(under a minute on 2 free cores)",
     )
     p.add_argument("--task", default=None, choices=list(TASKS), help="a comparison task")
     p.add_argument("--shape", type=name_or_json, default=None, help="shape name or JSON vertices")
