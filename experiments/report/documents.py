@@ -5,7 +5,8 @@ document: render them from ``docs/results`` (:func:`write`) or say which are sta
 A generated section sits between ``<!-- report:NAME -->`` and ``<!-- /report:NAME -->``; the
 text between the markers is what :data:`SECTIONS` renders from the stored results, everything
 around them is hand-written. ``docs/reproduction/results.md`` is rendered whole from
-``docs/reproduction/results.json`` by :mod:`experiments.reproduce.document`.
+``docs/reproduction/results.json`` by :mod:`experiments.reproduce.document`. A figure of
+:data:`FIGURES` is drawn from its result and holds the digest of what it was drawn from.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from experiments.report import learned, readme, robust, robustness
+from experiments.report import arena, learned, readme, robust, robustness
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
 
@@ -33,7 +34,7 @@ SECTIONS: dict[str, Section] = {
     "readme-robust": Section(robust.readme),
     "readme-reproduction-time": Section(readme.reproduction_time, inline=True),
     "readme-reproduction": Section(readme.reproduction),
-    "readme-learned": Section(learned.readme_table),
+    "readme-learned": Section(readme.comparison),
     "robust-summary": Section(robust.summary),
     "robust-default": Section(robust.default_table),
     "robust-tasks": Section(robust.tasks_table),
@@ -68,6 +69,8 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     "docs/robustness/README.md": ("robustness-summary", "robustness-median", "robustness-cells"),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
+#: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
+FIGURES = {arena.FIGURE: arena}
 
 MARKERS = re.compile(
     r"(?P<open><!-- report:(?P<name>[\w.-]+) -->)(?P<body>.*?)"
@@ -125,6 +128,17 @@ def check(root: Path | str = ROOT) -> list[str]:
                 f"{path} is stale{where}: it differs from what docs/results renders to; "
                 "run sensorless-push report"
             )
+    for path, figure in FIGURES.items():
+        try:
+            want = figure.digest(results)
+        except ValueError as exc:  # MissingResult included
+            problems.append(f"{path}: cannot render: {exc}")
+            continue
+        if figure.figure_digest(root / path) != want:
+            problems.append(
+                f"{path} is missing or stale: it was not drawn from what docs/results holds; "
+                "run sensorless-push report"
+            )
     return problems
 
 
@@ -153,5 +167,9 @@ def write(root: Path | str = ROOT) -> list[str]:
     for path, text in wanted.items():
         if (root / path).read_text() != text:
             (root / path).write_text(text)
+            changed.append(path)
+    for path, figure in FIGURES.items():
+        if figure.figure_digest(root / path) != figure.digest(results):
+            figure.write_figure(results, root / path)
             changed.append(path)
     return changed

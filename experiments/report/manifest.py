@@ -88,6 +88,11 @@ TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and st
 
 MANIFEST: tuple[Result, ...] = (
     Result("compare", ("compare", "--episodes", str(EPISODES), "--json", "--no-plot")),
+    Result(  # the arena's default task, nominal and randomized: the profile figure
+        "compare_arena",
+        ("compare", "--tasks", "default", "--randomize", "nominal,all")
+        + ("--episodes", str(EPISODES), "--json", "--no-plot"),
+    ),
     *(_evaluate(p) for p in DEFAULT_PLANNERS),
     *(_evaluate(p, "true") for p in SENSING_PLANNERS),
     _evaluate("robust", "belief", f"seed{HELD_OUT_SEED}", "--seed", str(HELD_OUT_SEED)),

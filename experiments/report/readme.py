@@ -1,5 +1,6 @@
-"""Generated sections of the README: the default-task results, and the reproduction in short
-(from ``docs/reproduction/results.json``, the reproduction's own committed result)."""
+"""Generated sections of the README: the default-task results, the comparison of the arena
+(``compare`` and ``compare_arena``, robust included), and the reproduction in short (from
+``docs/reproduction/results.json``, the reproduction's own committed result)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from experiments.report import arena
 from experiments.report.manifest import MissingResult
 from experiments.report.robust import BEST, MODEL_BOUND
 from experiments.report.tables import Results, bold, m, minutes, seeds_text, table
@@ -102,4 +104,67 @@ def reproduction(r: Results) -> str:
         f"{ls['final_error_m']['mean']:.2f} m (limit surface) from the goal on average, only "
         f"{_span([100 * w for w in within], 0, ' %')} of episodes inside the paper's 0.5 m; the "
         f"triangle and Z end {_span(others, 1)} away."
+    )
+
+
+COMPARE = "compare"
+#: Comparison task -> the ``evaluate`` variant of the same task (an old compare.json's robust).
+ROBUST_VARIANTS = {"default": "", "triangle": "triangle", "z_shape": "z_shape"}
+COMPARISON_COLUMNS = ("analytic", "analytic-ls", BEST, "learned", "random")
+COMPARISON_OBSERVATION = {"belief": "sensorless", "true": "sensing"}
+
+
+def comparison(r: Results) -> str:
+    """The README's comparison: mean final error per task of the arena's nominal rows (best of
+    each row in bold, robust included), then the IQM table and the profile figure of
+    ``compare_arena``."""
+    rows = [x for x in r.output(COMPARE)["rows"] if x.get("randomize", "nominal") == "nominal"]
+    cells = {(x["task"], x["observation"], x["policy"]): x["summary"] for x in rows}
+    groups = list(dict.fromkeys((x["task"], x["observation"]) for x in rows))
+    ran_robust = any(x["policy"] == BEST for x in rows)
+    if not ran_robust:  # a compare.json from before the arena: robust from evaluate, said so
+        for task, obs in groups:
+            if task in ROBUST_VARIANTS:
+                cells[task, obs, BEST] = r.ev(BEST, obs, ROBUST_VARIANTS[task]).cells()
+    out = []
+    for task, obs in groups:
+        if obs == "true" and task != "default":
+            continue
+        present = {p: cells[task, obs, p] for p in COMPARISON_COLUMNS if (task, obs, p) in cells}
+        best = min(present, key=lambda p: present[p]["final_error_m"]["mean"])
+        ref = present["analytic"]["pushes"]["mean"] if "analytic" in present else None
+        line = [f"{task.replace('_', ' ')}, {COMPARISON_OBSERVATION[obs]}"]
+        for p in COMPARISON_COLUMNS:
+            if p not in present:
+                line.append("–")
+                continue
+            text = bold(m(present[p]["final_error_m"]["mean"]), p == best)
+            pushes = present[p]["pushes"]["mean"]
+            if p != "random" and ref is not None and pushes > 1.25 * ref:
+                text += f" ({pushes:.0f} pushes)"
+            line.append(text)
+        out.append(line)
+    first, last = rows[0]["seeds"]
+    policies = list(dict.fromkeys(x["policy"] for x in rows))
+    robust = (
+        ""
+        if ran_robust
+        else f"; `{BEST}` from `sensorless-push evaluate --policy {BEST}` on the same seeds (this "
+        "compare.json predates the arena, whose default runs robust too; no random-start run)"
+    )
+    return (
+        f"`sensorless-push compare --episodes {last - first + 1}` (about "
+        f"{minutes(r.record(COMPARE)['wall_s'])}, {len(policies)} policies on the same "
+        f"episodes: {', '.join(policies)}), seeds {first}-{last}, mean final error "
+        f"[m]{robust}, pushes where a policy needs over 1.25x the paper planner's "
+        "([docs/learned.md](docs/learned.md) has the full table, lateral errors, pushes, "
+        "success rates and 95 % intervals):\n\n"
+        + table(("task", *COMPARISON_COLUMNS), out)
+        + "\n\nThe same policies on the default task, nominal and with every world parameter "
+        "randomized (`--randomize all`), with the statistics of "
+        "[rliable](https://github.com/google-research/rliable): "
+        + arena.iqm_table(r)
+        + f"\n\n![Performance profiles of the arena]({arena.FIGURE})\n\n"
+        "*Performance profiles (rliable): the share of episodes that end within tau of the "
+        "goal, tau from 5 mm to 1 m on a log axis, with 95 % stratified-bootstrap bands.*"
     )

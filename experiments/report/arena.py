@@ -1,0 +1,173 @@
+"""The arena's generated parts, from ``compare_arena`` (the default task, nominal and
+``--randomize all``): the IQM table and the performance-profile figure.
+
+The figure is a file beside its JSON, ``docs/results/compare_arena.png``, drawn with
+``rliable.plot_utils`` from the profiles stored in the JSON (nothing is recomputed). It carries
+the SHA-256 of the data it was drawn from in a PNG text chunk (``Source``), so
+``sensorless-push report --check`` can say it is stale without comparing pixels, which differ
+between matplotlib versions.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+from experiments.report.manifest import RESULTS_DIR
+from experiments.report.tables import Results, table
+
+ARENA = "compare_arena"
+FIGURE = f"{RESULTS_DIR}/{ARENA}.png"
+DRAWING = 1  # bump when the drawing changes, so that every committed figure is stale
+PANELS = (  # (observation, randomize) of each panel, row by row
+    ("belief", "nominal"),
+    ("belief", "all"),
+    ("true", "nominal"),
+    ("true", "all"),
+)
+OBSERVATION = {"belief": "sensorless", "true": "sensing"}
+WORLD = {"nominal": "nominal world", "all": "--randomize all"}
+
+
+def _rows(r: Results) -> list[dict[str, Any]]:
+    return r.output(ARENA)["rows"]
+
+
+def figure_source(r: Results) -> dict[str, Any]:
+    """What the figure shows: the thresholds and, per panel, each policy's profile (``learned``:
+    the shipped agent for the panel's observation)."""
+    doc = r.output(ARENA)
+    panels = []
+    for obs, world in PANELS:
+        rows = [x for x in _rows(r) if (x["observation"], x["randomize"]) == (obs, world)]
+        if rows:
+            panels.append(
+                {
+                    "observation": obs,
+                    "randomize": world,
+                    "episodes": rows[0]["episodes"],
+                    "profiles": {x["policy"]: x["profile"] for x in rows},
+                }
+            )
+    return {"drawing": DRAWING, "taus_m": doc["statistics"]["taus_m"], "panels": panels}
+
+
+def digest(r: Results) -> str:
+    """SHA-256 of :func:`figure_source`."""
+    text = json.dumps(figure_source(r), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def figure_digest(path: Path) -> str | None:
+    """The ``Source`` digest a committed figure was drawn from (None: no file or none)."""
+    if not path.is_file():
+        return None
+    from PIL import Image
+
+    with Image.open(path) as image:
+        return image.info.get("Source")
+
+
+def write_figure(r: Results, path: Path) -> Path:
+    """Draw the performance profiles (share of episodes within tau, log tau, 95 % bootstrap
+    band), one panel per observation and world; the PNG holds the data's digest."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from rliable import plot_utils
+
+    source = figure_source(r)
+    taus = np.asarray(source["taus_m"])
+    panels = source["panels"]
+    names = list(dict.fromkeys(a for p in panels for a in p["profiles"]))
+    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
+    colours = {a: cmap(k % cmap.N) for k, a in enumerate(names)}
+    cols = 2
+    nrows = -(-len(panels) // cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(12, 4.6 * nrows), squeeze=False)
+    for ax, panel in zip(axes.flat, panels, strict=False):
+        profiles = {a: np.asarray(p["share"]) for a, p in panel["profiles"].items()}
+        cis = {a: np.asarray([p["lo"], p["hi"]]) for a, p in panel["profiles"].items()}
+        plot_utils.plot_performance_profiles(
+            profiles,
+            taus,
+            performance_profile_cis=cis,
+            ax=ax,
+            colors=colours,
+            xlabel=r"final error $\tau$ [m] (log scale)",
+            ylabel=r"share of episodes with final error $\leq \tau$",
+            labelsize="medium",
+            ticklabelsize="small",
+        )
+        ax.set_xscale("log")
+        ax.set_xlim(taus[0], taus[-1])
+        ax.set_title(
+            f"default task, {OBSERVATION[panel['observation']]}, {WORLD[panel['randomize']]}: "
+            f"{panel['episodes']} episodes",
+            fontsize="medium",
+        )
+    for ax in list(axes.flat)[len(panels) :]:
+        ax.set_visible(False)
+    handles = [plt.Line2D([], [], color=colours[a], lw=2) for a in names]
+    fig.legend(handles, names, loc="upper center", ncol=min(len(names), 6), fontsize="small")
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100, metadata={"Software": None, "Source": digest(r)})
+    plt.close(fig)
+    return path
+
+
+def _iqm(row: dict[str, Any] | None) -> str:
+    if row is None:
+        return "–"
+    q = row["iqm"]["final_error_m"]
+    return f"{q['point']:.3f} [{q['lo']:.3f}, {q['hi']:.3f}]"
+
+
+def iqm_table(r: Results, observation: str = "belief") -> str:
+    """IQM final error [95 % stratified-bootstrap interval] of every policy on the default task,
+    nominal and ``--randomize all``; the runs each is over; for a learned agent, the probability
+    that it ends closer than the best planner (rliable)."""
+    doc = r.output(ARENA)
+    rows = [x for x in _rows(r) if x["observation"] == observation]
+    by = {(x["agent"], x["randomize"]): x for x in rows}
+    worlds = list(dict.fromkeys(x["randomize"] for x in rows))
+    better = {
+        (i["agent"], i["randomize"]): i
+        for i in doc["improvement"]
+        if i["observation"] == observation
+    }
+    out = []
+    for agent in dict.fromkeys(x["agent"] for x in rows):
+        first = next(x for x in rows if x["agent"] == agent)
+        n = len(first["training_runs"])
+        ep = f"{first['episodes']} episodes"
+        runs = f"{n} training seed{'s' * (n != 1)} x {ep}" if n else ep
+        cells = [_iqm(by.get((agent, w))) for w in worlds]
+        p = [better.get((agent, w)) for w in worlds]
+        odds = [
+            "–" if i is None else f"{i['probability']['point']:.2f} vs {i['best_planner']}"
+            for i in p
+        ]
+        out.append([f"`{agent}`", runs, *cells, *odds])
+    head = (
+        "policy",
+        "runs",
+        *(f"IQM final error [m], {WORLD[w]}" for w in worlds),
+        *(f"P(closer than best planner), {WORLD[w]}" for w in worlds),
+    )
+    s = doc["statistics"]
+    return (
+        f"IQM [95 % interval] over {rows[0]['episodes']} episodes, seeds "
+        f"{rows[0]['seeds'][0]}-{rows[0]['seeds'][1]} (the tuning seeds), "
+        f"{OBSERVATION[observation]}, `sensorless-push compare --tasks default --randomize "
+        f"nominal,all`: {s['library']}, stratified bootstrap ({s['reps']} reps, {s['method']}, "
+        f"seeded: reproducible). A learned agent's runs are its training seeds x episodes; each "
+        "shipped agent is one model, so its interval covers episodes, not training seeds. "
+        "P(closer than best planner): the probability that the agent ends closer to the goal "
+        "than the planner of lowest IQM on the same episodes (ties 1/2).\n\n" + table(head, out)
+    )
