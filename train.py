@@ -7,6 +7,8 @@
 
     python train.py --seeds 0,1,2 [--grid KEY=V1,V2] [--backend local|ray] ...   (one run per
         seed and grid point: ``experiments.trials``, Ray Tune trials with --backend ray)
+    python train.py --search [RANGES.yml] --trials N [--seeds 0] [--backend local|ray] ...
+        (a seeded Optuna/Tune search over hyperparameter ranges: docs/sweeps.md)
 
 ``python train.py --help`` lists every option. Ctrl-C saves the model before exiting.
 """
@@ -19,8 +21,10 @@ from agents.training import main
 
 
 def _main(argv: list[str]) -> int:
-    """Several training seeds (``--seeds 0,1,2 [--backend ray]``) run as trials; else one run."""
-    if any(a == "--seeds" or a.startswith("--seeds=") for a in argv):
+    """Several training seeds (``--seeds 0,1,2 [--backend ray]``) or a hyperparameter search
+    (``--search``) run as trials; else one run."""
+    trial_flags = ("--seeds", "--search")
+    if any(a in trial_flags or a.startswith(tuple(f + "=" for f in trial_flags)) for a in argv):
         from experiments.trials import main as trials
 
         return trials(argv)

@@ -17,7 +17,7 @@ from experiments.evaluation import METRICS
 from sensorless_push import cli
 
 ROOT = Path(__file__).resolve().parents[1]
-SUBCOMMANDS = ("demo", "evaluate", "reproduce", "calibrate", "compare", "report")
+SUBCOMMANDS = ("demo", "evaluate", "reproduce", "calibrate", "compare", "report", "robustness")
 SUMMARY_KEYS = {
     *METRICS,
     "final_error_median_m",
