@@ -8,8 +8,9 @@ pymunk peer (it needs pymunk 6, so it runs in its own virtual environment).
     python benchmarks/bench_env.py [--pushes 3000] [--pusht-python /tmp/pusht/bin/python]
         [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}]
 
-``--floor-model coulomb`` runs the env's world with ``push_env.world_params.floor_params(...,
-"coulomb")`` (its cells and substep), the faithful floor of issue 11 that is not the default yet.
+``--floor-model`` runs the env's world with ``push_env.world_params.floor_params(..., MODEL)``
+(its cells and substep): ``coulomb``, the default world since issue 11, or ``joints``, the
+floor before it (for the before/after figures).
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from push_env.config import PHYSICS
 from push_env.world_params import FLOOR_MODELS, floor_params
 
 
-def bench_push_env(pushes: int, floor_model: str = "joints", **env_kwargs) -> dict[str, float]:
+def bench_push_env(pushes: int, floor_model: str = "coulomb", **env_kwargs) -> dict[str, float]:
     env = gym.make(push_env.ENV_ID, **env_kwargs).unwrapped
     # the world of every episode is built from env.world_params (the env has no floor option)
     env.world_params = floor_params(env.world_params, floor_model)
@@ -104,7 +105,7 @@ def main() -> None:
         help="a Python with gym-pusht installed (python -m venv /tmp/pusht && "
         "/tmp/pusht/bin/pip install gym-pusht), to measure it in the same run",
     )
-    parser.add_argument("--floor-model", choices=FLOOR_MODELS, default="joints")
+    parser.add_argument("--floor-model", choices=FLOOR_MODELS, default="coulomb")
     parser.add_argument("--physics", choices=PHYSICS, default="pymunk")
     args = parser.parse_args()
     ours = bench_push_env(args.pushes, args.floor_model, physics=args.physics)

@@ -34,7 +34,7 @@ CACHE_FOLDER = "sensorless-push"  # the cache's name under $XDG_CACHE_HOME or ~/
 PARAMS_FILE = "calibration.json"  # fitted parameters, one entry per world key
 # bump when PushWorld.push or the residual table layout changes: every cached table and
 # cached parameter entry of an older version is then ignored (and rebuilt)
-CALIBRATION_VERSION = "3"
+CALIBRATION_VERSION = "4"  # 4: the Coulomb floor is the default world (issue 11)
 # the world parameters a calibration key names (the others enter the world digest only)
 KEY_FIELDS = ("floor_friction", "contact_friction", "mass", "pusher_radius", "push_speed")
 _PARAM_FIELDS = tuple(f.name for f in fields(CalibrationParams))
@@ -74,12 +74,8 @@ def world_key(shape: Any, params: WorldParams) -> str:
 
 
 def world_repr(params: WorldParams) -> str:
-    """``repr(params)`` as it was before ``floor_model`` existed when that is the default, the
-    full repr otherwise: what digests hash, so the shipped data of the default world is found."""
-    default = params.floor_model == _DEFAULT_FLOOR
-    shown = [f.name for f in fields(params) if not (default and f.name == "floor_model")]
-    body = ", ".join(f"{name}={getattr(params, name)!r}" for name in shown)
-    return f"{type(params).__qualname__}({body})"
+    """What digests hash: ``repr(params)``, every world parameter (the floor model included)."""
+    return repr(params)
 
 
 def world_digest(params: WorldParams) -> str:

@@ -135,7 +135,7 @@ class TaskModels:
         parts = (
             repr(CALIBRATION_VERSION),
             repr(self.polygon.vertices.round(12).tolist()),
-            world_repr(self.params),  # repr(params) without a default floor_model
+            world_repr(self.params),
             repr(self.parametric.params),
             repr(self.table_kwargs(fine=False)),
         )

@@ -37,10 +37,18 @@ MAX_PUSHES = 300  # [-] truncation; the paper needs 91 pushes at 0.18 m (IV.A)
 START_NOISE = (0.01, math.radians(1.0))  # [m, rad] std of hand placement error (issue 2)
 
 # --- Simulation (pymunk), measured in mechanics.md section 3 --------------------------------
-DT = 1.0 / 120.0  # [s] physics substep; 60 Hz changes a push's rotation by < 0.1 deg
+DT = 1.0 / 120.0  # [s] physics substep of the joints floor; 60 Hz changes its rotation < 0.1 deg
 SOLVER_ITERATIONS = 10  # [-] pymunk solver iterations used for the measurements
-COLLISION_SLOP = 1e-3  # [m] pymunk's default 0.1 is 10 cm in SI units
-MIN_FRICTION_CELLS = 16  # [-] floor-friction joints per object, at least (issue 2)
+# [m] overlap pymunk leaves uncorrected (its default 0.1 is 10 cm in SI units). 1 mm before
+# issue 10; 0.1 mm keeps the pusher within 1 mm of the surface at the end of a push and takes the
+# Coulomb floor's worst forward error from 1.29 to 1.03 mm (benchmarks/fidelity.py)
+COLLISION_SLOP = 1e-4
+# [-] substeps the pusher stands still at the end of a stroke before it backs off (a robot stops
+# before it reverses). The contact solver then resolves the last substeps' overlap (up to
+# push_speed * dt = 3.3 mm at 60 Hz): over 1,800 fuzz pushes (benchmarks/fuzz.py's options), with
+# the 0.1 mm slop, the pusher ends a push at most 0.78 mm inside the object, 3.3 mm with no stop
+PUSHER_STOP_STEPS = 3
+MIN_FRICTION_CELLS = 16  # [-] joints-floor cells per object, at least (issue 2)
 REST_SPEED = (
     1e-4  # [m/s] below this linear speed (and REST_SPEED / 0.1 m angular) the object is at rest
 )
@@ -53,6 +61,10 @@ MAX_SETTLE_TIME = 2.0  # [s] cap on the simulated settling time after a push
 # footprint's mean distance are within 3 % / 3 % / 1 mm; 60 Hz changes a push by < 0.1 %.
 COULOMB_FRICTION_CELLS = 36  # [-] floor cells per object, at least (the grid's k)
 COULOMB_DT = 1.0 / 60.0  # [s] physics substep of the Coulomb floor
+# [-] pymunk error_bias of the pins between the object and its cells (error left after 1 s): 50 %
+# corrected per 60 Hz substep. pymunk's default (10 %) let a stopped box creep 13 um over 2 s
+# while the pins' stretch relaxed; this leaves 5 nm
+COULOMB_PIN_ERROR_BIAS = 0.5**60
 COULOMB_CELL_MASS_SHARE = 0.5  # [-] share of the object's mass on the cell bodies: any value
 # that leaves the main body a positive moment (the floor joints' effective mass is the cells')
 

@@ -1,20 +1,24 @@
 """The pymunk push world: the only module that imports pymunk.
 
 A top-down world with no gravity in the plane. The object is one rigid body built from the
-convex parts of its polygon; the floor's Coulomb friction is a grid of ``PivotJoint``s from a
-static body to points of the footprint, each with ``max_bias = 0`` (a pure velocity constraint)
-and ``max_force`` equal to its share of ``mu m g`` (shared/reference/mechanics.md section 3:
-this holds static friction, stops when the pusher stops and rotates within ~9 % of an exact
-Coulomb solution). The pusher is a kinematic disc.
+convex parts of its polygon; the pusher is a kinematic disc that stands still for
+``PUSHER_STOP_STEPS`` substeps at the end of a stroke before it backs off. The floor's Coulomb
+friction comes in two models (``WorldParams.floor_model``; :func:`floor_params` sets each one's
+cells and substep):
 
-``WorldParams(floor_model="coulomb")`` (opt-in, issue 11; :func:`floor_params` sets its cells
-and substep) is a faithful Coulomb floor. A joint's clamped impulse is ``K^-1 (-v)``, with
-``K = I / m + r_perp r_perp^T / I_body`` anisotropic away from the centre of mass, so it leans
-off ``-v``. Here each cell is a point-mass body, pinned to the object at its anchor and held by
-a floor joint at its own centre, whose ``K = I / m_cell`` is isotropic: the clamped impulse is
-along ``-v``, Coulomb's law. The composite keeps the true mass, centre of mass and moment (the
-slide after the push is real), and the anchors are spread to the footprint's mean distance
-(:func:`push_env.mechanics.floor_cells.spread_anchors`).
+- ``"coulomb"``, the default since issue 11, a faithful Coulomb floor: each friction cell is a
+  point-mass body, pinned to the object at its anchor and held by a floor joint at its own
+  centre (``max_bias = 0``, a pure velocity constraint; ``max_force`` its share of
+  ``mu m g``). The joint's clamped impulse is ``K^-1 (-v)`` with ``K = I / m_cell`` isotropic,
+  so it is along ``-v``: Coulomb's law. The composite keeps the true mass, centre of mass and
+  moment (the slide after the push is real), and the anchors are spread to the footprint's
+  mean distance (:func:`push_env.mechanics.floor_cells.spread_anchors`). At quasi-static speed
+  it is within 1.3 % in rotation, 3.1 % in lateral and 1.3 mm in forward motion of the exact
+  reference on benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.md).
+- ``"joints"``, the floor before issue 11: a grid of ``PivotJoint`` s from the static body to
+  points of the footprint. Their clamped impulse ``K^-1 (-v)``, with
+  ``K = I / m + r_perp r_perp^T / I_body`` anisotropic away from the centre of mass, leans off
+  ``-v``, and the object turns up to twice as far as Coulomb friction lets it.
 
 The world knows nothing of rewards, observations or beliefs: it executes pushes (and, for
 ``transit="unicycle"``, drives a unicycle robot) and reports what really happened.
@@ -250,6 +254,10 @@ class PushWorld:
         self.space.reindex_shapes_for_body(pusher)
         _run_steps(self.space, p.dt, n)
         end = np.array(pusher.position, dtype=float)
+        hold = C.PUSHER_STOP_STEPS
+        if hold:
+            pusher.velocity = (0.0, 0.0)
+            _run_steps(self.space, p.dt, hold)
         sunk = self.penetration(end)
         # Back off: the object decelerates at mu g away from the pusher, so parking the pusher
         # now is the same as reversing it (it can no longer catch up with the object).
@@ -257,7 +265,7 @@ class PushWorld:
         pusher.position = _PARK
         self.space.reindex_shapes_for_body(pusher)
         settle = self._settle()
-        substeps = n + settle
+        substeps = n + hold + settle
         return PushResult(
             pose_before=pose0,
             pose_after=self.pose,
@@ -386,6 +394,7 @@ def _coulomb_floor(
     for (ax, ay), w in zip(anchors.tolist(), weights.tolist(), strict=True):
         cell = pymunk.Body(mass * share * w, math.inf)
         pin = pymunk.PivotJoint(body, cell, (ax, ay), (0.0, 0.0))
+        pin.error_bias = C.COULOMB_PIN_ERROR_BIAS
         joint = pymunk.PivotJoint(space.static_body, cell, (0.0, 0.0), (0.0, 0.0))
         joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
         pin.collide_bodies = joint.collide_bodies = False

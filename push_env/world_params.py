@@ -31,12 +31,12 @@ class WorldParams:
     mass: float = C.OBJECT_MASS
     pusher_radius: float = C.PUSHER_RADIUS
     push_speed: float = C.PUSH_SPEED
-    dt: float = C.DT
+    dt: float = C.COULOMB_DT
     iterations: int = C.SOLVER_ITERATIONS
-    min_friction_cells: int = C.MIN_FRICTION_CELLS
+    min_friction_cells: int = C.COULOMB_FRICTION_CELLS
     approach_gap: float = C.APPROACH_GAP  # [m] pusher start outside the planned contact
     backoff: float = 0.05  # [m] the pusher backs off this far after a push (unicycle mode)
-    floor_model: str = "joints"  # one of FLOOR_MODELS; "coulomb" is the faithful floor
+    floor_model: str = "coulomb"  # one of FLOOR_MODELS; "joints" is the floor before issue 11
 
     def __post_init__(self) -> None:
         if self.floor_model not in FLOOR_MODELS:

@@ -1,11 +1,10 @@
-"""The opt-in Coulomb floor of the pymunk world (WorldParams(floor_model="coulomb"), issue 11):
-validation, the composite body, floor patches, com_offset, real dynamics, and the default
-world's calibration digests left as shipped."""
+"""The Coulomb floor of the pymunk world (the default since issue 11; the joints floor before it
+is WorldParams(floor_model="joints")): validation, the composite body, floor patches,
+com_offset, real dynamics, and the calibration names of each floor."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -86,15 +85,16 @@ def test_com_offset_turns_a_centroid_push():
     assert _push(world, 0.0).pose_after[2] < -math.radians(1.0)  # the heavy side drags
 
 
-def test_default_world_keeps_its_calibration_names():
-    """Adding floor_model left the default world's digests, keys and shipped tables as they
-    were; the Coulomb world gets names of its own."""
-    assert "floor_model" not in world_repr(WorldParams())
-    assert world_repr(COULOMB) == repr(COULOMB)
-    assert world_key("box", COULOMB) != world_key("box", WorldParams())
+def test_the_default_world_is_the_coulomb_floor_and_has_its_calibration():
+    """The Coulomb floor is the default world; the joints floor gets keys and digests of its
+    own, and the default world's shipped residual table is found."""
+    assert WorldParams() == COULOMB
+    joints = floor_params(WorldParams(), "joints")
+    assert world_key("box", joints) != world_key("box", WorldParams())
+    assert "floor_model='joints'" in world_repr(joints)
     models = TaskModels(BOX, WorldParams(), 0.18, "box")
     name = f"residual_box_{models.residual_digest}.npz"
     assert residual_places(name)[-1].is_file()  # the shipped table is found
-    other = TaskModels(BOX, replace(WorldParams(), floor_model="coulomb"), 0.18, "box")
+    other = TaskModels(BOX, joints, 0.18, "box")
     other._cache["parametric"] = models.parametric  # the digest without an identification
     assert other.residual_digest != models.residual_digest

@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 import push_env
+from push_env import constants as C
+from push_env.fuzz import MAX_OVERLAP
 from push_env.mechanics.frames import to_world
+from push_env.mechanics.geometry import make_shape
+from push_env.world import PushWorld
 
 ENV_ID = push_env.ENV_ID
 
@@ -115,7 +119,8 @@ def test_info_has_the_documented_keys_and_final_error_at_the_end():
     assert info["final_error"] == pytest.approx(
         np.hypot(*(info["true_pose"][:2] - env.unwrapped.path.end))
     )
-    assert info["substeps"] > 100 and info["sim_time"] == pytest.approx(info["substeps"] / 120)
+    dt = env.unwrapped.world_params.dt
+    assert info["substeps"] > 50 and info["sim_time"] == pytest.approx(info["substeps"] * dt)
 
 
 def test_pushing_the_back_face_makes_progress_and_the_belief_follows():
@@ -185,11 +190,12 @@ def test_env_pickles_mid_episode_and_continues_identically():
     clone = pickle.loads(pickle.dumps(env))
     a = env.step(np.array([0.74], np.float32))
     b = clone.step(np.array([0.74], np.float32))
-    # pymunk does not pickle its solver's warm-start impulses, so a clone continues to the
-    # last bit only up to rounding (measured: 1 ulp); a fresh env with the same seed and
-    # actions is bit-identical (test above).
-    np.testing.assert_allclose(a[0], b[0], atol=1e-6)  # float32 observation
-    np.testing.assert_allclose(a[4]["true_pose"], b[4]["true_pose"], atol=1e-12)
+    # pymunk does not pickle its solver's warm-start impulses (the accumulated impulses of the
+    # Coulomb floor's 2 x 36 joints at rest), so a clone continues only up to them (measured:
+    # 7e-7 m after one push; 1 ulp on the joints floor before issue 11); a fresh env with the
+    # same seed and actions is bit-identical (test above).
+    np.testing.assert_allclose(a[0], b[0], atol=1e-5)  # float32 observation
+    np.testing.assert_allclose(a[4]["true_pose"], b[4]["true_pose"], atol=1e-5)
 
 
 def test_rgb_array_render_and_render_does_not_touch_physics():
@@ -305,7 +311,24 @@ def test_info_says_where_the_pusher_stopped_and_how_deep_it_sat() -> None:
     assert np.all(np.isnan(info["pusher_end"])) and info["penetration"] == 0.0
     _, _, _, _, info = env.step(np.array([-0.5], dtype=np.float32))  # the back face's middle
     assert np.all(np.isfinite(info["pusher_end"]))
-    assert 0.0 < info["penetration"] < 0.01
+    assert 0.0 <= info["penetration"] <= MAX_OVERLAP  # it stopped, and the contact resolved
+
+
+@pytest.mark.parametrize("length", [0.002, 0.003, 0.01])
+def test_the_pusher_stops_before_it_backs_off(monkeypatch, length: float) -> None:
+    """A stroke that ends a few millimetres past first touch leaves the kinematic disc up to
+    one substep (3.3 mm) inside the object; standing still for PUSHER_STOP_STEPS substeps lets
+    the contact resolve. ``penetration`` measures it either way."""
+    world = PushWorld(make_shape("box"))
+    p = world.params
+    start = np.array([0.1, -0.35 - p.pusher_radius - p.approach_gap])
+    up = np.array([0.0, 1.0])
+    monkeypatch.setattr(C, "PUSHER_STOP_STEPS", 0)
+    world.set_pose(np.zeros(3))
+    assert world.push(start, up, length).penetration > MAX_OVERLAP
+    monkeypatch.undo()
+    world.set_pose(np.zeros(3))
+    assert world.push(start, up, length).penetration <= MAX_OVERLAP
 
 
 def test_rendered_frames_keep_the_object_and_pusher_in_view() -> None:

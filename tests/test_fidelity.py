@@ -103,6 +103,6 @@ def test_coulomb_floor_matches_the_reference(table):
 
 
 def test_joints_floor_is_measurably_off(table):
-    """Documentation: the default floor's joints are not Coulomb (world.py's docstring)."""
+    """Documentation: the joints floor (the default before issue 11) is not Coulomb."""
     worst = _errors(table, "joints")
     assert worst["rotation"] > JOINTS_OFF, worst

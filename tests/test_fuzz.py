@@ -8,16 +8,8 @@ import pytest
 import shapely
 
 import push_env
-from push_env import constants as C
-from push_env.fuzz import fuzz, random_options, random_polygon
+from push_env.fuzz import MAX_OVERLAP, fuzz, random_options, random_polygon
 from push_env.mechanics.transit import escape_point, shortest_path_around, transit_route
-
-# How deep the pusher can sit in the object when it stops, in this world: pymunk leaves
-# COLLISION_SLOP of overlap uncorrected on purpose, and the kinematic disc advances one substep
-# (PUSH_SPEED * DT) into the object before the contact is found. Issue 10 asks for 1 mm, which
-# this world does not reach (median 0.98 mm, max 1.6 mm over 4,000 fuzz pushes): that needs the
-# contact solver's settings changed, i.e. the physics change of issue 11 (see its note).
-PHYSICAL_OVERLAP = C.COLLISION_SLOP + C.PUSH_SPEED * C.DT  # [m]
 
 
 def test_random_polygons_are_simple_and_of_every_kind() -> None:
@@ -46,7 +38,7 @@ def test_fuzz_finds_nothing(seed: int) -> None:
     rep = fuzz(600, seed=seed)
     assert rep.exceptions == [], rep.exceptions[0]
     assert rep.non_finite == 0 and rep.outside_space == 0
-    assert rep.max_overlap <= PHYSICAL_OVERLAP
+    assert rep.max_overlap <= MAX_OVERLAP
     assert rep.pushes == 600 and rep.episodes > 10
 
 

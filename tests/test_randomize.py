@@ -22,7 +22,7 @@ CASES = {
     "floor_friction": {"floor_friction": (0.2, 0.5)},
     "contact_friction": {"contact_friction": (0.1, 0.8)},
     "floor_patches": {"floor_patches": (0.3, 0.6)},
-    "com_offset": {"com_offset": 0.1},
+    "com_offset": {"com_offset": 0.09},  # the box's Coulomb-floor cells carry up to 0.097 m
     "push_angle_noise": {"push_angle_noise": np.radians(3.0)},
     "contact_noise": {"contact_noise": 0.02},
 }
@@ -40,13 +40,13 @@ def test_randomization_changes_the_world_and_the_seed_fixes_it(name):
 
 
 def test_com_offset_moves_the_centre_of_pressure_under_the_com():
-    env = gym.make(push_env.ENV_ID, randomize={"com_offset": 0.1})
+    env = gym.make(push_env.ENV_ID, randomize={"com_offset": 0.09})
     env.reset(seed=3)
     world = env.unwrapped.world
     com = env.unwrapped.world_truth["com_offset"]
     centre = (world.cell_weights[:, None] * world.cell_anchors).sum(0)
     np.testing.assert_allclose(centre, com, atol=1e-12)
-    assert 0 < np.hypot(*com) <= 0.1
+    assert 0 < np.hypot(*com) <= 0.09
 
 
 def test_unknown_or_bad_randomize_raises():

@@ -28,8 +28,10 @@ def test_push_through_centre_translates_without_rotation():
     assert res.touched and not res.missed and not res.overlap
     # 0.18 m of push plus the slide after the pusher stops (mechanics.md: ~5-6 mm at 0.2 m/s)
     assert 0.18 <= dx <= 0.19
-    assert abs(dy) < 1e-6
-    assert abs(dth) < 1e-6
+    # the Coulomb floor's 36 cells are solved one after another (10 Gauss-Seidel iterations),
+    # which breaks the mirror symmetry at the 1e-6 level (measured 1.3e-6 rad, 0.0001 deg)
+    assert abs(dy) < 1e-5
+    assert abs(dth) < 1e-5
 
 
 @pytest.mark.parametrize("offset, exact_deg", [(0.1, -6.5), (0.2, -11.14)])
@@ -45,13 +47,15 @@ def test_off_centre_sticking_push_rotates_like_coulomb_friction(offset, exact_de
 
 def test_sliding_contact_changes_the_rotation():
     # With the default mu_contact = 0.35 the contact slides at 0.2 m offset (the box turns past
-    # the friction cone), which is physics the sticking models do not have.
+    # the friction cone), which is physics the sticking models do not have. The exact
+    # quasi-static solution (mechanics.quasistatic, 100 cells across) turns 11.653 deg sliding
+    # and 11.150 deg sticking (mu_c = 5): sliding adds 0.50 deg.
     rots = []
     for mu_c in (0.35, 5.0):
         world = PushWorld(BOX, WorldParams(contact_friction=mu_c))
         world.set_pose(np.zeros(3))
         rots.append(math.degrees(_push_face(world, 0.2).pose_after[2]))
-    assert abs(rots[0] - rots[1]) > 0.5, rots
+    assert rots[0] - rots[1] == pytest.approx(-0.50, abs=0.1), rots
 
 
 def test_unpushed_box_does_not_drift():
