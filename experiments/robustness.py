@@ -26,6 +26,7 @@ import numpy as np
 from agents import pretrained
 from agents.tasks import StartPoses
 from baselines import registry
+from experiments.compare import SLOW
 from experiments.evaluation import SUCCESS_M, EpisodeUnit, episode_units, run_episode_unit
 from experiments.stats import CONFIDENCE, MEAN_INTERVAL, mean_ci, proportion_ci
 from experiments.sweep import SweepInterrupted, run_units
@@ -101,8 +102,11 @@ def _fits(name: str, shape: Any, observation: str) -> str | None:
 
 def default_policies(shape: Any = "box", observation: str = "belief") -> list[str]:
     """Every registered policy whose extra is installed and that fits the task (a shipped
-    agent only on its training shapes and observation), in registration order."""
-    return [n for n in registry.installed() if _fits(n, shape, observation) is None]
+    agent only on its training shapes and observation), in registration order, but the slow
+    ones of the arena (``experiments.compare.SLOW``: name them to run them)."""
+    return [
+        n for n in registry.installed() if n not in SLOW and _fits(n, shape, observation) is None
+    ]
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ import pytest
 
 import agents.pretrained  # noqa: F401  (registers the learned policies)
 from baselines import registry
+from experiments.compare import SLOW
 from experiments.evaluation import SUCCESS_M, evaluate_spec
 from experiments.report import robustness as report
 from experiments.robustness import (
@@ -102,9 +103,10 @@ def test_quick_and_the_defaults_say_what_runs():
     full = setup_of(_parse())
     assert full.policies == tuple(default_policies()) and full.episodes == 20
     assert set(full.policies) <= set(registry.installed())
-    # the planners all run; a shipped agent only with the observation it was trained for
+    # the planners all run but the arena's slow ones; a shipped agent only with the
+    # observation it was trained for
     planners = [n for n in registry.names() if registry.make(n).extra is None]
-    assert set(planners) <= set(full.policies)
+    assert set(planners) - set(full.policies) == set(SLOW)
     if "learned-true" in registry.installed():
         assert "learned-true" not in full.policies
         assert "learned-true" in default_policies(observation="true")

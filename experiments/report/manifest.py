@@ -93,6 +93,11 @@ MANIFEST: tuple[Result, ...] = (
         ("compare", "--tasks", "default", "--randomize", "nominal,all")
         + ("--episodes", str(EPISODES), "--json", "--no-plot"),
     ),
+    Result(  # issue 11's sim-to-sim transfer (docs/physics/README.md): models from pymunk only
+        "transfer",
+        ("compare", "--tasks", "default,triangle,z_shape", "--observations", "belief")
+        + ("--physics", "pymunk,quasistatic", "--episodes", str(EPISODES), "--json", "--no-plot"),
+    ),
     *(_evaluate(p) for p in DEFAULT_PLANNERS),
     *(_evaluate(p, "true") for p in SENSING_PLANNERS),
     _evaluate("robust", "belief", f"seed{HELD_OUT_SEED}", "--seed", str(HELD_OUT_SEED)),
@@ -117,14 +122,12 @@ MANIFEST: tuple[Result, ...] = (
         )
     ),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
-    # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds. The
-    # committed file is a --quick placeholder: drop "--quick" after the physics change and run
-    # `sensorless-push report --run robustness` (the full run: every policy, 20 seeds).
+    # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
+    # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
     Result(
         "robustness",
         (
             "robustness",
-            "--quick",
             "--seed",
             str(HELD_OUT_SEED),
             "--json",
