@@ -15,7 +15,6 @@ Every run folder says how its model was made::
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import multiprocessing
 import platform
@@ -32,7 +31,7 @@ import yaml
 import push_env
 from agents.models import ALGOS, algo_kwargs, check_algo, dump_yaml, load_hyperparams
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
-from push_env.randomize import PRESETS, randomize_preset
+from push_env.randomize import PRESETS, parse_randomize
 
 TASK_KEYS = ("shape", "path", "observation")
 
@@ -105,23 +104,10 @@ def parse_set(items: list[str]) -> dict[str, Any]:
 
 
 def randomize_option(value: str | None) -> dict[str, Any]:
-    """``--randomize``: a preset name or a JSON object, validated as gym.make validates it
-    (ValueError naming the bad value); its plain-data form (ranges as lists)."""
-    if value is None:
-        return {}
-    if value in PRESETS:
-        out: Any = randomize_preset(value)
-    else:
-        try:
-            out = json.loads(value)
-        except json.JSONDecodeError as exc:
-            raise ValueError(
-                f"--randomize: not a preset ({', '.join(PRESETS)}) nor a JSON object: "
-                f"{value!r} ({exc})"
-            ) from exc
-        if not isinstance(out, dict):
-            raise ValueError(f"--randomize JSON must be an object, got {value!r}")
-    return push_env.PushTaskConfig(randomize=out).to_dict()["randomize"]
+    """``--randomize`` (:func:`push_env.randomize.parse_randomize`), validated as gym.make
+    validates it (ValueError naming the bad value); its plain-data form (ranges as lists)."""
+    out = parse_randomize(value)
+    return push_env.PushTaskConfig(randomize=out).to_dict()["randomize"] if out else {}
 
 
 def check_args(args: argparse.Namespace) -> None:

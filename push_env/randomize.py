@@ -8,6 +8,7 @@ at reset the friction coefficients, the centre-of-mass offset and the floor patc
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -50,6 +51,24 @@ def randomize_preset(name: str) -> dict[str, Any]:
     if name not in PRESETS:
         raise ValueError(f"unknown randomize preset {name!r}; known: {sorted(PRESETS)}")
     return dict(PRESETS[name])
+
+
+def parse_randomize(value: str | None) -> dict[str, Any]:
+    """``--randomize`` of every command: a preset name of :data:`PRESETS` or a JSON object
+    (None: nominal, ``{}``). ValueError naming the bad value; gym.make validates the keys."""
+    if value is None:
+        return {}
+    if value in PRESETS:
+        return randomize_preset(value)
+    try:
+        out = json.loads(value)
+    except json.JSONDecodeError as exc:
+        raise ValueError(
+            f"--randomize: not a preset ({', '.join(PRESETS)}) nor a JSON object: {value!r} ({exc})"
+        ) from exc
+    if not isinstance(out, dict):
+        raise ValueError(f"--randomize JSON must be an object, got {value!r}")
+    return out
 
 
 @dataclass(frozen=True)

@@ -91,8 +91,9 @@ def test_evaluate_takes_randomize_as_a_preset_or_json(capsys):
     code = cli.main(["evaluate", "--policy", "analytic", "--episodes", "1",
                      "--randomize", '{"com_ofset": 0.03}'])  # fmt: skip
     assert code == 2 and "unknown randomize key 'com_ofset'" in capsys.readouterr().err
-    with pytest.raises(SystemExit):
-        cli.main(["evaluate", "--policy", "analytic", "--randomize", "bogus"])
+    code = cli.main(["evaluate", "--policy", "analytic", "--randomize", "bogus"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "not a preset" in err and "usage" not in err
 
 
 def test_a_bad_custom_shape_gets_gym_makes_error(capsys):

@@ -8,7 +8,7 @@ from typing import Any
 
 from baselines.registry import EXTRAS
 from push_env.config import OBSERVATIONS, PHYSICS, TRANSITS
-from push_env.randomize import PRESETS, randomize_preset
+from push_env.randomize import PRESETS, parse_randomize
 
 #: ``--name`` -> gym.make keyword, for the task options of evaluate and demo.
 TASK_OPTIONS = ("shape", "path", "step_size", "transit", "observation", "physics", "randomize")
@@ -39,22 +39,6 @@ def name_or_json(value: str) -> str | list[Any]:
         raise argparse.ArgumentTypeError(f"not a JSON list of points: {value!r} ({exc})") from exc
 
 
-def preset_or_json(value: str) -> dict[str, Any]:
-    """``--randomize``: a preset name of :data:`push_env.randomize.PRESETS` or a JSON object
-    (its keys and values are validated by gym.make, with its errors)."""
-    if value in PRESETS:
-        return randomize_preset(value)
-    try:
-        out = json.loads(value)
-    except json.JSONDecodeError as exc:
-        raise argparse.ArgumentTypeError(
-            f"not a preset ({', '.join(PRESETS)}) nor a JSON object: {value!r} ({exc})"
-        ) from exc
-    if not isinstance(out, dict):
-        raise argparse.ArgumentTypeError(f"--randomize JSON must be an object, got {value!r}")
-    return out
-
-
 def add_task_options(p: argparse.ArgumentParser) -> None:
     """``--shape --path --step-size --transit --observation --seed``."""
     p.add_argument(
@@ -81,7 +65,6 @@ def add_task_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--randomize",
-        type=preset_or_json,
         default=None,
         help=f"a world the robot does not know: a preset ({', '.join(PRESETS)}) or JSON, e.g. "
         "'{\"com_offset\": 0.03}' (keys: push_env.config.RANDOMIZE_KEYS)",
@@ -90,5 +73,9 @@ def add_task_options(p: argparse.ArgumentParser) -> None:
 
 
 def task_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """The gym.make keywords of the task options that were given."""
-    return {k: getattr(args, k) for k in TASK_OPTIONS if getattr(args, k, None) is not None}
+    """The gym.make keywords of the task options that were given (``--randomize`` parsed: a
+    bad one is a ValueError, one line from the CLI)."""
+    out = {k: getattr(args, k) for k in TASK_OPTIONS if getattr(args, k, None) is not None}
+    if "randomize" in out:
+        out["randomize"] = parse_randomize(out["randomize"])
+    return out

@@ -12,20 +12,8 @@ from typing import Any
 from experiments.reproduce import DEFAULT_EPISODES, DEFAULT_OUT, reproduce
 from experiments.reproduce.run import ReproduceInterrupted
 from experiments.sweep import SweepFailed
-from push_env.randomize import PRESETS
+from push_env.randomize import PRESETS, parse_randomize
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
-from sensorless_push.commands._common import preset_or_json
-
-
-def randomize_option(value: str | None) -> dict[str, Any]:
-    """``--randomize`` as :func:`preset_or_json` reads it, but a bad one is a ValueError (one
-    line and exit 2 from the CLI, as gym.make's errors for a bad key or value)."""
-    if value is None:
-        return {}
-    try:
-        return preset_or_json(value)
-    except argparse.ArgumentTypeError as exc:
-        raise ValueError(f"--randomize: {exc}") from exc
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -62,7 +50,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction into ``args.out``; on Ctrl-C, the finished episodes go to
     ``partial.json`` there (spec and scalar outcome of each) and the exit code is 130."""
-    randomize = randomize_option(args.randomize)
+    randomize = parse_randomize(args.randomize)
     try:
         reproduce(
             args.out,
