@@ -77,8 +77,9 @@ ASSUMPTIONS: tuple[Assumption, ...] = (
         "com_offset",
         "Non-uniform density (CoM offset)",
         "radius of the CoM offset disc [m]",
-        (0.0, 0.02, 0.04, 0.06, 0.08, 0.1),
-        (0.0, 0.05, 0.1),
+        # up to 0.09 m: the box's Coulomb-floor cells carry a CoM offset of at most 0.097 m
+        (0.0, 0.02, 0.04, 0.06, 0.08, 0.09),
+        (0.0, 0.05, 0.09),
         0.0,
         lambda v: {"com_offset": v},
         '`randomize={"com_offset": r}`: the CoM (and the centre of the floor pressure under it) '
