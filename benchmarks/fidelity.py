@@ -165,12 +165,29 @@ def _pct(x: float | None) -> str:
 
 
 def markdown(rows: list[dict], worlds: list[str], summary: dict) -> str:
+    """The worst-case summary, then every case."""
+    lines = [
+        f"Worst (median) over the cases; relative errors where |rotation| >= {ROT_FLOOR} deg "
+        f"and |lateral| >= {1e3 * LAT_FLOOR:.0f} mm:",
+        "",
+        "| world | rotation [%] | lateral [%] | forward [mm] | rotation [deg] | lateral [mm] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for w in worlds:
+        s = summary[w]
+        lines.append(
+            f"| {w} | {100 * s['rotation_rel_max']:.1f} ({100 * s['rotation_rel_median']:.1f}) "
+            f"| {100 * s['lateral_rel_max']:.1f} ({100 * s['lateral_rel_median']:.1f}) "
+            f"| {1e3 * s['forward_abs_max']:.2f} ({1e3 * s['forward_abs_median']:.2f}) "
+            f"| {s['rotation_abs_deg_max']:.2f} ({s['rotation_abs_deg_median']:.2f}) "
+            f"| {1e3 * s['lateral_abs_max']:.1f} ({1e3 * s['lateral_abs_median']:.1f}) |"
+        )
     head = "| shape | offset | mu_c | stroke | ref rot [deg] | ref lat [mm] | ref fwd [mm] | slid |"
     sep = "|---|---|---|---|---|---|---|---|"
     for w in worlds:
         head += f" {w} rot [deg] (%) | lat [mm] (%) | fwd err [mm] |"
         sep += "---|---|---|"
-    lines = [head, sep]
+    lines += ["", "Every case:", "", head, sep]
     for r in rows:
         ref = r["reference"]
         line = (
@@ -187,23 +204,6 @@ def markdown(rows: list[dict], worlds: list[str], summary: dict) -> str:
                 f"| {1e3 * e['forward_abs']:+.1f} |"
             )
         lines.append(line)
-    lines += [
-        "",
-        f"Worst (median) over the cases; relative errors where |rotation| >= {ROT_FLOOR} deg "
-        f"and |lateral| >= {1e3 * LAT_FLOOR:.0f} mm:",
-        "",
-        "| world | rotation [%] | lateral [%] | forward [mm] | rotation [deg] | lateral [mm] |",
-        "|---|---|---|---|---|---|",
-    ]
-    for w in worlds:
-        s = summary[w]
-        lines.append(
-            f"| {w} | {100 * s['rotation_rel_max']:.1f} ({100 * s['rotation_rel_median']:.1f}) "
-            f"| {100 * s['lateral_rel_max']:.1f} ({100 * s['lateral_rel_median']:.1f}) "
-            f"| {1e3 * s['forward_abs_max']:.2f} ({1e3 * s['forward_abs_median']:.2f}) "
-            f"| {s['rotation_abs_deg_max']:.2f} ({s['rotation_abs_deg_median']:.2f}) "
-            f"| {1e3 * s['lateral_abs_max']:.1f} ({1e3 * s['lateral_abs_median']:.1f}) |"
-        )
     return "\n".join(lines)
 
 

@@ -40,13 +40,14 @@ START_NOISE = (0.01, math.radians(1.0))  # [m, rad] std of hand placement error 
 DT = 1.0 / 120.0  # [s] physics substep of the joints floor; 60 Hz changes its rotation < 0.1 deg
 SOLVER_ITERATIONS = 10  # [-] pymunk solver iterations used for the measurements
 # [m] overlap pymunk leaves uncorrected (its default 0.1 is 10 cm in SI units). 1 mm before
-# issue 10; 0.1 mm keeps the pusher within 1 mm of the surface at the end of a push and takes the
-# Coulomb floor's worst forward error from 1.29 to 1.03 mm (benchmarks/fidelity.py)
+# issue 10; 0.1 mm, with the stop below, brings the pusher's end-of-push overlap down (below) and
+# takes the Coulomb floor's worst forward error from 1.29 to 1.03 mm (benchmarks/fidelity.py)
 COLLISION_SLOP = 1e-4
 # [-] substeps the pusher stands still at the end of a stroke before it backs off (a robot stops
 # before it reverses). The contact solver then resolves the last substeps' overlap (up to
 # push_speed * dt = 3.3 mm at 60 Hz): over 1,800 fuzz pushes (benchmarks/fuzz.py's options), with
-# the 0.1 mm slop, the pusher ends a push at most 0.78 mm inside the object, 3.3 mm with no stop
+# the 0.1 mm slop, the pusher ends a push at most 0.78 mm inside the object, 3.3 mm with no stop;
+# benchmarks/fuzz.py --pushes 100000 still finds one 2.1 mm deep (issue 10's 1 mm bound: open)
 PUSHER_STOP_STEPS = 3
 MIN_FRICTION_CELLS = 16  # [-] joints-floor cells per object, at least (issue 2)
 REST_SPEED = (
@@ -58,7 +59,8 @@ MAX_SETTLE_TIME = 2.0  # [s] cap on the simulated settling time after a push
 # Measured with benchmarks/fidelity.py against push_env.mechanics.quasistatic (issue 11's table,
 # 252 pushes at 0.02 m/s) and benchmarks/bench_env.py: 16 cells at 120 Hz miss lateral motion
 # by 19 %, 25 cells by 8 %; 36 cells (box 36, triangle 48, Z 53) with the anchors spread to the
-# footprint's mean distance are within 3 % / 3 % / 1 mm; 60 Hz changes a push by < 0.1 %.
+# footprint's mean distance are within 1.8 % / 3.2 % / 1.03 mm (docs/physics/fidelity.md); 60 Hz
+# changes a push by < 0.1 %.
 COULOMB_FRICTION_CELLS = 36  # [-] floor cells per object, at least (the grid's k)
 COULOMB_DT = 1.0 / 60.0  # [s] physics substep of the Coulomb floor
 # [-] pymunk error_bias of the pins between the object and its cells (error left after 1 s): 50 %

@@ -108,7 +108,7 @@ def test_a_changed_profile_makes_the_figure_stale(tmp_path: Path) -> None:
     for path in documents.DOCUMENTS:
         (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / path, tmp_path / path)
-    for path in (*documents.RENDERED, *documents.RENDERED.values()):
+    for path in (*documents.RENDERED, *documents.RENDERED.values(), *documents.SOURCES):
         (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / path, tmp_path / path)
     shutil.copytree(ROOT / manifest.RESULTS_DIR, tmp_path / manifest.RESULTS_DIR)

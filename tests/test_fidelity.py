@@ -7,8 +7,9 @@ quasi-static speed. The reference is computed here, on a coarser grid than the b
 0.03 mm from 200 cells and 2 mm substeps (measured for issue 11), far below the bounds.
 
 The bounds of the Coulomb floor are what it reaches, not issue 11's targets (3 %, 3 %, 1 mm):
-rotation is within them, lateral motion just about, and forward motion misses by ~0.3 mm on
-0.4 m strokes that turn the triangle ~45 deg (benchmarks/fidelity.py has the whole table).
+rotation is within them, lateral motion misses by 0.2 points on one sliding push of the
+triangle's corner, and forward motion by 0.03 mm on 0.4 m strokes that turn the triangle
+~45 deg (docs/physics/fidelity.md has the whole table).
 """
 
 from __future__ import annotations
@@ -33,8 +34,9 @@ CASES = [  # (shape, offsets [m]): across each face, up to near its corner
 CONTACT_FRICTIONS = (0.2, 0.35, 0.8)  # [-] issue 11's range
 STROKES = (0.1, 0.25, 0.4)  # [m] past first contact
 ROT_FLOOR, LAT_FLOOR = 1.0, 5e-3  # [deg], [m] relative errors only above these (fidelity.py)
-# What the Coulomb floor reaches on benchmarks/fidelity.py's 252 pushes: 1.3 % rotation, 3.05 %
-# lateral, 1.27 mm forward (worst); the bounds leave a little room for platform rounding
+# What the Coulomb floor reaches on benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.md):
+# 1.8 % rotation, 3.2 % lateral, 1.03 mm forward (worst), against issue 11's 3 %, 3 %, 1 mm; the
+# bounds leave a little room for platform rounding
 COULOMB_BOUNDS = {"rotation": 0.03, "lateral": 0.035, "forward": 1.5e-3}
 JOINTS_OFF = 0.1  # [-] the joints floor's worst rotation error is far above this (121 %)
 
@@ -106,3 +108,21 @@ def test_joints_floor_is_measurably_off(table):
     """Documentation: the joints floor (the default before issue 11) is not Coulomb."""
     worst = _errors(table, "joints")
     assert worst["rotation"] > JOINTS_OFF, worst
+
+
+def test_the_committed_fidelity_page_is_rendered_from_its_json():
+    """docs/physics/fidelity.md is benchmarks/fidelity.py's rendering of fidelity.json."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("fidelity", root / "benchmarks/fidelity.py")
+    fidelity = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fidelity)
+    payload = json.loads((root / "docs/physics/fidelity.json").read_text())
+    assert (root / "docs/physics/fidelity.md").read_text() == fidelity.render(payload)
+    summary = payload["summary"]["pymunk@0.02"]  # the shipped world, as the bounds above
+    assert summary["rotation_rel_max"] <= COULOMB_BOUNDS["rotation"]
+    assert summary["lateral_rel_max"] <= COULOMB_BOUNDS["lateral"]
+    assert summary["forward_abs_max"] <= COULOMB_BOUNDS["forward"]

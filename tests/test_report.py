@@ -20,7 +20,8 @@ ROOT = manifest.ROOT
 
 def _copy(tmp_path: Path) -> Path:
     """The documents and results of the repository, copied under ``tmp_path``."""
-    for path in (*documents.DOCUMENTS, *documents.RENDERED, *documents.RENDERED.values()):
+    sources = (*documents.RENDERED.values(), *documents.SOURCES)
+    for path in (*documents.DOCUMENTS, *documents.RENDERED, *sources):
         (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / path, tmp_path / path)
     shutil.copytree(ROOT / manifest.RESULTS_DIR, tmp_path / manifest.RESULTS_DIR)
@@ -57,7 +58,8 @@ def test_a_hand_edited_section_is_stale(tmp_path: Path, capsys: pytest.CaptureFi
     text = doc.read_text()
     start = text.index("<!-- report:robust-default -->")
     row = text.index("| **`robust`** |", start)
-    doc.write_text(text[:row] + text[row:].replace("| 44 |", "| 43 |", 1))
+    cell = "| **`robust`** |"
+    doc.write_text(text[:row] + cell + " 9" + text[row + len(cell) :])  # a hand edit
     assert main(["report", "--check", "--root", str(root)]) == 1
     err = capsys.readouterr().err
     assert "docs/robust.md is stale (sections robust-default)" in err

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from experiments.report import arena, learned, readme, robust, robustness
+from experiments.report import arena, learned, physics, readme, robust, robustness
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
 
@@ -44,9 +44,11 @@ SECTIONS: dict[str, Section] = {
     "learned-summary": Section(learned.summary),
     "learned-table": Section(learned.full_table),
     "learned-reading": Section(learned.reading),
+    "learned-arena": Section(arena.iqm_table),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
+    "physics-fidelity": Section(physics.fidelity_summary),
 }
 #: Document -> the generated sections it must hold (in any order).
 DOCUMENTS: dict[str, tuple[str, ...]] = {
@@ -65,10 +67,13 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robust-levers",
         "robust-z-tail",
     ),
-    "docs/learned.md": ("learned-summary", "learned-table", "learned-reading"),
+    "docs/learned.md": ("learned-summary", "learned-table", "learned-reading", "learned-arena"),
     "docs/robustness/README.md": ("robustness-summary", "robustness-median", "robustness-cells"),
+    "docs/physics/README.md": ("physics-fidelity",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
+#: Files outside docs/results that sections read (benchmarks' committed output).
+SOURCES = (physics.FIDELITY,)
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
 FIGURES = {arena.FIGURE: arena}
 

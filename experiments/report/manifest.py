@@ -93,11 +93,6 @@ MANIFEST: tuple[Result, ...] = (
         ("compare", "--tasks", "default", "--randomize", "nominal,all")
         + ("--episodes", str(EPISODES), "--json", "--no-plot"),
     ),
-    Result(  # issue 11's sim-to-sim transfer (docs/physics/README.md): models from pymunk only
-        "transfer",
-        ("compare", "--tasks", "default,triangle,z_shape", "--observations", "belief")
-        + ("--physics", "pymunk,quasistatic", "--episodes", str(EPISODES), "--json", "--no-plot"),
-    ),
     *(_evaluate(p) for p in DEFAULT_PLANNERS),
     *(_evaluate(p, "true") for p in SENSING_PLANNERS),
     _evaluate("robust", "belief", f"seed{HELD_OUT_SEED}", "--seed", str(HELD_OUT_SEED)),
