@@ -13,7 +13,7 @@ cells and substep):
   so it is along ``-v``: Coulomb's law. The composite keeps the true mass, centre of mass and
   moment (the slide after the push is real), and the anchors are spread to the footprint's
   mean distance (:func:`push_env.mechanics.floor_cells.spread_anchors`). At quasi-static speed
-  it is within 1.3 % in rotation, 3.1 % in lateral and 1.3 mm in forward motion of the exact
+  it is within 1.8 % in rotation, 3.2 % in lateral and 1.03 mm in forward motion of the exact
   reference on benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.md).
 - ``"joints"``, the floor before issue 11: a grid of ``PivotJoint`` s from the static body to
   points of the footprint. Their clamped impulse ``K^-1 (-v)``, with
