@@ -98,41 +98,6 @@ def full_table(r: Results) -> str:
     )
 
 
-def readme_table(r: Results) -> str:
-    """The README's short table: mean final error per task, best of each row in bold."""
-    rows = []
-    first, last = _rows(r)[0]["seeds"]
-    labels = {"belief": "sensorless", "true": "sensing"}
-    for task, obs in _groups(r):
-        if obs == "true" and task != "default":
-            continue
-        cells = {p: _cell(r, task, obs, p) for p in README_COLUMNS}
-        present = {p: c for p, c in cells.items() if c is not None}
-        best = min(present, key=lambda p: present[p]["final_error_m"]["mean"])
-        ref = present["analytic"]["pushes"]["mean"]
-        out = [f"{task.replace('_', ' ')}, {labels[obs]}"]
-        for p in README_COLUMNS:
-            c = cells[p]
-            if c is None:
-                out.append("–")
-                continue
-            text = bold(m(c["final_error_m"]["mean"]), p == best)
-            pushes = c["pushes"]["mean"]
-            if p != "random" and pushes > 1.25 * ref:
-                text += f" ({pushes:.0f} pushes)"
-            out.append(text)
-        rows.append(out)
-    return (
-        f"`sensorless-push compare --episodes {last - first + 1}` "
-        f"(about {minutes(r.record(COMPARE)['wall_s'])}), seeds {first}-{last}, mean "
-        f"final error [m]; `{BEST}` from `sensorless-push evaluate --policy robust` on the same "
-        "seeds (compare does not run it; no random-start run), pushes where a policy needs over "
-        "1.25x the paper planner's ([docs/learned.md](docs/learned.md) has the full table, "
-        "lateral errors, pushes, success rates and 95 % intervals):\n\n"
-        + table(("task", *README_COLUMNS), rows)
-    )
-
-
 def _mean(r: Results, task: str, obs: str, policy: str, key: str = "final_error_m") -> float:
     c = _cell(r, task, obs, policy)
     assert c is not None, (task, obs, policy)
