@@ -18,15 +18,40 @@ from push_env.mechanics.quasistatic.grid import FrictionGrid, _ccw
 
 
 # --- Geometry of the disc contact ----------------------------------------------------------
+class Outline:
+    """A polygon's edges, prepared once for nearest-point queries (the contact of every
+    substep): plain floats, since a polygon has a handful of edges and numpy's per-call
+    overhead on arrays that small is most of the cost."""
+
+    __slots__ = ("_edges",)
+
+    def __init__(self, vertices: np.ndarray) -> None:
+        a = np.asarray(vertices, dtype=float)
+        e = np.roll(a, -1, axis=0) - a
+        ee = (e * e).sum(1)
+        self._edges = tuple(
+            zip(a[:, 0].tolist(), a[:, 1].tolist(), e[:, 0].tolist(), e[:, 1].tolist(),
+                ee.tolist(), strict=True)
+        )  # fmt: skip
+
+    def nearest(self, cx: float, cy: float) -> tuple[float, float, float]:
+        """The outline point nearest ``(cx, cy)`` (object frame) and its distance (the first
+        edge's point on a tie)."""
+        best = (0.0, 0.0, math.inf)
+        for ax, ay, ex, ey, ee in self._edges:
+            t = ((cx - ax) * ex + (cy - ay) * ey) / ee
+            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+            qx, qy = ax + t * ex, ay + t * ey
+            d = float(np.hypot(cx - qx, cy - qy))
+            if d < best[2]:
+                best = (qx, qy, d)
+        return best
+
+
 def contact_on_outline(vertices: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float]:
     """The outline point nearest ``centre`` (object frame) and its distance."""
-    a = vertices
-    e = np.roll(vertices, -1, axis=0) - a
-    t = np.clip(((centre - a) * e).sum(1) / (e * e).sum(1), 0.0, 1.0)
-    q = a + t[:, None] * e
-    d = np.hypot(*(centre - q).T)
-    k = int(np.argmin(d))
-    return q[k], float(d[k])
+    qx, qy, d = Outline(vertices).nearest(float(centre[0]), float(centre[1]))
+    return np.array([qx, qy]), d
 
 
 def sweep_to_contact(
@@ -99,12 +124,13 @@ def _stick_rate(cells: FrictionGrid, contact: np.ndarray, u: np.ndarray, w0: flo
     b = np.maximum(rpx * rpx + rpy * rpy, 1e-300)
     c2 = (u[0] * rpy - u[1] * rpx) ** 2  # (v_i x rho_perp_i)^2, the same for every w
     scale = float(weights @ np.sqrt(b))  # |dD/dw| as w -> +-inf
+    curv = c2 + _EPS_SPEED**2 * b  # the cells' numerators of dg/dw, the same for every w
 
     def g_and_dg(w: float) -> tuple[float, float]:
         dot = a + w * b
         s2 = (dot * dot + c2) / b + _EPS_SPEED**2  # |v_i|^2 as a sum of squares: no cancellation
         pw = weights / np.sqrt(s2)
-        return float(pw @ dot), float(pw @ ((c2 + _EPS_SPEED**2 * b) / s2))
+        return float(pw @ dot), float(pw @ (curv / s2))
 
     w = w0
     g, dg = g_and_dg(w)

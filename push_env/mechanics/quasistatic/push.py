@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike
 from push_env.constants import GRAVITY, OBJECT_MASS
 from push_env.mechanics.quasistatic._settings import _CONTACT_TOL, DEFAULT_GRID, DEFAULT_SUBSTEP
 from push_env.mechanics.quasistatic.contact import (
+    Outline,
     contact_on_outline,
     solve_contact,
     sweep_to_contact,
@@ -58,14 +59,14 @@ def _rot(theta: float) -> np.ndarray:
 
 def _advance(pose: np.ndarray, twist: np.ndarray, dist: float) -> np.ndarray:
     """Pose after moving with the body twist (per unit travel) over ``dist`` (SE(2) exp)."""
-    vx, vy, w = twist * dist
+    vx, vy, w = (float(k) * dist for k in twist)
     if abs(w) < 1e-12:
-        local = np.array([vx, vy])
+        lx, ly = vx, vy
     else:
         sw, cw = math.sin(w), math.cos(w)
-        local = np.array([sw * vx - (1 - cw) * vy, (1 - cw) * vx + sw * vy]) / w
-    xy = pose[:2] + _rot(pose[2]) @ local
-    return np.array([xy[0], xy[1], pose[2] + w])
+        lx, ly = (sw * vx - (1 - cw) * vy) / w, ((1 - cw) * vx + sw * vy) / w
+    x, y = _rot(pose[2]) @ (lx, ly)  # numpy's product (its rounding), not written out
+    return np.array([pose[0] + x, pose[1] + y, pose[2] + w])
 
 
 class _Pusher:
@@ -73,17 +74,32 @@ class _Pusher:
 
     def __init__(self, vertices, cells, radius, direction, contact_friction):
         self.v = vertices
+        self.outline = Outline(vertices)
         self.cells = cells
         self.radius = radius
         self.d = direction
         self.mu_c = contact_friction
+        self._last = None  # (pose, centre, result) of the latest contact query
 
     def contact(self, pose: np.ndarray, centre: np.ndarray):
+        last = self._last
+        if (
+            last is not None
+            and last[0][0] == pose[0]
+            and last[0][1] == pose[1]
+            and last[0][2] == pose[2]
+            and last[1][0] == centre[0]
+            and last[1][1] == centre[1]
+        ):  # the same state as the query before (the loop asks twice per substep)
+            return last[2]
         rot = _rot(pose[2])
-        local_c = rot.T @ (centre - pose[:2])
-        point, dist = contact_on_outline(self.v, local_c)
-        normal = (point - local_c) / dist
-        return point, normal, dist, rot
+        c, s = rot[0, 0], rot[1, 0]
+        dx, dy = centre[0] - pose[0], centre[1] - pose[1]
+        lx, ly = c * dx + s * dy, -s * dx + c * dy  # rot.T @ (centre - pose[:2])
+        qx, qy, dist = self.outline.nearest(lx, ly)
+        result = np.array([qx, qy]), np.array([(qx - lx) / dist, (qy - ly) / dist]), dist, rot
+        self._last = (pose.copy(), centre.copy(), result)
+        return result
 
     def project(self, pose: np.ndarray, centre: np.ndarray) -> np.ndarray:
         """Translate the object along the contact normal so the disc just touches it."""
