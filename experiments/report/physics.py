@@ -1,13 +1,30 @@
-"""docs/physics/README.md's generated part: the fidelity summary (from
-``docs/physics/fidelity.json``, written by ``benchmarks/fidelity.py``)."""
+"""docs/physics/README.md's generated parts: the fidelity summary (from
+``docs/physics/fidelity.json``, written by ``benchmarks/fidelity.py``) and issue 11's sim-to-sim
+transfer table and its reading, from ``transfer`` (``compare`` over both physics).
+
+Every planner and shipped agent runs the same tasks and seeds in the pymunk world (where the
+calibrated models were identified and the agents trained) and in the exact quasi-static world
+(``physics="quasistatic"``, :mod:`push_env.quasistatic_world`), which none of them has seen. A
+policy that only works in the simulator it was fitted to shows as a large ratio.
+"""
 
 from __future__ import annotations
 
 import json
+from typing import Any
 
-from experiments.report.tables import Results, table
+import numpy as np
+
+from experiments.report.manifest import HELD_OUT_SEED
+from experiments.report.tables import SUCCESS_M, Results, m, seeds_text, table
 
 FIDELITY = "docs/physics/fidelity.json"
+
+TRANSFER = "transfer"
+PHYSICS = ("pymunk", "quasistatic")
+#: quasistatic / pymunk median final error beyond which a policy counts as bound to pymunk
+#: (where it also succeeds in pymunk: a policy that fails in both has nothing to transfer)
+BOUND_RATIO = 2.0
 
 
 def fidelity_summary(r: Results) -> str:
@@ -29,4 +46,120 @@ def fidelity_summary(r: Results) -> str:
         f"{doc['grid']} x {doc['grid']} grid, `{doc['command']}` ({FIDELITY}; every case in "
         "[fidelity.md](fidelity.md)). Relative errors where the reference turns >= 1 deg and "
         "moves >= 5 mm sideways.\n\n" + table(head, out)
+    )
+
+
+# --- Sim-to-sim transfer -------------------------------------------------------------------
+def _final(row: dict[str, Any]) -> np.ndarray:
+    return np.asarray(row["per_episode"]["final_error_m"], dtype=float)
+
+
+def _median(row: dict[str, Any] | None) -> float | None:
+    return None if row is None else float(np.median(_final(row)))
+
+
+def _cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[str], dict[tuple, Any]]:
+    """Tasks and agents in the order of the run, and each (task, agent, physics) row."""
+    if not rows:
+        raise ValueError("the transfer result has no rows")
+    by = {(x["task"], x["agent"], x["physics"]): x for x in rows}
+    tasks = list(dict.fromkeys(x["task"] for x in rows))
+    agents = list(dict.fromkeys(x["agent"] for x in rows))
+    return tasks, agents, by
+
+
+def _world(row: dict[str, Any] | None) -> str:
+    if row is None:
+        return "–"
+    f = _final(row)
+    return f"{m(float(np.median(f)))} / {m(float(np.percentile(f, 90)))}"
+
+
+def _iqm(row: dict[str, Any] | None) -> str:
+    return "–" if row is None else m(row["iqm"]["final_error_m"]["point"])
+
+
+def _ratio(a: dict[str, Any] | None, b: dict[str, Any] | None) -> str:
+    x, y = _median(a), _median(b)
+    if x is None or y is None or x <= 0:
+        return "–"
+    return f"{y / x:.1f}x"
+
+
+def transfer_table(r: Results) -> str:
+    """Median / p90 and IQM final error [m] of every policy x task in each world, and the
+    ratio of the medians (quasistatic / pymunk): one row per policy and task."""
+    record = r.record(TRANSFER)
+    tasks, agents, by = _cells(r.output(TRANSFER)["rows"])
+    out = []
+    for agent in agents:
+        for task in tasks:
+            a, b = (by.get((task, agent, p)) for p in PHYSICS)
+            if a is None and b is None:
+                continue  # a learned agent runs only on the task it was trained for
+            out.append([f"`{agent}`", task, _world(a), _world(b), _iqm(a), _iqm(b), _ratio(a, b)])
+    head = (
+        "policy",
+        "task",
+        "pymunk median / p90",
+        "quasistatic median / p90",
+        "IQM pymunk",
+        "IQM quasistatic",
+        "ratio",
+    )
+    first = next(iter(by.values()))
+    kind = (
+        "the reporting seeds: none of them tuned anything"
+        if first["seeds"][0] >= HELD_OUT_SEED
+        else "the tuning seeds of the planners"
+    )
+    return (
+        f"Final error [m] over {first['episodes']} episodes per cell "
+        f"({seeds_text(*first['seeds'])}, {kind}), "
+        f"sensorless, `{record['command']}`. The calibrated models were identified and the "
+        "agents trained in the pymunk world only; ratio = quasistatic / pymunk median. A "
+        "learned agent runs only on the task it was trained for.\n\n" + table(head, out)
+    )
+
+
+def transfer_verdicts(rows: list[dict[str, Any]]) -> dict[str, list[tuple[str, str]]]:
+    """(policy, task) pairs sorted by what the transfer does to them: ``bound`` (succeeds in
+    pymunk, median within :data:`SUCCESS_M`, and its median grows more than
+    :data:`BOUND_RATIO` times in the quasi-static world), ``transfers`` (succeeds in pymunk and
+    does not grow that much), ``fails`` (median beyond :data:`SUCCESS_M` in pymunk already)."""
+    tasks, agents, by = _cells(rows)
+    out: dict[str, list[tuple[str, str]]] = {"bound": [], "transfers": [], "fails": []}
+    for agent in agents:
+        for task in tasks:
+            x, y = (_median(by.get((task, agent, p))) for p in PHYSICS)
+            if x is None or y is None:
+                continue
+            if x > SUCCESS_M:
+                out["fails"].append((agent, task))
+            elif y > BOUND_RATIO * x:
+                out["bound"].append((agent, task))
+            else:
+                out["transfers"].append((agent, task))
+    return out
+
+
+def _pairs(pairs: list[tuple[str, str]]) -> str:
+    if not pairs:
+        return "none"
+    by: dict[str, list[str]] = {}
+    for agent, task in pairs:
+        by.setdefault(agent, []).append(task)
+    return "; ".join(f"`{a}` ({', '.join(t)})" for a, t in by.items())
+
+
+def transfer_reading(r: Results) -> str:
+    """Which policies only work in the world their models were identified in (from the JSON)."""
+    v = transfer_verdicts(r.output(TRANSFER)["rows"])
+    return (
+        f"Bound to pymunk (median within {SUCCESS_M:g} m there, more than {BOUND_RATIO:g}x "
+        f"that in the quasi-static world): {_pairs(v['bound'])}.\n\n"
+        f"Transfers (median within {SUCCESS_M:g} m in pymunk, at most {BOUND_RATIO:g}x that "
+        f"in the quasi-static world): {_pairs(v['transfers'])}.\n\n"
+        f"Fails in pymunk already (median beyond {SUCCESS_M:g} m), nothing to transfer: "
+        f"{_pairs(v['fails'])}."
     )
