@@ -10,10 +10,13 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import yaml
 from stable_baselines3.common.callbacks import BaseCallback
 
 import push_env
+from agents.curves import REFERENCES  # noqa: F401  (the planners a model is compared with)
 from agents.policy import LearnedPolicy
+from agents.runs import BEST_META
 from agents.tasks import StartPoses
 
 EVAL_COLUMNS = (
@@ -32,14 +35,24 @@ EVAL_COLUMNS = (
 
 @dataclass(frozen=True)
 class EvalTask:
-    """One evaluation task: ``SensorlessPush-v0`` keywords and the believed start poses."""
+    """One evaluation task: the env's id and keywords (``SensorlessPush-v0``, or the training's
+    ``SensorlessPushPlanner-v0``) and the believed start poses."""
 
     name: str
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     start: StartPoses = StartPoses()
+    env_id: str = push_env.ENV_ID
 
     def make_env(self) -> gym.Env:
-        return gym.make(push_env.ENV_ID, **self.env_kwargs)
+        from agents.wrappers import register
+
+        register()
+        return gym.make(self.env_id, **self.env_kwargs)
+
+    @property
+    def wrapped(self) -> bool:
+        """Whether the env is the planner's information (then the reference is ``robust``)."""
+        return self.env_id != push_env.ENV_ID
 
     def options(self, env: gym.Env, seed: int) -> dict[str, Any] | None:
         return self.start.options(seed, env.unwrapped.task.path.start)
@@ -58,13 +71,34 @@ def evaluate_policy_on(
     return summarize(results)
 
 
+def reference(task: EvalTask, env: gym.Env, episodes: int, seed: int) -> tuple[str, dict]:
+    """(name, metrics) of the reference planner on ``task``'s seeded episodes: the paper's
+    planner, or ``robust`` on the unwrapped env when ``task`` is the planner's information."""
+    if not task.wrapped:
+        from baselines import SamplingPlanner
+
+        planner = SamplingPlanner.from_env(env, model="paper")
+        return "analytic", evaluate_policy_on(task, env, planner, episodes, seed)
+    from agents.wrappers import PLANNER_KEYS, planner_env_kwargs
+    from baselines import registry
+
+    kw = {k: v for k, v in task.env_kwargs.items() if k not in PLANNER_KEYS}
+    plain = gym.make(push_env.ENV_ID, **planner_env_kwargs(**kw))
+    try:
+        planner = registry.make("robust").build(plain.unwrapped.task)
+        return "robust", evaluate_policy_on(task, plain, planner, episodes, seed)
+    finally:
+        plain.close()
+
+
 class PlannerEvalCallback(BaseCallback):
     """Every ``eval_freq`` steps, run the model on each task's seeded episodes, beside the
-    analytic planner on the same seeds (run once).
+    analytic planner on the same seeds (run once; ``robust`` for a model that gets the planner's
+    information, on the unwrapped env of the same task).
 
     Logs ``eval/<task>/<metric>`` and the mean over tasks ``eval/<metric>`` to TensorBoard,
     appends rows to ``<out>/evaluations.csv`` and keeps the model with the lowest mean final
-    error as ``<out>/best_model.zip``.
+    error as ``<out>/best_model.zip`` (its timesteps and error in ``best_model.yml``).
     """
 
     def __init__(
@@ -100,23 +134,15 @@ class PlannerEvalCallback(BaseCallback):
     def _init_callback(self) -> None:
         self._envs = [t.make_env() for t in self.tasks]
         self._t0 = time.perf_counter()
-        self._next = (self.num_timesteps // self.eval_freq + 1) * self.eval_freq
-        if self.csv_path.exists():  # resumed run: keep the best so far
-            with open(self.csv_path) as f:
-                rows = [r for r in csv.DictReader(f) if r["policy"] == "learned"]
-            by_step: dict[str, list[float]] = {}
-            for r in rows:
-                by_step.setdefault(r["timesteps"], []).append(float(r["final_error_m"]))
-            if by_step:
-                self.best = min(float(np.mean(v)) for v in by_step.values())
+        self._next = (self.model.num_timesteps // self.eval_freq + 1) * self.eval_freq
+        meta = self.out / BEST_META
+        if meta.exists() and (self.out / "best_model.zip").exists():  # resumed: the best so far
+            self.best = float(yaml.safe_load(meta.read_text())["final_error_m"])
         if self.analytic:
-            from baselines import SamplingPlanner
-
             for task, env in zip(self.tasks, self._envs, strict=True):
-                planner = SamplingPlanner.from_env(env, model="paper")
-                s = evaluate_policy_on(task, env, planner, self.episodes, self.seed)
+                name, s = reference(task, env, self.episodes, self.seed)
                 self._reference[task.name] = s
-                self._write(task.name, "analytic", s)
+                self._write(task.name, name, s)
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:
@@ -150,11 +176,13 @@ class PlannerEvalCallback(BaseCallback):
                 for t in self.tasks
                 if t.name in self._reference
             ]
-            note = f" (analytic {np.mean(ref):.3f} m)" if ref else ""
+            note = f" (reference planner {np.mean(ref):.3f} m)" if ref else ""
             print(f"eval at {self.num_timesteps} steps: final error {mean:.3f} m{note}", flush=True)
         if mean < self.best:
             self.best = mean
             self.model.save(self.out / "best_model.zip")
+            with open(self.out / BEST_META, "w") as f:
+                yaml.safe_dump({"timesteps": int(self.num_timesteps), "final_error_m": mean}, f)
         return mean
 
     def _write(self, task: str, policy: str, s: dict[str, float]) -> None:
@@ -193,7 +221,7 @@ class RollingCheckpoint(BaseCallback):
 
     def _init_callback(self) -> None:
         self.dir.mkdir(parents=True, exist_ok=True)
-        self._next = (self.num_timesteps // self.save_freq + 1) * self.save_freq
+        self._next = (self.model.num_timesteps // self.save_freq + 1) * self.save_freq
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:

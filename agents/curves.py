@@ -13,14 +13,18 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+REFERENCES = ("analytic", "robust")  # agents.callbacks.REFERENCES (no torch here)
+
 
 def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:
-    """``{task: {"timesteps", "wall_s", "final_error_m", ..., "analytic_final_error_m"}}``."""
+    """``{task: {"timesteps", "wall_s", "final_error_m", ..., "analytic_final_error_m"}}``: the
+    model's rows, and the reference planner's final error (``analytic``, or ``robust`` for a
+    model with the planner's information) under ``analytic_final_error_m``."""
     rows: dict[str, list[dict[str, str]]] = defaultdict(list)
     analytic: dict[str, float] = {}
     with open(Path(run) / "evaluations.csv") as f:
         for r in csv.DictReader(f):
-            if r["policy"] == "analytic":
+            if r["policy"] in REFERENCES:
                 analytic[r["task"]] = float(r["final_error_m"])
             else:
                 rows[r["task"]].append(r)
@@ -52,7 +56,7 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
     count = {"belief": 0, "true": 0}
     for i, run in enumerate(runs):
         cfg = yaml.safe_load((Path(run) / "config.yml").read_text())
-        obs = cfg["task"]["observation"]
+        obs = cfg["task"]["observation"]  # the planner's information is a belief
         ax = panels[obs]
         style = styles[count[obs] % len(styles)]
         count[obs] += 1
@@ -67,7 +71,7 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
             if np.isfinite(ref):
                 ax.axhline(ref, ls=":", color=colour, lw=1.2)
     for obs, ax in panels.items():
-        ax.set_title(f"observation={obs}  (dotted: analytic planner, same seeds)")
+        ax.set_title(f"observation={obs}  (dotted: reference planner, same seeds)")
         ax.set_xlabel("training pushes (env steps)")
         ax.set_yscale("log")
         ax.grid(alpha=0.3)

@@ -102,6 +102,67 @@ class LearnedPolicy:
         return convert_action(action, self.model.action_space, self.action_space), state
 
 
+class PlannerInfoPolicy:
+    """A model trained on the planner's information (``SensorlessPushPlanner-v0``) as a policy
+    on the plain env of its task (made with ``robust``'s ``env_kwargs``), with SB3's ``predict``.
+
+    It computes the model's observation from the env's observations and its own actions with
+    :class:`agents.wrappers.PlannerInformation`, exactly as the training wrapper did; with
+    ``information="residual"`` (the hybrid ``robust+residual``) the model's action is a residual
+    on the planner's proposal (:func:`agents.wrappers.combine`). One env at a time (stateful).
+    """
+
+    def __init__(
+        self,
+        model: Any,
+        task: Task,
+        *,
+        information: str = "spread",
+        bounds: Any = None,
+        config: dict[str, Any] | None = None,
+    ) -> None:
+        from agents.wrappers import INFORMATION, PlannerInformation, ResidualBounds
+
+        if information not in INFORMATION:
+            raise ValueError(f"information must be one of {list(INFORMATION)}, got {information!r}")
+        self.model = model
+        self.residual = information == "residual"
+        self.bounds = bounds or ResidualBounds()
+        self.information = PlannerInformation(task, propose=self.residual)
+        self.action_space = task.action_space
+        self.config = config or {}
+        self._last: np.ndarray | None = None
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, Any]:
+        """SB3's ``predict`` for one observation (D,) or a batch of one (1, D)."""
+        from agents.wrappers import combine
+
+        obs = np.asarray(observation, dtype=np.float32)
+        batch = obs.ndim == 2
+        if batch:
+            if obs.shape[0] != 1:
+                raise ValueError(f"PlannerInfoPolicy serves one env at a time, got {obs.shape[0]}")
+            obs = obs[0]
+        start = self._last is None or (
+            episode_start is not None and bool(np.asarray(episode_start).reshape(-1)[0])
+        )
+        info = self.information
+        features = info.start(obs) if start else info.step(self._last, obs)
+        action, _ = self.model.predict(features, deterministic=deterministic)
+        action = np.asarray(action, dtype=np.float32).reshape(-1)
+        if self.residual:
+            assert info.proposal is not None
+            action = combine(info.proposal, action, self.bounds)
+        self._last = action
+        return (action[None] if batch else action), state
+
+
 def _contact_codec(space: gym.Space) -> ActionCodec:
     """The codec of ``space``'s contacts (the step does not matter: lengths are not converted)."""
     n = int(space.n) if isinstance(space, gym.spaces.Discrete) else None
@@ -125,18 +186,27 @@ def convert_action(action: np.ndarray, src: gym.Space, dst: gym.Space) -> np.nda
 
 
 def load_policy(
-    path: str | Path, env: Task | gym.Env | None = None, device: str = "cpu"
-) -> LearnedPolicy:
+    path: str | Path,
+    env: Task | gym.Env | None = None,
+    device: str = "cpu",
+    config: dict[str, Any] | None = None,
+) -> LearnedPolicy | PlannerInfoPolicy:
     """Load a trained model (run folder or zip) as a policy for a task (SB3's ``predict``).
 
     ``env`` is the :class:`push_env.tasks.Task` to run on, or an env (its
     ``unwrapped.task``). Warns when the task differs from the one the model was trained on in
     what the model cannot see (observation mode, path); raises if the task's shape is not
-    among a multi-shape model's shapes.
+    among a multi-shape model's shapes. ``config``: the run's config (default: found beside
+    the zip). A model trained on the planner's information needs the task (it is a
+    :class:`PlannerInfoPolicy`).
     """
-    model_zip, config = resolve(path)
+    model_zip, found = resolve(path)
+    config = found if config is None else config
     algo = config.get("algo") or guess_algo(model_zip)
     model = algo_class(algo).load(model_zip, device=device)
+    information = config.get("env_kwargs", {}).get("information")
+    if information is not None:
+        return _planner_info_policy(model_zip, model, env, information, config)
     shapes = tuple(config.get("tasks", {}).get("shapes", ("box",)))
     index = 0
     action_space = None
@@ -159,6 +229,30 @@ def load_policy(
     return LearnedPolicy(
         model, shapes=shapes, shape_index=index, action_space=action_space, config=config
     )
+
+
+def _planner_info_policy(
+    model_zip: Path, model: Any, env: Task | gym.Env | None, information: str, config: dict
+) -> PlannerInfoPolicy:
+    from agents.wrappers import residual_bounds_of
+
+    if env is None:
+        raise ValueError(f"{model_zip} was trained on the planner's information: give its task")
+    task = env if isinstance(env, Task) else env.unwrapped.task
+    policy = PlannerInfoPolicy(
+        model,
+        task,
+        information=information,
+        bounds=residual_bounds_of(config["env_kwargs"]),
+        config=config,
+    )
+    want = model.observation_space.shape[-1]
+    have = task.observation_space.shape[-1] + policy.information.size
+    if want != have:
+        raise ValueError(f"{model_zip}: the model observes {want} values, the env gives {have}")
+    shapes = tuple(config.get("tasks", {}).get("shapes", (task.shape,)))
+    _warn_mismatch(model_zip, config.get("task", {}), _task_dict(task), shapes)
+    return policy
 
 
 def _task_dict(task: Task) -> dict[str, Any]:

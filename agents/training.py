@@ -3,7 +3,7 @@
 Every run folder says how its model was made::
 
     <out>/model.zip          final (or interrupted) model
-    <out>/best_model.zip     lowest mean final error at a periodic evaluation
+    <out>/best_model.zip     lowest mean final error at a periodic evaluation (+ best_model.yml)
     <out>/config.yml         algorithm, task, hyperparameters, seed, versions, training stats
     <out>/args.yml           the parsed command-line arguments
     <out>/command.txt        the exact command line(s), one per (resumed) invocation
@@ -29,8 +29,10 @@ import gymnasium as gym
 import yaml
 
 import push_env
+from agents import runs
 from agents.models import ALGOS, algo_kwargs, check_algo, dump_yaml, load_hyperparams
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
+from agents.wrappers import register as wrappers_register
 from push_env.randomize import PRESETS, parse_randomize
 
 TASK_KEYS = ("shape", "path", "observation")
@@ -54,7 +56,32 @@ def build_parser() -> argparse.ArgumentParser:
         help="shape(s); several = a task distribution with a shape one-hot in the observation",
     )
     p.add_argument("--path", default="s_curve", help="s_curve, straight or arc")
-    p.add_argument("--observation", choices=["belief", "true"], default="belief")
+    p.add_argument(
+        "--observation",
+        choices=["belief", "true", runs.SPREAD],
+        default="belief",
+        help=f"{runs.SPREAD}: robust's calibrated belief, the spread of its particles and its "
+        "action space (contact and push length; agents.wrappers)",
+    )
+    p.add_argument(
+        "--residual",
+        choices=runs.RESIDUALS,
+        default=None,
+        help="train a bounded residual on the push this planner proposes (robust+residual); "
+        f"the observation is {runs.SPREAD} and the proposal",
+    )
+    p.add_argument(
+        "--residual-contact",
+        type=float,
+        default=0.05,
+        help="a residual of 1 moves the contact by this fraction of the perimeter",
+    )
+    p.add_argument(
+        "--residual-stroke",
+        type=float,
+        default=0.25,
+        help="a residual of 1 changes the stroke by this many steps",
+    )
     p.add_argument(
         "--randomize",
         default=None,
@@ -69,7 +96,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--start-theta", type=float, default=0.0, help="[deg] half-width of the random start angle"
     )
     p.add_argument("--out", default=None, help="run folder (default runs/<algo>_<shape>_<obs>)")
-    p.add_argument("--resume", default=None, help="run folder or checkpoint zip to continue")
+    p.add_argument(
+        "--resume",
+        nargs="?",
+        const=runs.AUTO,
+        default=None,
+        help="run folder or checkpoint zip to continue; without a value: --out, if it has a "
+        "checkpoint (else a fresh start), so --seeds 0,1,2 --resume continues every seed",
+    )
     p.add_argument("--hyperparams", default=None, help="rl-zoo style YAML (default: ours)")
     p.add_argument(
         "-params",
@@ -112,7 +146,14 @@ def randomize_option(value: str | None) -> dict[str, Any]:
 
 def check_args(args: argparse.Namespace) -> None:
     """ValueError naming a bad option before anything is written or trained: ``--randomize``
-    on every training shape as gym.make checks it (a CoM offset a shape's floor cannot carry)."""
+    on every training shape as gym.make checks it (a CoM offset a shape's floor cannot carry);
+    the planner's information (:func:`agents.runs.check_information`); ``--resume`` without a
+    value against the run's config (:func:`agents.runs.auto_resume`)."""
+    runs.check_information(args)
+    from agents.wrappers import ResidualBounds
+
+    ResidualBounds(args.residual_contact, args.residual_stroke)
+    runs.auto_resume(args)
     if args.resume and args.randomize is not None:
         raise ValueError("--randomize cannot change a resumed run (its config.yml has the world)")
     randomize = randomize_option(args.randomize)
@@ -129,7 +170,8 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
     if args.max_episode_steps is not None:
         env_kwargs["max_episode_steps"] = args.max_episode_steps
     task = {k: v for k, v in env_kwargs.items() if k != "max_episode_steps"}
-    task.update(path=args.path, observation=args.observation)
+    info = runs.information_of(args)
+    task.update(path=args.path, observation="belief" if info else args.observation)
     randomize = randomize_option(getattr(args, "randomize", None))
     if randomize:  # the training world (and the periodic evaluations' world)
         task["randomize"] = randomize
@@ -137,6 +179,17 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         task.setdefault("action_type", "discrete")
     multi = len(shapes) > 1 or start.active
     train_kwargs = {**task, "max_episode_steps": env_kwargs.get("max_episode_steps")}
+    env_id = TASKS_ENV_ID if multi else push_env.ENV_ID
+    if info:  # robust's belief model and action space, its information (agents.wrappers)
+        from agents.wrappers import PLANNER_ENV_ID
+
+        env_id = PLANNER_ENV_ID
+        train_kwargs.update(runs.planner_kwargs(args))
+    task_dict = push_env.PushTaskConfig(
+        shape=shapes[0], **task, **({"push_length_action": True} if info else {})
+    ).to_dict()
+    if info:
+        task_dict["belief_model"] = runs.belief_name(shapes[0])
     if multi:
         train_kwargs.update(shapes=shapes, start_xy=start.xy, start_theta=start.theta)
     else:
@@ -144,9 +197,9 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
     train_kwargs = {k: v for k, v in train_kwargs.items() if v is not None}
     return {
         "algo": args.algo,
-        "env_id": TASKS_ENV_ID if multi else push_env.ENV_ID,
+        "env_id": env_id,
         "env_kwargs": train_kwargs,
-        "task": push_env.PushTaskConfig(shape=shapes[0], **task).to_dict(),
+        "task": task_dict,
         "tasks": {"shapes": shapes, "start_xy": start.xy, "start_theta": start.theta},
         "hyperparams": hyperparams,
         "seed": args.seed,
@@ -176,6 +229,7 @@ def make_env(env_id: str, **kwargs: Any) -> gym.Env:
     if multiprocessing.parent_process() is not None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     register()
+    wrappers_register()
     return gym.make(env_id, **kwargs)
 
 
@@ -206,6 +260,9 @@ def eval_tasks(config: dict[str, Any]) -> list[Any]:
 
     t = config["tasks"]
     start = StartPoses(t["start_xy"], t["start_theta"])
+    if config["env_id"] != TASKS_ENV_ID and config["env_id"] != push_env.ENV_ID:  # wrapped
+        kw = {k: v for k, v in config["env_kwargs"].items() if k != "max_episode_steps"}
+        return [EvalTask(name=kw["shape"], env_kwargs=kw, env_id=config["env_id"])]
     task = {k: config["task"][k] for k in ("path", "observation", "action_type", "n_actions")}
     extra = {
         k: v
@@ -251,6 +308,13 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 def train(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> Path:
     """Parse ``argv``, train, save; returns the run folder. ``callbacks``: extra SB3 callbacks."""
     args = parse_args(argv)
+    if (
+        args.resume
+        and Path(args.resume).is_dir()
+        and runs.is_done(Path(args.resume), args.timesteps)
+    ):
+        print(f"{args.resume}: already trained to {args.timesteps or 'its'} timesteps")
+        return Path(args.resume)
     if argv is None:  # the process's own command line, exactly
         command = shlex.join(getattr(sys, "orig_argv", [sys.executable, *sys.argv]))
     else:
@@ -313,8 +377,11 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
         buffer = resume_zip.parent / "replay_buffer.pkl"
         if hasattr(model, "replay_buffer") and buffer.exists():
             model.load_replay_buffer(buffer)
-        print(f"resuming {resume_zip} at {model.num_timesteps} steps")
+        lost = runs.discard_after(out, model.num_timesteps)
+        note = f" ({lost} evaluation rows after it moved aside)" if lost else ""
+        print(f"resuming {resume_zip} at {model.num_timesteps} steps{note}")
     else:
+        runs.fresh_start(out)
         model = make_model(
             algo,
             venv,

@@ -2,8 +2,17 @@
 was made: algorithm, task, hyperparameters, command line, training time).
 
 Importing this module registers each shipped agent (``learned``, ``learned-true``,
-``learned-multi``, ``learned-multi-true``) and any ``model.zip`` path in
-:mod:`baselines.registry` (``extra="rl"``). Nothing here imports torch until a policy is built.
+``learned-multi``, ``learned-multi-true``; ``learned-spread`` and the hybrid
+``robust+residual`` once their zips ship) and any ``model.zip`` path in
+:mod:`baselines.registry` (``extra="rl"``); a name whose zip is absent is not registered, so
+it is not :func:`baselines.registry.installed`. Nothing here imports torch until a policy is
+built.
+
+An agent trained on the robust planner's information (:mod:`agents.wrappers`) runs on
+``robust``'s env (its calibrated belief and push-length action). An agent shipped from several
+training seeds (``python -m agents.ship RUN_DIR --seeds``) is the median seed's zip, and
+``<stem>_seed<S>.zip`` beside it for every seed: :func:`training_runs` names them all
+(``<name>@seed<S>``, resolved here), so the arena can pool every seed.
 """
 
 from __future__ import annotations
@@ -25,7 +34,10 @@ AGENTS: dict[str, tuple[str, dict[str, Any]]] = {
     "learned-true": ("learned_true", {"observation": "true"}),
     "learned-multi": ("learned_multi", {}),
     "learned-multi-true": ("learned_multi_true", {"observation": "true"}),
+    "learned-spread": ("learned_spread", {}),  # observation belief+spread, robust's actions
+    "robust+residual": ("robust_residual", {}),  # the hybrid: a residual on robust's push
 }
+SEED_TAG = "@seed"  # <name>@seed<S>: training seed S of a multi-seed shipped agent
 
 
 def model_path(name: str) -> Path:
@@ -56,25 +68,69 @@ def trained_for(name: str) -> tuple[tuple[str, ...], str]:
     return tuple(cfg["tasks"]["shapes"]), cfg["task"]["observation"]
 
 
-def _loader(path: str | Path) -> Callable[[Any], Any]:
+def _loader(path: str | Path, config: dict[str, Any] | None = None) -> Callable[[Any], Any]:
     """build(task) of a trained model at ``path`` (torch is imported when it is called)."""
 
     def build(task: Any) -> Any:
         from agents.policy import load_policy
 
-        return load_policy(path, task)
+        return load_policy(path, task, config=config)
 
     return build
+
+
+def _env_and_belief(name: str, env: dict[str, Any]) -> tuple[dict[str, Any], Any]:
+    """The env keywords and belief of shipped agent ``name``: robust's for an agent trained on
+    the planner's information."""
+    if config_of(name).get("env_kwargs", {}).get("information") is None:
+        return env, None
+    from agents.wrappers import PLANNER
+
+    planner = registry.make(PLANNER)
+    return {**planner.env, **env}, planner.belief
 
 
 def spec_of(name: str) -> registry.PolicySpec:
     """The registry entry of shipped agent ``name``."""
     stem, env = AGENTS[name]
+    env, belief = _env_and_belief(name, env)
     return registry.PolicySpec(
         name,
         f"shipped agent {stem}.zip (its training: {stem}.yml)",
         build=_loader(PRETRAINED_DIR / f"{stem}.zip"),
         env=env,
+        belief=belief,
+        extra="rl",
+    )
+
+
+def training_runs(name: str) -> list[tuple[int | None, str]]:
+    """(training seed, registry name) of every trained model of shipped agent ``name``: each
+    seed's ``<name>@seed<S>`` for a multi-seed agent, else the one model under ``name``."""
+    cfg = config_of(name)
+    if "seeds" not in cfg:
+        return [(cfg.get("seed"), name)]
+    return [(int(s["seed"]), f"{name}{SEED_TAG}{s['seed']}") for s in cfg["seeds"]]
+
+
+def resolve_seed(name: str) -> registry.PolicySpec | None:
+    """The registry entry of ``<agent>@seed<S>``, training seed S of a multi-seed shipped agent
+    (None for any other name)."""
+    agent, tag, seed = name.partition(SEED_TAG)
+    if not tag or agent not in available():
+        return None
+    cfg = config_of(agent)
+    entry = next((s for s in cfg.get("seeds", []) if str(s["seed"]) == seed), None)
+    if entry is None:
+        return None
+    stem, env = AGENTS[agent]
+    env, belief = _env_and_belief(agent, env)
+    return registry.PolicySpec(
+        name,
+        f"training seed {seed} of shipped agent {stem} ({entry['model']})",
+        build=_loader(PRETRAINED_DIR / entry["model"], {**cfg, "seed": int(seed)}),
+        env=env,
+        belief=belief,
         extra="rl",
     )
 
@@ -88,4 +144,5 @@ def resolve_path(name: str) -> registry.PolicySpec | None:
 
 for _name in available():
     registry.register(spec_of(_name), replace=True)
+registry.register_resolver(resolve_seed)
 registry.register_resolver(resolve_path)

@@ -1,0 +1,156 @@
+"""Run folders of ``train.py``: the planner-information options and resuming a killed run.
+
+- :func:`information_of`: what ``--observation belief+spread`` and ``--residual robust`` make
+  of a run (``SensorlessPushPlanner-v0``'s keywords, :mod:`agents.wrappers`).
+- ``--resume`` with no value resumes the ``--out`` folder if it holds a checkpoint and starts it
+  afresh otherwise (:func:`auto_resume`), so ``train.py --seeds 0,1,2 --out DIR --resume``
+  continues every seed's folder where it stopped, a killed one included.
+- A killed run has evaluation rows (and maybe a ``best_model.zip``) from steps after its last
+  checkpoint, which the resumed run will train again: :func:`discard_after` moves them aside
+  (``evaluations_discarded.csv``, ``best_model_discarded.zip``), so the learning curve is one
+  line of the models that continue.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+AUTO = "auto"  # ``--resume`` without a value: the --out folder, if it has a checkpoint
+SPREAD = "belief+spread"  # the --observation of the planner's belief and particle spread
+RESIDUALS = ("robust",)  # planners a residual can be added to
+BEST_META = "best_model.yml"  # timesteps and final error of the evaluation that saved it
+
+
+def information_of(args: argparse.Namespace) -> str | None:
+    """``"spread"``, ``"residual"`` or None (a plain SensorlessPush run)."""
+    if getattr(args, "residual", None):
+        return "residual"
+    return "spread" if args.observation == SPREAD else None
+
+
+def check_information(args: argparse.Namespace) -> None:
+    """ValueError naming an option the planner's information cannot train with."""
+    info = information_of(args)
+    if info is None:
+        return
+    what = "--residual" if info == "residual" else f"--observation {SPREAD}"
+    if info == "residual" and args.observation == "true":
+        raise ValueError("--residual is sensorless: --observation must be belief or belief+spread")
+    if args.algo == "dqn":
+        raise ValueError(f"{what} needs a continuous action (contact and push length): ppo or sac")
+    if len(args.shape) > 1 or args.start_xy > 0 or args.start_theta > 0:
+        raise ValueError(f"{what} trains on one shape from the task's start (no --start-xy/theta)")
+
+
+def planner_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """``SensorlessPushPlanner-v0`` keywords of a run (without the task's)."""
+    info = information_of(args)
+    out: dict[str, Any] = {"information": info}
+    if info == "residual":
+        out.update(residual_contact=args.residual_contact, residual_stroke=args.residual_stroke)
+    return out
+
+
+def belief_name(shape: str) -> str:
+    """The name of the belief model the planner's env believes with (the calibrated one)."""
+    from agents.wrappers import planner_env_kwargs
+
+    model = planner_env_kwargs(shape=shape)["belief_model"]
+    return str(getattr(model, "name", type(model).__name__))
+
+
+# ------------------------------------------------------------------------------ resuming
+def has_checkpoint(run: Path) -> bool:
+    """Whether ``run`` holds a model to resume (a checkpoint or model.zip) and its config."""
+    if not (run / "config.yml").exists():
+        return False
+    return (run / "model.zip").exists() or any((run / "checkpoints").glob("model_*_steps.zip"))
+
+
+def auto_resume(args: argparse.Namespace) -> None:
+    """``--resume`` (no value): ``args.resume`` becomes ``--out`` if it has a checkpoint, else
+    None (a fresh start). ValueError without ``--out`` or when an option given disagrees with
+    the run's config.yml (the resumed run keeps its own)."""
+    if args.resume != AUTO:
+        return
+    if not args.out:
+        raise ValueError("--resume without a value resumes --out: give --out")
+    run = Path(args.out)
+    if not has_checkpoint(run):
+        args.resume = None
+        return
+    config = yaml.safe_load((run / "config.yml").read_text())
+    if args.algo != config["algo"]:
+        raise ValueError(f"--algo {args.algo} differs from {run}'s {config['algo']!r}")
+    info = config.get("env_kwargs", {}).get("information")
+    if info != information_of(args):
+        raise ValueError(f"{run} was trained with information={info!r}: give the same options")
+    if args.randomize is not None:
+        from agents.training import randomize_option
+
+        if randomize_option(args.randomize) != config["task"].get("randomize", {}):
+            raise ValueError(f"--randomize {args.randomize} differs from {run}'s world")
+        args.randomize = None  # the run's config has it
+    args.resume = str(run)
+
+
+def is_done(run: Path, timesteps: int | None) -> bool:
+    """Whether ``run`` finished its training (to ``timesteps`` if given)."""
+    config = yaml.safe_load((run / "config.yml").read_text())
+    done = config.get("training", {}).get("num_timesteps")
+    sessions = config.get("training", {}).get("sessions", [])
+    target = timesteps if timesteps is not None else config["timesteps"]
+    return done is not None and done >= target and not (sessions and sessions[-1]["interrupted"])
+
+
+def steps_of(zip_path: Path) -> int:
+    """The timesteps of a saved model (the ``num_timesteps`` in its zip; no torch)."""
+    import json
+    import zipfile
+
+    with zipfile.ZipFile(zip_path) as z:
+        return int(json.loads(z.read("data"))["num_timesteps"])
+
+
+def discard_after(run: Path, steps: int) -> int:
+    """Move the evaluation rows of ``run`` after ``steps`` (and a best model saved after it)
+    aside; returns the number of rows moved."""
+    path = run / "evaluations.csv"
+    if not path.exists():
+        return 0
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    head, body = rows[0], rows[1:]
+    keep = [r for r in body if int(r[0]) <= steps]
+    lost = [r for r in body if int(r[0]) > steps]
+    if lost:
+        side = run / "evaluations_discarded.csv"
+        new = not side.exists()
+        with open(side, "a", newline="") as f:
+            w = csv.writer(f)
+            if new:
+                w.writerow(head)
+            w.writerows(lost)
+        with open(path, "w", newline="") as f:
+            csv.writer(f).writerows([head, *keep])
+    meta = run / BEST_META
+    if meta.exists() and int(yaml.safe_load(meta.read_text())["timesteps"]) > steps:
+        (run / "best_model.zip").replace(run / "best_model_discarded.zip")
+        meta.replace(run / "best_model_discarded.yml")
+    return len(lost)
+
+
+def fresh_start(run: Path) -> None:
+    """A fresh run in a folder with leftovers of one killed before its first checkpoint: their
+    evaluations and best model go aside."""
+    if (run / "evaluations.csv").exists():
+        discard_after(run, -1)
+        (run / "evaluations.csv").unlink()
+    for name in ("best_model.zip", BEST_META):
+        if (run / name).exists():
+            (run / name).replace(run / name.replace("best_model", "best_model_discarded"))
