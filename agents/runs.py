@@ -64,6 +64,36 @@ def belief_name(shape: str) -> str:
     return str(getattr(model, "name", type(model).__name__))
 
 
+def add_options(p: argparse.ArgumentParser) -> None:
+    """train.py's ``--observation`` and the hybrid's ``--residual`` options."""
+    p.add_argument(
+        "--observation",
+        choices=["belief", "true", SPREAD],
+        default="belief",
+        help=f"{SPREAD}: robust's calibrated belief, the spread of its particles and its "
+        "action space (contact and push length; agents.wrappers)",
+    )
+    p.add_argument(
+        "--residual",
+        choices=RESIDUALS,
+        default=None,
+        help="train a bounded residual on the push this planner proposes (robust+residual); "
+        f"the observation is {SPREAD} and the proposal",
+    )
+    p.add_argument(
+        "--residual-contact",
+        type=float,
+        default=0.05,
+        help="a residual of 1 moves the contact by this fraction of the perimeter",
+    )
+    p.add_argument(
+        "--residual-stroke",
+        type=float,
+        default=0.25,
+        help="a residual of 1 changes the stroke by this many steps",
+    )
+
+
 # ------------------------------------------------------------------------------ resuming
 def has_checkpoint(run: Path) -> bool:
     """Whether ``run`` holds a model to resume (a checkpoint or model.zip) and its config."""

@@ -56,32 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="shape(s); several = a task distribution with a shape one-hot in the observation",
     )
     p.add_argument("--path", default="s_curve", help="s_curve, straight or arc")
-    p.add_argument(
-        "--observation",
-        choices=["belief", "true", runs.SPREAD],
-        default="belief",
-        help=f"{runs.SPREAD}: robust's calibrated belief, the spread of its particles and its "
-        "action space (contact and push length; agents.wrappers)",
-    )
-    p.add_argument(
-        "--residual",
-        choices=runs.RESIDUALS,
-        default=None,
-        help="train a bounded residual on the push this planner proposes (robust+residual); "
-        f"the observation is {runs.SPREAD} and the proposal",
-    )
-    p.add_argument(
-        "--residual-contact",
-        type=float,
-        default=0.05,
-        help="a residual of 1 moves the contact by this fraction of the perimeter",
-    )
-    p.add_argument(
-        "--residual-stroke",
-        type=float,
-        default=0.25,
-        help="a residual of 1 changes the stroke by this many steps",
-    )
+    runs.add_options(p)  # --observation, --residual and its bounds
     p.add_argument(
         "--randomize",
         default=None,
