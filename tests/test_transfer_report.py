@@ -11,7 +11,11 @@ import pytest
 
 from experiments.report import physics
 
-COMMAND = "sensorless-push compare --physics pymunk,quasistatic --json"
+NAMES = ["transfer/default", "transfer/triangle"]  # one result per task, as in the manifest
+
+
+def _command(name: str) -> str:
+    return f"sensorless-push compare --tasks {name.split('/')[1]} --physics pymunk,quasistatic"
 
 
 def _row(task: str, agent: str, world: str, finals: list[float], seed: int = 1000) -> dict:
@@ -37,14 +41,17 @@ CELLS = {
 
 
 class _Results:
-    """The two methods of :class:`experiments.report.tables.Results` the renderer uses."""
+    """The two methods of :class:`experiments.report.tables.Results` the renderer uses: each
+    ``transfer/<task>`` result holds the rows of its task."""
 
     def __init__(self, rows: list[dict[str, Any]]) -> None:
         self.rows = rows
 
     def record(self, name: str) -> dict[str, Any]:
-        assert name == physics.TRANSFER
-        return {"command": COMMAND, "output": {"rows": self.rows}}
+        assert name in NAMES
+        task = name.split("/")[1]
+        rows = [r for r in self.rows if r["task"] == task]
+        return {"command": _command(name), "output": {"rows": rows}}
 
     def output(self, name: str) -> dict[str, Any]:
         return self.record(name)["output"]
@@ -64,7 +71,7 @@ def _table_rows(text: str) -> list[list[str]]:
 
 
 def test_one_row_per_policy_and_task_with_its_numbers() -> None:
-    text = physics.transfer_table(_Results(_rows()))
+    text = physics.transfer_table(_Results(_rows()), NAMES)
     rows = _table_rows(text)
     assert [(r[0], r[1]) for r in rows] == [(f"`{a}`", t) for a, t in CELLS]
     by = {(r[0].strip("`"), r[1]): r for r in rows}
@@ -73,13 +80,13 @@ def test_one_row_per_policy_and_task_with_its_numbers() -> None:
         assert row[2] == f"{np.median(a):.3f} / {np.percentile(a, 90):.3f}"
         assert row[3] == f"{np.median(b):.3f} / {np.percentile(b, 90):.3f}"
         assert row[6] == f"{np.median(b) / np.median(a):.1f}x"
-    assert COMMAND in text
+    assert all(f"- `{_command(n)}`" in text for n in NAMES)
     assert "seeds 1000-1004, the reporting seeds" in text
 
 
 def test_a_dropped_cell_shows_as_a_dash_not_a_missing_row() -> None:
     rows = [r for r in _rows() if not (r["agent"] == "robust" and r["physics"] == "quasistatic")]
-    table = _table_rows(physics.transfer_table(_Results(rows)))
+    table = _table_rows(physics.transfer_table(_Results(rows), NAMES))
     assert len(table) == len(CELLS)
     robust = [r for r in table if r[0] == "`robust`"]
     assert all(r[3] == "–" and r[6] == "–" for r in robust)
@@ -87,7 +94,7 @@ def test_a_dropped_cell_shows_as_a_dash_not_a_missing_row() -> None:
 
 def test_tuning_seeds_are_called_so() -> None:
     rows = [_row("default", "robust", w, [0.01, 0.02], seed=0) for w in physics.PHYSICS]
-    assert "the tuning seeds" in physics.transfer_table(_Results(rows))
+    assert "the tuning seeds" in physics.transfer_table(_Results(rows), NAMES)
 
 
 def test_verdicts_sort_bound_transferring_and_failing_policies() -> None:
@@ -95,10 +102,10 @@ def test_verdicts_sort_bound_transferring_and_failing_policies() -> None:
     assert v["bound"] == [("robust", "triangle")]
     assert v["transfers"] == [("robust", "default"), ("learned", "default")]
     assert v["fails"] == [("analytic", "default"), ("analytic", "triangle")]
-    reading = physics.transfer_reading(_Results(_rows()))
+    reading = physics.transfer_reading(_Results(_rows()), NAMES)
     assert "`robust` (triangle)" in reading and "`analytic` (default, triangle)" in reading
 
 
 def test_no_rows_is_a_clear_error() -> None:
     with pytest.raises(ValueError, match="no rows"):
-        physics.transfer_table(_Results([]))
+        physics.transfer_table(_Results([]), NAMES)

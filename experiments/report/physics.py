@@ -1,6 +1,7 @@
 """docs/physics/README.md's generated parts: the fidelity summary (from
 ``docs/physics/fidelity.json``, written by ``benchmarks/fidelity.py``) and issue 11's sim-to-sim
-transfer table and its reading, from ``transfer`` (``compare`` over both physics).
+transfer table and its reading, from the ``transfer/<task>`` results (``compare`` over both
+physics, one run per task).
 
 Every planner and shipped agent runs the same tasks and seeds in the pymunk world (where the
 calibrated models were identified and the agents trained) and in the exact quasi-static world
@@ -15,12 +16,13 @@ from typing import Any
 
 import numpy as np
 
+from experiments.report import manifest
 from experiments.report.manifest import HELD_OUT_SEED
 from experiments.report.tables import SUCCESS_M, Results, m, seeds_text, table
 
 FIDELITY = "docs/physics/fidelity.json"
 
-TRANSFER = "transfer"
+TRANSFER = "transfer/"  # prefix of the manifest's transfer results, one per task
 PHYSICS = ("pymunk", "quasistatic")
 #: quasistatic / pymunk median final error beyond which a policy counts as bound to pymunk
 #: (where it also succeeds in pymunk: a policy that fails in both has nothing to transfer)
@@ -86,11 +88,21 @@ def _ratio(a: dict[str, Any] | None, b: dict[str, Any] | None) -> str:
     return f"{y / x:.1f}x"
 
 
-def transfer_table(r: Results) -> str:
+def transfer_names() -> list[str]:
+    """The manifest's transfer results (``transfer/<task>``), in manifest order."""
+    return [n for n in manifest.names() if n.startswith(TRANSFER)]
+
+
+def _transfer_rows(r: Results, names: list[str]) -> list[dict[str, Any]]:
+    return [row for name in names for row in r.output(name)["rows"]]
+
+
+def transfer_table(r: Results, names: list[str] | None = None) -> str:
     """Median / p90 and IQM final error [m] of every policy x task in each world, and the
-    ratio of the medians (quasistatic / pymunk): one row per policy and task."""
-    record = r.record(TRANSFER)
-    tasks, agents, by = _cells(r.output(TRANSFER)["rows"])
+    ratio of the medians (quasistatic / pymunk): one row per policy and task. ``names``: the
+    results to read (default :func:`transfer_names`)."""
+    names = transfer_names() if names is None else names
+    tasks, agents, by = _cells(_transfer_rows(r, names))
     out = []
     for agent in agents:
         for task in tasks:
@@ -113,12 +125,13 @@ def transfer_table(r: Results) -> str:
         if first["seeds"][0] >= HELD_OUT_SEED
         else "the tuning seeds of the planners"
     )
+    commands = "\n".join(f"- `{r.record(name)['command']}`" for name in names)
     return (
         f"Final error [m] over {first['episodes']} episodes per cell "
-        f"({seeds_text(*first['seeds'])}, {kind}), "
-        f"sensorless, `{record['command']}`. The calibrated models were identified and the "
-        "agents trained in the pymunk world only; ratio = quasistatic / pymunk median. A "
-        "learned agent runs only on the task it was trained for.\n\n" + table(head, out)
+        f"({seeds_text(*first['seeds'])}, {kind}), sensorless. The calibrated models were "
+        "identified and the agents trained in the pymunk world only; ratio = quasistatic / "
+        "pymunk median. A learned agent runs only on the task it was trained for. One run per "
+        f"task:\n\n{commands}\n\n" + table(head, out)
     )
 
 
@@ -152,9 +165,10 @@ def _pairs(pairs: list[tuple[str, str]]) -> str:
     return "; ".join(f"`{a}` ({', '.join(t)})" for a, t in by.items())
 
 
-def transfer_reading(r: Results) -> str:
+def transfer_reading(r: Results, names: list[str] | None = None) -> str:
     """Which policies only work in the world their models were identified in (from the JSON)."""
-    v = transfer_verdicts(r.output(TRANSFER)["rows"])
+    names = transfer_names() if names is None else names
+    v = transfer_verdicts(_transfer_rows(r, names))
     return (
         f"Bound to pymunk (median within {SUCCESS_M:g} m there, more than {BOUND_RATIO:g}x "
         f"that in the quasi-static world): {_pairs(v['bound'])}.\n\n"
