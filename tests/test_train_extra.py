@@ -37,3 +37,24 @@ def test_train_help_works_without_rl_extra() -> None:
     proc = _train("--help")
     assert proc.returncode == 0, proc.stderr
     assert "--algo" in proc.stdout
+
+
+def test_planner_information_options_are_checked_in_one_line_without_torch(tmp_path: Path) -> None:
+    cases = {
+        ("--algo", "dqn", "--residual", "robust"): "needs a continuous action",
+        ("--observation", "belief+spread", "--shape", "box", "triangle"): "one shape",
+        ("--residual", "robust", "--observation", "true"): "--residual is sensorless",
+        ("--residual", "robust", "--residual-contact", "2"): "contact must be in [0, 1], got 2.0",
+        ("--resume", "--timesteps", "8"): "give --out",
+    }
+    for args, message in cases.items():
+        proc = (
+            _train(*args, "--out", str(tmp_path / "run"))
+            if "--resume" not in args
+            else (_train(*args))
+        )
+        assert proc.returncode == 2, (args, proc.stderr)
+        lines = proc.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("train.py: error: "), (args, lines)
+        assert message in lines[0], (args, lines)
+    assert not (tmp_path / "run").exists()
