@@ -140,6 +140,8 @@ def test_ship_seeds_ships_the_median_seed_and_names_every_seed(tmp_path, residua
     curve = _rows(residual_run)
     assert [r["policy"] for r in curve] == ["robust", "learned"]  # beside robust, same seeds
 
+    by_path = registry.make(str(residual_run))  # a run folder runs on robust's env too
+    assert by_path.env_kwargs()["push_length_action"] and by_path.belief is not None
     trials = _fake_seed_runs(tmp_path, residual_run, {0: 0.30, 1: 0.10, 2: 0.20})
     folder = tmp_path / "pretrained"
     folder.mkdir()

@@ -79,10 +79,13 @@ def _loader(path: str | Path, config: dict[str, Any] | None = None) -> Callable[
     return build
 
 
-def _env_and_belief(name: str, env: dict[str, Any]) -> tuple[dict[str, Any], Any]:
-    """The env keywords and belief of shipped agent ``name``: robust's for an agent trained on
-    the planner's information."""
-    if config_of(name).get("env_kwargs", {}).get("information") is None:
+def _env_and_belief(
+    name: str, env: dict[str, Any], config: dict[str, Any] | None = None
+) -> tuple[dict[str, Any], Any]:
+    """The env keywords and belief of shipped agent ``name`` (or of a run's ``config``):
+    robust's for an agent trained on the planner's information."""
+    config = config_of(name) if config is None else config
+    if config.get("env_kwargs", {}).get("information") is None:
         return env, None
     from agents.wrappers import PLANNER
 
@@ -139,7 +142,18 @@ def resolve_path(name: str) -> registry.PolicySpec | None:
     """A registry entry for a trained model's path (a run folder or a ``.zip``), or None."""
     if not (Path(name).exists() or name.endswith(".zip")):
         return None
-    return registry.PolicySpec(name, f"trained model {name}", build=_loader(name), extra="rl")
+    config: dict[str, Any] = {}
+    if Path(name).exists():
+        from agents.policy import resolve
+
+        try:
+            config = resolve(name)[1]
+        except FileNotFoundError:
+            pass  # load_policy says so when it is built
+    env, belief = _env_and_belief(name, {}, config)
+    return registry.PolicySpec(
+        name, f"trained model {name}", build=_loader(name), env=env, belief=belief, extra="rl"
+    )
 
 
 for _name in available():
