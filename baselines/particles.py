@@ -27,6 +27,7 @@ from baselines.sampling import decode_pose
 from push_env.mechanics.actions import ActionCodec, candidate_fractions
 from push_env.mechanics.frames import wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
+from push_env.mechanics.models.table import TabulatedModel
 from push_env.mechanics.paths import Path
 from push_env.tasks import Task
 
@@ -65,10 +66,23 @@ class ParticleSettings:
             raise ValueError(f"process_noise must be two values >= 0, got {pn!r}")
 
 
+def _stack(models: list[Any]) -> TabulatedModel | None:
+    """The models as one layered table when they are tables of one grid (else None)."""
+    if len(models) < 2 or not all(isinstance(m, TabulatedModel) for m in models):
+        return None
+    try:
+        return TabulatedModel.stack(models)
+    except ValueError:
+        return None
+
+
 class ParticlePlanner:
     """Plan pushes over a particle belief of the object's pose, through a push model.
 
-    ``model`` needs ``displacement(cx, cy, dx, dy, length) -> (N, 3)`` (the pose after a push
+    ``model`` is one model, or a sequence of models (the worlds of a physics prior,
+    :mod:`calibrate.variants`): particle ``i`` then lives in world ``i % len(model)``, so every
+    particle is a pose and a world, and a push is judged by its outcome across both. Each model
+    needs ``displacement(cx, cy, dx, dy, length) -> (N, 3)`` (the pose after a push
     in the object frame, for pusher lines in that frame); ``belief_model`` (default ``model``)
     is the env's own, with which the planner foresees when the env's belief ends the episode.
     The planner decodes the env's belief from each observation: that is where the env will
@@ -93,17 +107,26 @@ class ParticlePlanner:
         closed_loop: bool = False,
         belief_model: Any = None,
     ) -> None:
-        if not hasattr(model, "displacement"):
+        models = list(model) if isinstance(model, list | tuple) else [model]
+        if not models or not all(hasattr(m, "displacement") for m in models):
             raise ValueError(f"model must have a displacement method, got {model!r}")
         if belief_model is not None and not hasattr(belief_model, "predict"):
             raise ValueError(f"belief_model must have a predict method, got {belief_model!r}")
         if not (math.isfinite(step_size) and step_size > 0):
             raise ValueError(f"step_size must be positive, got {step_size!r}")
         self.settings = st = settings or ParticleSettings()
+        if len(models) > st.n_particles:
+            raise ValueError(
+                f"{len(models)} models need at least as many particles, got {st.n_particles}"
+            )
         self.polygon = polygon
         self.path = path
         self.model = model
-        self.belief_model = model if belief_model is None else belief_model
+        self.models = models
+        self._groups = [np.arange(k, st.n_particles, len(models)) for k in range(len(models))]
+        self._stacked = _stack(models)
+        self._layer = np.arange(st.n_particles) % len(models)  # each particle's world
+        self.belief_model = models[0] if belief_model is None else belief_model
         self.step_size = float(step_size)
         self.tolerance = float(tolerance)
         self.push_length_action = bool(push_length_action)
@@ -203,13 +226,24 @@ class ParticlePlanner:
         lx, ly = c * rx + s * ry, -s * rx + c * ry
         ldx, ldy = c * dwx[None] + s * dwy[None], -s * dwx[None] + c * dwy[None]
         shape = lx.shape
-        rel = self.model.displacement(
-            lx.ravel(),
-            ly.ravel(),
-            ldx.ravel(),
-            ldy.ravel(),
-            np.broadcast_to(lengths, shape).ravel(),
-        ).reshape(*shape, 3)
+        ls = np.broadcast_to(lengths, shape)
+        if len(self.models) == 1:
+            rel = (
+                self.models[0]
+                .displacement(lx.ravel(), ly.ravel(), ldx.ravel(), ldy.ravel(), ls.ravel())
+                .reshape(*shape, 3)
+            )
+        elif self._stacked is not None:  # one lookup in the stacked tables of the worlds
+            layer = np.broadcast_to(self._layer[:, None], shape).ravel()
+            rel = self._stacked.displacement(
+                lx.ravel(), ly.ravel(), ldx.ravel(), ldy.ravel(), ls.ravel(), layer=layer
+            ).reshape(*shape, 3)
+        else:  # each world's particles through that world's model
+            rel = np.empty((*shape, 3))
+            for m, g in zip(self.models, self._groups, strict=True):
+                rel[g] = m.displacement(
+                    lx[g].ravel(), ly[g].ravel(), ldx[g].ravel(), ldy[g].ravel(), ls[g].ravel()
+                ).reshape(len(g), shape[1], 3)
         out = np.empty_like(rel)
         out[..., 0] = parts[:, 0, None] + c * rel[..., 0] - s * rel[..., 1]
         out[..., 1] = parts[:, 1, None] + s * rel[..., 0] + c * rel[..., 1]

@@ -36,6 +36,7 @@ learned ones need the ``rl`` extra) without importing torch.
 | ``robust`` | particles, half-step target: the best sensorless planner | calibrated |
 | ``robust-point`` | ``robust`` with a point belief | calibrated |
 | ``robust-parametric`` | ``robust`` without the residual table | fitted disc table |
+| ``robust-prior`` | ``robust`` over a physics prior (:mod:`calibrate.variants`) | calibrated |
 | ``world-model`` | ``robust`` predicting with a cloned pymunk world | cloned world |
 """
 
@@ -48,6 +49,7 @@ from typing import Any
 
 from baselines.particles import ParticlePlanner, ParticleSettings
 from baselines.sampling import RandomPolicy, SamplingPlanner
+from calibrate.variants import PhysicsPrior
 from push_env.tasks import Task
 
 __all__ = [
@@ -187,19 +189,33 @@ def _sampling(name: str, description: str, model: Callable[[Task], Any]) -> Poli
     )
 
 
+def _prior_models(task: Task) -> Any:
+    """The models of the worlds of :data:`PRIOR` (the calibrated model plus each world's change)."""
+    from calibrate.task_models import TaskModels
+    from calibrate.variants import variant_models
+
+    return variant_models(TaskModels.of_task(task), PRIOR)
+
+
 def _particles(
-    name: str, description: str, model: Callable[[Task], Any], settings: ParticleSettings
+    name: str,
+    description: str,
+    model: Callable[[Task], Any],
+    settings: ParticleSettings,
+    belief: Callable[[Task], Any] | None = None,
 ) -> PolicySpec:
     return PolicySpec(
         name,
         description,
         build=lambda task: ParticlePlanner.from_task(task, model(task), settings),
         env={"push_length_action": True},  # the stroke of the final approach
-        belief=model,
+        belief=model if belief is None else belief,
     )
 
 
 ROBUST_SETTINGS = ParticleSettings()
+#: What the robust-prior planner is told of the physics it cannot measure: issue 12's ranges.
+PRIOR = PhysicsPrior()
 PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
 POINT_SETTINGS = ParticleSettings(n_particles=1)
 PARTICLES_POINT_SETTINGS = ParticleSettings(n_particles=1, lookahead_steps=1.0)
@@ -250,6 +266,13 @@ for _spec in (
         "ablation: robust with the fitted disc model only (no residual table)",
         _parametric_table,
         ROBUST_SETTINGS,
+    ),
+    _particles(
+        "robust-prior",
+        "robust with particles over a physics prior (CoM, contact and floor friction)",
+        _prior_models,
+        ROBUST_SETTINGS,
+        belief=_calibrated,
     ),
     _particles(
         "world-model",

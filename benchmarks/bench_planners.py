@@ -31,6 +31,7 @@ POLICIES = (
     "robust",
     "robust-point",
     "robust-parametric",
+    "robust-prior",
     "world-model",
 )
 TARGET_MS = 50.0

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -39,6 +39,10 @@ class TabulatedModel(_LineModel):
 
     Build it with :meth:`build` from any ``fn(ux, uy, dx, dy, stroke) -> (N, 3)``: the
     displacement when the disc, touching the outline with its centre at u, strokes on along d.
+
+    :meth:`stack` joins tables of one grid into one model with layers (several worlds' models
+    of one polygon): ``displacement(..., layer=k)`` reads layer ``k[i]`` for line ``i`` in one
+    vectorized lookup; lines off the table use the fallback of the first.
     """
 
     polygon: Polygon
@@ -51,6 +55,7 @@ class TabulatedModel(_LineModel):
     fallback: _LineModel | None = None
     pusher_radius: float = PUSHER_RADIUS
     approach_gap: float = APPROACH_GAP
+    layers: np.ndarray | None = None  # (K, nodes, angles, lengths, 3): stacked tables
     name: ClassVar[str] = "tabulated"
     _outline: _Outline = field(init=False, repr=False)
     _flat: np.ndarray = field(init=False, repr=False)
@@ -71,7 +76,35 @@ class TabulatedModel(_LineModel):
         object.__setattr__(self, "table", table)
         object.__setattr__(self, "touch", touch)
         object.__setattr__(self, "_outline", _Outline(self.polygon, self.pusher_radius))
-        object.__setattr__(self, "_flat", table.reshape(-1, 3))
+        flat = table.reshape(-1, 3)
+        if self.layers is not None:
+            layers = np.asarray(self.layers, dtype=float)
+            if layers.shape[1:] != table.shape:
+                raise ValueError(f"layers must have shape (K, *{table.shape}), got {layers.shape}")
+            object.__setattr__(self, "layers", layers)
+            flat = layers.reshape(-1, 3)
+        object.__setattr__(self, "_flat", flat)
+
+    @property
+    def n_layers(self) -> int:
+        """How many tables this model holds (1 unless made by :meth:`stack`)."""
+        return 1 if self.layers is None else len(self.layers)
+
+    @classmethod
+    def stack(cls, tables: list[TabulatedModel]) -> TabulatedModel:
+        """One model of the layers ``tables`` (same polygon and grid; ValueError otherwise)."""
+        first = tables[0]
+        for t in tables[1:]:
+            same = (
+                t.table.shape == first.table.shape
+                and t.edge_nodes == first.edge_nodes
+                and t.lengths == first.lengths
+                and t.max_angle == first.max_angle
+                and np.array_equal(t.touch, first.touch, equal_nan=True)
+            )
+            if not same:
+                raise ValueError("tables to stack must share one polygon and grid")
+        return replace(first, layers=np.stack([t.table for t in tables]))
 
     @classmethod
     def build(
@@ -186,11 +219,22 @@ class TabulatedModel(_LineModel):
         return edge, tk, fi[rows, k], psi
 
     def displacement(
-        self, cx: ArrayLike, cy: ArrayLike, dx: ArrayLike, dy: ArrayLike, length: ArrayLike
+        self,
+        cx: ArrayLike,
+        cy: ArrayLike,
+        dx: ArrayLike,
+        dy: ArrayLike,
+        length: ArrayLike,
+        layer: ArrayLike | None = None,
     ) -> np.ndarray:
-        """As :meth:`_LineModel.displacement`, with the first touch read from the table."""
+        """As :meth:`_LineModel.displacement`, with the first touch read from the table;
+        ``layer`` (N,) picks each line's table of a :meth:`stack` (default: the first)."""
         cx, cy, dx, dy, length = line_inputs(cx, cy, dx, dy, length)
         n = len(cx)
+        if layer is not None:
+            layer = np.broadcast_to(np.asarray(layer, dtype=np.intp), (n,))
+            if layer.size and (layer.min() < 0 or layer.max() >= self.n_layers):
+                raise ValueError(f"layer must be in [0, {self.n_layers}), got {layer!r}")
         edge, t_cross, fi, psi = self._locate(cx, cy, dx, dy)
         ok = edge >= 0
         rows = np.flatnonzero(ok)
@@ -241,6 +285,8 @@ class TabulatedModel(_LineModel):
             k0 = np.floor(li).astype(int)
             wl = li - k0
             base = (i0[keep] * na + j0[keep]) * nl + k0
+            if layer is not None:
+                base = base + layer[sel] * self.table[..., 0].size
             out = np.zeros((sel.size, 3))
             flat = self._flat
             for a, b, wgt in corners:

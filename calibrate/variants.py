@@ -1,0 +1,178 @@
+"""Push models of worlds the robot does not know: a prior over the physics it cannot measure.
+
+A sensorless robot cannot measure the object's centre of mass, the pusher-object friction or
+the floor friction; it can only be told a prior over them (:class:`PhysicsPrior`, issue 12).
+This module turns the prior into a few equally weighted worlds (:meth:`PhysicsPrior.variants`:
+a sunflower of centre-of-mass offsets over the disc, and low-discrepancy friction values) and
+gives each its push model (:func:`variant_models`), which the particle planner assigns to its
+particles (``baselines/particles.py``): each particle is a pose *and* a world.
+
+A variant's model is the task's calibrated model (identified in the nominal world) plus what
+the calibrated disc model (:class:`push_env.mechanics.models.disc.DiscPushModel`) says changes
+in the variant world:
+
+- **centre of mass** at ``o`` (object frame): the disc model of the polygon seen from its
+  centre of mass (the vertices shifted by ``-o``, the limit surface about the new centre),
+  its twist moved back to the centroid frame;
+- **contact friction** ``mu_c``: the fitted contact coefficient scaled by ``mu_c / mu``;
+- **floor friction** ``mu_f``: the fitted post-push slides scaled by ``mu / mu_f`` (the object
+  slides ``v^2 / (2 mu_f g)`` after the pusher stops; the quasi-static push itself does not
+  depend on a uniform floor coefficient).
+
+The change is tabulated on the residual grid (coarse; it is smooth) and added to the fine
+planning table of the calibrated model, so a variant predicts as fast as the calibrated model.
+Building one takes about a second (no world pushes: pure numpy); :func:`variant_models` caches
+them per task and prior in the process. ``tests/test_variants.py`` checks the variants against
+pushes in pymunk worlds with those parameters (``push_env.world.PushWorld(com_offset=...)``):
+that is the identification's held-out test.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from push_env.mechanics.geometry import Polygon
+from push_env.mechanics.models.disc import DiscPushModel, NoMotion
+from push_env.mechanics.models.table import TabulatedModel
+
+if TYPE_CHECKING:  # pymunk is imported only when a model is built
+    from calibrate.task_models import TaskModels
+
+__all__ = ["PhysicsPrior", "Variant", "variant_model", "variant_models"]
+
+GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # [rad] sunflower spiral (Vogel 1979)
+PLASTIC = 1.324717957244746  # the plastic number: R2 low-discrepancy sequence (Roberts 2018)
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One world of the prior: CoM offset [m] (object frame) and the two coefficients [-]."""
+
+    com_offset: tuple[float, float]
+    contact_friction: float
+    floor_friction: float
+
+
+@dataclass(frozen=True)
+class PhysicsPrior:
+    """What the robot is told about the physics it cannot measure (SI units).
+
+    Defaults: issue 12's magnitudes (``push_env.randomize.PRESETS``): the centre of mass
+    anywhere within ``com_offset`` of the centroid, each coefficient uniform in its range.
+    A range ``(v, v)`` (or ``com_offset = 0``) says the value is known. ``n_variants`` worlds
+    stand for the prior; the planner gives each its share of the particles.
+    """
+
+    com_offset: float = 0.03  # [m] radius of the disc of possible centres of mass
+    contact_friction: tuple[float, float] = (0.25, 0.45)  # [-] pusher-object coefficient
+    floor_friction: tuple[float, float] = (0.25, 0.45)  # [-] object-floor coefficient
+    n_variants: int = 16
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.com_offset) and self.com_offset >= 0):
+            raise ValueError(f"com_offset must be finite and >= 0, got {self.com_offset!r}")
+        for name in ("contact_friction", "floor_friction"):
+            v = getattr(self, name)
+            ok = (
+                len(v) == 2
+                and all(isinstance(x, int | float) and math.isfinite(x) for x in v)
+                and 0 < v[0] <= v[1]
+            )
+            if not ok:
+                raise ValueError(f"{name} must be a range (low, high), 0 < low <= high: {v!r}")
+        n = self.n_variants
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"n_variants must be a positive integer, got {n!r}")
+
+    def variants(self) -> list[Variant]:
+        """``n_variants`` equally weighted worlds: CoM offsets on a sunflower (equal areas of
+        the disc), the coefficients on an R2 sequence (stratified, uncorrelated with the CoM)."""
+        n = self.n_variants
+        k = np.arange(n)
+        r = self.com_offset * np.sqrt((k + 0.5) / n)
+        phi = k * GOLDEN_ANGLE
+        a1, a2 = 1.0 / PLASTIC, 1.0 / PLASTIC**2
+        u1, u2 = (0.5 + a1 * k) % 1.0, (0.5 + a2 * k) % 1.0
+        (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
+        return [
+            Variant(
+                (float(r[i] * math.cos(phi[i])), float(r[i] * math.sin(phi[i]))),
+                float(c0 + (c1 - c0) * u1[i]),
+                float(f0 + (f1 - f0) * u2[i]),
+            )
+            for i in range(n)
+        ]
+
+
+def _shift_twist(rel: np.ndarray, o: np.ndarray) -> np.ndarray:
+    """A displacement of the frame at ``o`` (object frame) as one of the object's frame."""
+    c, s = np.cos(rel[:, 2]), np.sin(rel[:, 2])
+    out = rel.copy()
+    out[:, 0] += o[0] - (c * o[0] - s * o[1])
+    out[:, 1] += o[1] - (s * o[0] + c * o[1])
+    return out
+
+
+def _variant_disc(models: TaskModels, v: Variant) -> DiscPushModel:
+    """The calibrated disc model in the variant's world, about its centre of mass."""
+    nominal = models.parametric
+    p = nominal.params
+    mu_c, mu_f = models.params.contact_friction, models.params.floor_friction
+    params = replace(
+        p,
+        contact_friction=p.contact_friction * v.contact_friction / mu_c,
+        slide=p.slide * mu_f / v.floor_friction,
+        slide_rotation=p.slide_rotation * mu_f / v.floor_friction,
+    )
+    o = np.asarray(v.com_offset, dtype=float)
+    shifted = Polygon(np.asarray(models.polygon.vertices) - o)
+    return replace(nominal, polygon=shifted, params=params)
+
+
+def _coarse(models: TaskModels, fn: Any) -> TabulatedModel:
+    return TabulatedModel.build(
+        models.polygon, fn, fallback=NoMotion(), **models.table_kwargs(fine=False)
+    )
+
+
+def variant_model(
+    models: TaskModels, v: Variant, nominal: TabulatedModel | None = None
+) -> TabulatedModel:
+    """The push model of world ``v``: the calibrated model plus the disc model's change.
+
+    ``nominal``: the nominal disc model on the residual grid, if already built (it is the same
+    for every variant of a task)."""
+    if nominal is None:
+        nominal = _coarse(models, models.parametric._after_touch)
+    disc = _variant_disc(models, v)
+    o = np.asarray(v.com_offset, dtype=float)
+
+    def moved(ux: np.ndarray, uy: np.ndarray, *a: np.ndarray) -> np.ndarray:
+        return _shift_twist(disc._after_touch(ux - o[0], uy - o[1], *a), o)
+
+    there = _coarse(models, moved)
+    delta = replace(there, table=there.table - nominal.table)
+    # the calibrated table's nodes hold the calibrated model: add the change read there
+    calibrated = models.calibrated
+    fine = TabulatedModel.build(
+        models.polygon, delta._after_touch, fallback=models.fallback, **models.table_kwargs(True)
+    )
+    return replace(fine, table=calibrated.table + fine.table)
+
+
+_CACHE: dict[tuple[int, PhysicsPrior], list[Any]] = {}
+
+
+def variant_models(models: TaskModels, prior: PhysicsPrior) -> list[TabulatedModel]:
+    """The models of ``prior.variants()`` for a task, built once per process (~1 s each)."""
+    key = (id(models), prior)
+    hit = _CACHE.get(key)
+    if hit is None or hit[0] is not models:
+        nominal = _coarse(models, models.parametric._after_touch)
+        hit = [models, [variant_model(models, v, nominal) for v in prior.variants()]]
+        _CACHE[key] = hit
+    return hit[1]

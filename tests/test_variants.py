@@ -1,0 +1,120 @@
+"""The physics prior's worlds (calibrate.variants) and the particle planner over them."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import push_env
+from baselines import registry
+from baselines.particles import ParticlePlanner
+from calibrate.pushes import random_lines
+from calibrate.task_models import TaskModels
+from calibrate.variants import PhysicsPrior, Variant, variant_model
+from push_env.mechanics.models.table import TabulatedModel
+from push_env.world import PushWorld
+
+
+@pytest.fixture(scope="module")
+def box():
+    env = gym.make(push_env.ENV_ID, **registry.make("robust").env_kwargs())
+    task = env.unwrapped.task
+    return task, TaskModels.of_task(task)
+
+
+def test_prior_validates_and_draws_its_ranges():
+    for bad in (
+        {"com_offset": -0.01},
+        {"contact_friction": (0.4, 0.3)},
+        {"floor_friction": (0.0, 0.3)},
+        {"n_variants": 0},
+        {"n_variants": 2.5},
+    ):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            PhysicsPrior(**bad)
+    prior = PhysicsPrior(com_offset=0.03, contact_friction=(0.2, 0.5), n_variants=40)
+    vs = prior.variants()
+    assert len(vs) == 40 and vs == prior.variants()  # deterministic
+    r = np.hypot(*np.array([v.com_offset for v in vs]).T)
+    assert r.max() <= 0.03 and r.min() < 0.01 < 0.025 < r.max()  # the disc, centre to rim
+    mu = np.array([v.contact_friction for v in vs])
+    assert 0.2 <= mu.min() < 0.25 and 0.45 < mu.max() <= 0.5
+    # equal areas: half the offsets within 1/sqrt(2) of the radius
+    assert abs(np.mean(r < 0.03 / np.sqrt(2)) - 0.5) <= 0.05
+    known = PhysicsPrior(com_offset=0.0, contact_friction=(0.35, 0.35), floor_friction=(0.3, 0.3))
+    assert {(v.com_offset, v.contact_friction, v.floor_friction) for v in known.variants()} == {
+        ((0.0, 0.0), 0.35, 0.3)
+    }
+
+
+def _world_pushes(task, variant: Variant, n: int) -> tuple[np.ndarray, ...]:
+    params = replace(
+        task.world_params,
+        contact_friction=variant.contact_friction,
+        floor_friction=variant.floor_friction,
+    )
+    c, d, length = random_lines(task.polygon, params.pusher_radius, n, seed=3, step_size=0.18)
+    world = PushWorld(task.polygon, params, com_offset=np.array(variant.com_offset))
+    back = params.pusher_radius + params.approach_gap
+    out = np.zeros((n, 3))
+    for i in range(n):
+        world.set_pose(np.zeros(3))
+        out[i] = world.push(c[i] - back * d[i], d[i], float(length[i])).pose_after
+    return c, d, length, out
+
+
+@pytest.mark.parametrize(
+    "variant",
+    [Variant((0.024, -0.014), 0.35, 0.35), Variant((-0.01, 0.02), 0.27, 0.42)],
+    ids=["com", "com+friction"],
+)
+def test_a_variant_predicts_its_own_world(box, variant):
+    """Held out: pushes in a pymunk world with the variant's physics (never used to build the
+    model) are predicted several times better by the variant's model than by the nominal one."""
+    task, models = box
+    c, d, length, truth = _world_pushes(task, variant, 30)
+    errors = {}
+    candidates = (("nominal", models.calibrated), ("variant", variant_model(models, variant)))
+    for name, model in candidates:
+        e = model.predict(np.zeros(3), c, d, length) - truth
+        errors[name] = (np.hypot(e[:, 0], e[:, 1]).mean(), np.abs(e[:, 2]).mean())
+    assert errors["nominal"][0] > 3e-3  # the physics matters: millimetres per push
+    assert errors["variant"][0] < errors["nominal"][0] / 3
+    assert errors["variant"][1] < errors["nominal"][1] / 3
+
+
+def test_stacked_tables_read_each_layer_exactly(box):
+    task, models = box
+    a = models.calibrated
+    b = variant_model(models, Variant((0.02, 0.0), 0.3, 0.4))
+    stacked = TabulatedModel.stack([a, b])
+    assert stacked.n_layers == 2
+    rng = np.random.default_rng(0)
+    c, d, length = random_lines(task.polygon, task.pusher_radius, 50, seed=1, step_size=0.18)
+    layer = rng.integers(0, 2, size=50)
+    got = stacked.displacement(c[:, 0], c[:, 1], d[:, 0], d[:, 1], length, layer=layer)
+    for k, m in enumerate((a, b)):
+        want = m.displacement(c[:, 0], c[:, 1], d[:, 0], d[:, 1], length)
+        np.testing.assert_array_equal(got[layer == k], want[layer == k])
+    with pytest.raises(ValueError, match="layer"):
+        stacked.displacement(c[:, 0], c[:, 1], d[:, 0], d[:, 1], length, layer=2)
+
+
+def test_planner_over_copies_of_one_model_plans_as_with_the_model(box):
+    """Worlds that are all the nominal one change nothing (the grouping is only bookkeeping)."""
+    task, models = box
+    st = registry.ROBUST_SETTINGS
+    one = ParticlePlanner.from_task(task, models.calibrated, st)
+    many = ParticlePlanner.from_task(task, [models.calibrated] * 4, st)
+    env = gym.make(push_env.ENV_ID, **registry.make("robust").env_kwargs())
+    obs, _ = env.reset(seed=0)
+    for k in range(3):
+        a1, _ = one.predict(obs, episode_start=np.array([k == 0]))
+        a2, _ = many.predict(obs, episode_start=np.array([k == 0]))
+        np.testing.assert_array_equal(a1, a2)
+        obs = env.step(a1)[0]
+    with pytest.raises(ValueError, match="particles"):
+        ParticlePlanner.from_task(task, [models.calibrated] * 65, st)
