@@ -13,6 +13,12 @@ seed by its evaluation score (the mean final error of the periodic evaluation th
 model had: the best one for ``best_model.zip``, the last for ``model.zip``; the lower middle of an
 even count), not the best. The ``.yml`` records every seed's score and compute (training pushes,
 wall time) under ``seeds``, and their sums under ``compute``.
+
+    python -m agents.ship RUN_OR_TRIALS_DIR [--seeds] --logs agents/logs/NAME
+
+copies a run's (or every seed's) logs without the models or checkpoints: ``config.yml``,
+``args.yml``, ``command.txt``, the evaluations and the ``best_model.yml``; with ``--seeds`` also
+``trials.json`` / ``trials.csv``: what is committed of runs still in training.
 """
 
 from __future__ import annotations
@@ -76,6 +82,30 @@ def ship_seeds(
     shutil.copyfile(runs[median].parent / model, dst)
     _write(dst, name, model, cfg, note=f"the median of {len(seeds)} training seeds")
     return dst
+
+
+LOG_FILES = ("config.yml", "args.yml", "command.txt", "evaluations.csv",
+             "evaluations_discarded.csv", "best_model.yml")  # fmt: skip
+
+
+def copy_logs(run: str | Path, dst: str | Path, seeds: bool = False) -> list[Path]:
+    """Copy the logs of ``run`` (with ``seeds``: of its trials table and every ``seed<S>/``) to
+    ``dst``; returns the files written."""
+    run, dst = Path(run), Path(dst)
+    pairs = [(run / f, dst / f) for f in ("trials.json", "trials.csv")] if seeds else []
+    folders = sorted(run.glob("seed*/")) if seeds else [run]
+    if not any((f / "config.yml").exists() for f in folders):
+        raise FileNotFoundError(f"no run in {run}" + (" (seed<S>/)" if seeds else ""))
+    for f in folders:
+        out = dst / f.name if seeds else dst
+        pairs += [(f / name, out / name) for name in LOG_FILES]
+    written = []
+    for src, target in pairs:
+        if src.exists():
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, target)
+            written.append(target)
+    return written
 
 
 def _stem(name: str) -> str:
@@ -171,7 +201,8 @@ def _relative(command: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m agents.ship", description=__doc__)
     p.add_argument("run")
-    p.add_argument("--name", required=True, choices=sorted(AGENTS))
+    p.add_argument("--name", choices=sorted(AGENTS), help="the agent to ship it as")
+    p.add_argument("--logs", default=None, metavar="DIR", help="copy the logs there instead")
     p.add_argument("--model", default="best_model.zip")
     p.add_argument(
         "--seeds",
@@ -179,7 +210,13 @@ def main(argv: list[str] | None = None) -> int:
         help="RUN is a folder of seed<S>/ runs: ship the median seed and every seed beside it",
     )
     args = p.parse_args(argv)
+    if (args.name is None) == (args.logs is None):
+        p.error("give --name (ship) or --logs (copy the logs)")
     try:
+        if args.logs:
+            for path in copy_logs(args.run, args.logs, args.seeds):
+                print(path)
+            return 0
         dst = (ship_seeds if args.seeds else ship)(args.run, args.name, args.model)
     except (ValueError, FileNotFoundError) as exc:
         print(f"agents.ship: error: {exc}", file=sys.stderr)

@@ -159,6 +159,12 @@ def test_ship_seeds_ships_the_median_seed_and_names_every_seed(tmp_path, residua
         trials / "seed2" / "best_model.zip"
     ).read_bytes()
 
+    logs = ship.copy_logs(trials, tmp_path / "logs", seeds=True)  # what is committed of runs
+    assert {p.relative_to(tmp_path / "logs").as_posix() for p in logs} >= {
+        f"seed{s}/{f}" for s in (0, 1, 2) for f in ("config.yml", "evaluations.csv", "command.txt")
+    }
+    assert not list((tmp_path / "logs").rglob("*.zip"))
+
     monkeypatch.setattr(pretrained, "PRETRAINED_DIR", folder)
     pretrained.config_of.cache_clear()
     try:
