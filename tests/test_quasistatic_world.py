@@ -93,3 +93,31 @@ def test_bad_physics_and_unicycle_are_refused():
         gym.make(push_env.ENV_ID, physics="bullet")
     with pytest.raises(ValueError, match="unicycle"):
         gym.make(push_env.ENV_ID, physics="quasistatic", transit="unicycle")
+
+
+def _nearest_vectorized(vertices: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float]:
+    """The outline's nearest point as the reference computed it before the per-push Outline
+    (every edge at once, the first edge on a tie)."""
+    a = vertices
+    e = np.roll(vertices, -1, axis=0) - a
+    t = np.clip(((centre - a) * e).sum(1) / (e * e).sum(1), 0.0, 1.0)
+    q = a + t[:, None] * e
+    d = np.hypot(*(centre - q).T)
+    k = int(np.argmin(d))
+    return q[k], float(d[k])
+
+
+@pytest.mark.parametrize("shape", ["box", "triangle", "z_shape"])
+def test_the_prepared_outline_finds_the_same_contact_bit_for_bit(shape: str) -> None:
+    """The quasi-static world's speed-up (edges prepared once per push) must not move a
+    contact by one bit: a concave corner of the Z is a tie between two edges, and a last-bit
+    change there picks the other edge (measured: 2 cm off after one push)."""
+    from push_env.mechanics.quasistatic import contact_on_outline
+
+    v = make_shape(shape).vertices
+    rng = np.random.default_rng(0)
+    centres = np.concatenate([rng.uniform(-0.8, 0.8, (500, 2)), v, 0.5 * (v + np.roll(v, 1, 0))])
+    for c in centres:
+        point, dist = contact_on_outline(v, c)
+        ref_point, ref_dist = _nearest_vectorized(v, c)
+        assert dist == ref_dist and np.array_equal(point, ref_point), c
