@@ -40,8 +40,8 @@ def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:
 
 def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | None = None) -> Path:
     """Final error of each run's periodic evaluation against training steps, one panel per
-    observation mode: colour = task (shape), line style = run; dotted = analytic planner on
-    the same seeds."""
+    observation mode present: colour = task (shape), line style = run; dotted = the reference
+    planner on the same seeds (``analytic``, or ``robust`` for the planner's information)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -49,13 +49,15 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), sharey=True)
-    panels = {"belief": axes[0], "true": axes[1]}
+    configs = [yaml.safe_load((Path(run) / "config.yml").read_text()) for run in runs]
+    seen = list(dict.fromkeys(c["task"]["observation"] for c in configs))
+    fig, axes = plt.subplots(1, len(seen), figsize=(6.5 * len(seen), 4.6), sharey=True)
+    panels = dict(zip(seen, np.atleast_1d(axes), strict=True))
+    worlds = {c["task"]["observation"]: c["task"].get("randomize") for c in configs}
     colours = {"box": "C0", "triangle": "C1", "z_shape": "C2"}
     styles = ["-", "--", "-.", (0, (5, 1, 1, 1))]
     count = {"belief": 0, "true": 0}
-    for i, run in enumerate(runs):
-        cfg = yaml.safe_load((Path(run) / "config.yml").read_text())
+    for i, (run, cfg) in enumerate(zip(runs, configs, strict=True)):
         obs = cfg["task"]["observation"]  # the planner's information is a belief
         ax = panels[obs]
         style = styles[count[obs] % len(styles)]
@@ -71,13 +73,15 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
             if np.isfinite(ref):
                 ax.axhline(ref, ls=":", color=colour, lw=1.2)
     for obs, ax in panels.items():
-        ax.set_title(f"observation={obs}  (dotted: reference planner, same seeds)")
+        world = "randomized world" if worlds[obs] else "nominal world"
+        ax.set_title(f"observation={obs}, {world}\n(dotted: reference planner, same seeds)")
+        ax.set_xlim(left=0)
         ax.set_xlabel("training pushes (env steps)")
         ax.set_yscale("log")
         ax.grid(alpha=0.3)
         if ax.lines:
             ax.legend(fontsize=7)
-    axes[0].set_ylabel("final error [m], mean of the periodic evaluation")
+    np.atleast_1d(axes)[0].set_ylabel("final error [m], mean of the periodic evaluation")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)

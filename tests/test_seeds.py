@@ -140,6 +140,12 @@ def test_ship_seeds_ships_the_median_seed_and_names_every_seed(tmp_path, residua
     curve = _rows(residual_run)
     assert [r["policy"] for r in curve] == ["robust", "learned"]  # beside robust, same seeds
 
+    from agents.curves import plot_curves, read_curve
+
+    c = read_curve(residual_run)["box"]  # the learned rows, robust as the reference
+    assert list(c["timesteps"]) == [64.0]
+    assert float(c["analytic_final_error_m"]) == float(curve[0]["final_error_m"])
+    assert plot_curves([residual_run], tmp_path / "curve.png").stat().st_size > 0
     by_path = registry.make(str(residual_run))  # a run folder runs on robust's env too
     assert by_path.env_kwargs()["push_length_action"] and by_path.belief is not None
     trials = _fake_seed_runs(tmp_path, residual_run, {0: 0.30, 1: 0.10, 2: 0.20})
