@@ -34,6 +34,7 @@ def _row(task: str, agent: str, world: str, finals: list[float], seed: int = 100
 CELLS = {
     ("robust", "default"): ([0.01, 0.02, 0.03, 0.04, 0.05], [0.01, 0.02, 0.03, 0.04, 0.06]),
     ("robust", "triangle"): ([0.02] * 5, [0.5] * 5),
+    ("particles", "default"): ([0.01] * 5, [0.03] * 5),
     ("analytic", "default"): ([0.6] * 5, [0.9] * 5),
     ("analytic", "triangle"): ([0.7] * 5, [0.1] * 5),
     ("learned", "default"): ([0.04] * 5, [0.05] * 5),
@@ -97,9 +98,10 @@ def test_tuning_seeds_are_called_so() -> None:
     assert "the tuning seeds" in physics.transfer_table(_Results(rows), NAMES)
 
 
-def test_verdicts_sort_bound_transferring_and_failing_policies() -> None:
+def test_verdicts_sort_bound_degraded_transferring_and_failing_policies() -> None:
     v = physics.transfer_verdicts(_rows())
     assert v["bound"] == [("robust", "triangle")]
+    assert v["degrades"] == [("particles", "default")]
     assert v["transfers"] == [("robust", "default"), ("learned", "default")]
     assert v["fails"] == [("analytic", "default"), ("analytic", "triangle")]
     reading = physics.transfer_reading(_Results(_rows()), NAMES)

@@ -24,8 +24,8 @@ FIDELITY = "docs/physics/fidelity.json"
 
 TRANSFER = "transfer/"  # prefix of the manifest's transfer results, one per task
 PHYSICS = ("pymunk", "quasistatic")
-#: quasistatic / pymunk median final error beyond which a policy counts as bound to pymunk
-#: (where it also succeeds in pymunk: a policy that fails in both has nothing to transfer)
+#: quasistatic / pymunk median final error beyond which a policy that succeeds in both worlds
+#: counts as degraded by the transfer
 BOUND_RATIO = 2.0
 
 
@@ -136,23 +136,32 @@ def transfer_table(r: Results, names: list[str] | None = None) -> str:
 
 
 def transfer_verdicts(rows: list[dict[str, Any]]) -> dict[str, list[tuple[str, str]]]:
-    """(policy, task) pairs sorted by what the transfer does to them: ``bound`` (succeeds in
-    pymunk, median within :data:`SUCCESS_M`, and its median grows more than
-    :data:`BOUND_RATIO` times in the quasi-static world), ``transfers`` (succeeds in pymunk and
-    does not grow that much), ``fails`` (median beyond :data:`SUCCESS_M` in pymunk already)."""
+    """(policy, task) pairs sorted by what the quasi-static world does to their median final
+    error: ``bound`` (within :data:`SUCCESS_M` in pymunk, beyond it in the quasi-static world:
+    it only works where its models were identified), ``degrades`` (within it in both, but more
+    than :data:`BOUND_RATIO` times larger), ``transfers`` (within it in both, at most that),
+    ``fails`` (beyond :data:`SUCCESS_M` in pymunk already: nothing to transfer)."""
     tasks, agents, by = _cells(rows)
-    out: dict[str, list[tuple[str, str]]] = {"bound": [], "transfers": [], "fails": []}
+    out: dict[str, list[tuple[str, str]]] = {
+        "bound": [],
+        "degrades": [],
+        "transfers": [],
+        "fails": [],
+    }
     for agent in agents:
         for task in tasks:
             x, y = (_median(by.get((task, agent, p))) for p in PHYSICS)
             if x is None or y is None:
                 continue
             if x > SUCCESS_M:
-                out["fails"].append((agent, task))
+                verdict = "fails"
+            elif y > SUCCESS_M:
+                verdict = "bound"
             elif y > BOUND_RATIO * x:
-                out["bound"].append((agent, task))
+                verdict = "degrades"
             else:
-                out["transfers"].append((agent, task))
+                verdict = "transfers"
+            out[verdict].append((agent, task))
     return out
 
 
@@ -169,11 +178,12 @@ def transfer_reading(r: Results, names: list[str] | None = None) -> str:
     """Which policies only work in the world their models were identified in (from the JSON)."""
     names = transfer_names() if names is None else names
     v = transfer_verdicts(_transfer_rows(r, names))
+    ok = f"{SUCCESS_M:g} m"
     return (
-        f"Bound to pymunk (median within {SUCCESS_M:g} m there, more than {BOUND_RATIO:g}x "
-        f"that in the quasi-static world): {_pairs(v['bound'])}.\n\n"
-        f"Transfers (median within {SUCCESS_M:g} m in pymunk, at most {BOUND_RATIO:g}x that "
-        f"in the quasi-static world): {_pairs(v['transfers'])}.\n\n"
-        f"Fails in pymunk already (median beyond {SUCCESS_M:g} m), nothing to transfer: "
-        f"{_pairs(v['fails'])}."
+        f"Only in pymunk (median within {ok} there, beyond it in the quasi-static world): "
+        f"{_pairs(v['bound'])}.\n\n"
+        f"Within {ok} in both worlds, but more than {BOUND_RATIO:g}x the pymunk median in the "
+        f"quasi-static one: {_pairs(v['degrades'])}.\n\n"
+        f"Within {ok} in both worlds, at most {BOUND_RATIO:g}x: {_pairs(v['transfers'])}.\n\n"
+        f"Beyond {ok} in pymunk already, nothing to transfer: {_pairs(v['fails'])}."
     )
