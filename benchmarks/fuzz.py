@@ -50,7 +50,8 @@ def main(argv: list[str] | None = None) -> int:
             total.exceptions += rep.exceptions
             total.non_finite += rep.non_finite
             total.outside_space += rep.outside_space
-            total.max_overlap = max(total.max_overlap, rep.max_overlap)
+            if rep.max_overlap > total.max_overlap:
+                total.max_overlap, total.deepest = rep.max_overlap, rep.deepest
             bar.update(rep.pushes)
     total.wall_s = time.perf_counter() - t0
     for exc in total.exceptions[:5]:
@@ -70,6 +71,7 @@ def main(argv: list[str] | None = None) -> int:
             "pushes_per_s": total.pushes_per_s,
             "workers": args.workers,
             "seed": args.seed,
+            "deepest": total.deepest,
         }
         with open(args.json, "w") as fh:
             json.dump(figures, fh, indent=1)

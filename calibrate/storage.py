@@ -34,7 +34,9 @@ CACHE_FOLDER = "sensorless-push"  # the cache's name under $XDG_CACHE_HOME or ~/
 PARAMS_FILE = "calibration.json"  # fitted parameters, one entry per world key
 # bump when PushWorld.push or the residual table layout changes: every cached table and
 # cached parameter entry of an older version is then ignored (and rebuilt)
-CALIBRATION_VERSION = "4"  # 4: the Coulomb floor is the default world (issue 11)
+# 4: the Coulomb floor is the default world (issue 11); 5: the pusher holds on after a late
+# contact (constants.PUSHER_RELAX_DEPTH, issue 10)
+CALIBRATION_VERSION = "5"
 # the world parameters a calibration key names (the others enter the world digest only)
 KEY_FIELDS = ("floor_friction", "contact_friction", "mass", "pusher_radius", "push_speed")
 _PARAM_FIELDS = tuple(f.name for f in fields(CalibrationParams))

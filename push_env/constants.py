@@ -47,8 +47,15 @@ COLLISION_SLOP = 1e-4
 # before it reverses). The contact solver then resolves the last substeps' overlap (up to
 # push_speed * dt = 3.3 mm at 60 Hz): over 1,800 fuzz pushes (benchmarks/fuzz.py's options), with
 # the 0.1 mm slop, the pusher ends a push at most 0.78 mm inside the object, 3.3 mm with no stop;
-# benchmarks/fuzz.py --pushes 100000 still finds one 2.1 mm deep (issue 10's 1 mm bound: open)
+# benchmarks/fuzz.py --pushes 100000 still found one 2.1 mm deep: a concave object's second part
+# touched in the stroke's last substeps (the solver removes ~6 % of an overlap a substep)
 PUSHER_STOP_STEPS = 3
+# [m] so the pusher holds on, one substep at a time, while it sits deeper than this in the object
+# (issue 10's bound is 1 mm); [-] for at most this many more substeps (1 s at 60 Hz). Only a
+# late second contact needs it: in 1,500 random pushes each, the box and the triangle end at most
+# 0.04 mm deep, the Z shape 18 times deeper than 0.5 mm
+PUSHER_RELAX_DEPTH = 0.5e-3
+PUSHER_MAX_HOLD_STEPS = 60
 MIN_FRICTION_CELLS = 16  # [-] joints-floor cells per object, at least (issue 2)
 REST_SPEED = (
     1e-4  # [m/s] below this linear speed (and REST_SPEED / 0.1 m angular) the object is at rest

@@ -125,6 +125,7 @@ class FuzzReport:
     outside_space: int = 0
     max_overlap: float = 0.0  # [m]
     wall_s: float = 0.0
+    deepest: dict[str, Any] | None = None  # how to replay the push that sank deepest
 
     @property
     def pushes_per_s(self) -> float:
@@ -148,6 +149,17 @@ class FuzzReport:
         )
 
 
+def replay(deepest: dict[str, Any]) -> tuple[gym.Env, dict[str, Any]]:
+    """Replay a recorded push (``FuzzReport.deepest``); returns the env and the last ``info``."""
+    env = gym.make(push_env.ENV_ID, **deepest["options"])
+    env.reset(seed=deepest["reset_seed"])
+    info: dict[str, Any] = {}
+    for a in deepest["actions"]:
+        a = a if isinstance(a, int) else np.asarray(a, dtype=env.action_space.dtype)
+        info = env.step(a)[4]
+    return env, info
+
+
 def fuzz(pushes: int, seed: int = 0, progress: bool = False) -> FuzzReport:
     """Run random episodes until ``pushes`` pushes have been made; report what went wrong."""
     rng = np.random.default_rng(seed)
@@ -167,11 +179,14 @@ def fuzz(pushes: int, seed: int = 0, progress: bool = False) -> FuzzReport:
             continue
         rep.episodes += 1
         try:
-            obs, info = env.reset(seed=int(rng.integers(2**31)))
+            reset_seed = int(rng.integers(2**31))
+            obs, info = env.reset(seed=reset_seed)
             space = env.observation_space
             done = False
+            actions: list[Any] = []
             while not done and rep.pushes < pushes:
                 action = random_action(env.action_space, rng)
+                actions.append(np.asarray(action).tolist())
                 obs, reward, term, trunc, info = env.step(action)
                 rep.pushes += 1
                 done = term or trunc
@@ -180,7 +195,14 @@ def fuzz(pushes: int, seed: int = 0, progress: bool = False) -> FuzzReport:
                     rep.non_finite += 1
                 if not space.contains(obs):
                     rep.outside_space += 1
-                rep.max_overlap = max(rep.max_overlap, info["penetration"])
+                if info["penetration"] > rep.max_overlap:
+                    rep.max_overlap = info["penetration"]
+                    rep.deepest = {
+                        "options": kw,
+                        "reset_seed": reset_seed,
+                        "actions": list(actions),
+                        "penetration_m": info["penetration"],
+                    }
                 if bar is not None:
                     bar.update(1)
         except Exception:  # noqa: BLE001 - the point is to catch anything

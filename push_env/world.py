@@ -259,6 +259,12 @@ class PushWorld:
             pusher.velocity = (0.0, 0.0)
             _run_steps(self.space, p.dt, hold)
         sunk = self.penetration(end)
+        if hold and sunk > C.PUSHER_RELAX_DEPTH:  # a late contact: wait for the solver
+            limit = hold + C.PUSHER_MAX_HOLD_STEPS
+            while hold < limit and sunk > C.PUSHER_RELAX_DEPTH:
+                _run_steps(self.space, p.dt, 1)
+                hold += 1
+                sunk = self.penetration(end)
         # Back off: the object decelerates at mu g away from the pusher, so parking the pusher
         # now is the same as reversing it (it can no longer catch up with the object).
         pusher.velocity = (0.0, 0.0)

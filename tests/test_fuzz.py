@@ -69,3 +69,20 @@ def test_unicycle_push_from_inside_the_safety_margin_does_not_raise() -> None:
     assert info["transit_escape"] and np.isfinite(reward)
     _, _, _, _, info = env.step(np.array([0.9], dtype=np.float32))
     assert not info["transit_escape"]
+
+
+def test_the_deepest_push_of_the_long_fuzz_ends_within_the_bound() -> None:
+    """The 100,000-push fuzz's deepest push (2.1 mm: a concave object's second part touched in
+    the stroke's last substeps), replayed: the pusher now holds on until the contact relaxes."""
+    import json
+    from pathlib import Path
+
+    from push_env import constants as C
+    from push_env.fuzz import replay
+
+    case = json.loads((Path(__file__).parent / "data" / "fuzz_deepest_push.json").read_text())
+    assert case["penetration_m"] > 2e-3  # as found
+    env, info = replay(case)
+    env.close()
+    assert info["penetration"] <= C.PUSHER_RELAX_DEPTH < MAX_OVERLAP
+    assert info["substeps"] > 0
