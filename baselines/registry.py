@@ -33,11 +33,11 @@ learned ones need the ``rl`` extra) without importing torch.
 | ``calibrated`` | Algorithm 1, calibrated model | calibrated |
 | ``particles`` | particles over the start pose, one-step target | calibrated |
 | ``particles-point`` | ``particles`` with a point belief | calibrated |
-| ``robust`` | particles, half-step target: the best sensorless planner | calibrated |
-| ``robust-point`` | ``robust`` with a point belief | calibrated |
-| ``robust-parametric`` | ``robust`` without the residual table | fitted disc table |
-| ``robust-prior`` | ``robust`` over a physics prior (:mod:`calibrate.variants`) | calibrated |
-| ``world-model`` | ``robust`` predicting with a cloned pymunk world | cloned world |
+| ``robust`` | particles over pose and physics prior: the best sensorless planner | calibrated |
+| ``robust-nominal`` | ``robust`` without the prior (issue 6's planner) | calibrated |
+| ``robust-point`` | ``robust-nominal`` with a point belief | calibrated |
+| ``robust-parametric`` | ``robust-nominal`` without the residual table | fitted disc table |
+| ``world-model`` | ``robust-nominal`` predicting with a cloned pymunk world | cloned world |
 """
 
 from __future__ import annotations
@@ -213,8 +213,14 @@ def _particles(
     )
 
 
-ROBUST_SETTINGS = ParticleSettings()
-#: What the robust-prior planner is told of the physics it cannot measure: issue 12's ranges.
+#: The particle planner of issue 6 (start pose only); robust-nominal, robust-parametric.
+NOMINAL_SETTINGS = ParticleSettings()
+#: robust: particles over the pose and the physics prior. Their orientations spread with the
+#: unknown CoM, so that spread is priced 3x higher (tuned on the box, S-curve, seeds 0..9 of
+#: --randomize com: median 0.045 m at 10, 0.028 at 30, 0.037 at 100)
+ROBUST_SETTINGS = ParticleSettings(orientation_weight=30.0)
+#: What robust is told of the physics it cannot measure: issue 12's ranges (a CoM within 3 cm,
+#: contact and floor coefficients in 0.35 +- 0.1), as 16 worlds.
 PRIOR = PhysicsPrior()
 PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
 POINT_SETTINGS = ParticleSettings(n_particles=1)
@@ -250,9 +256,11 @@ for _spec in (
     ),
     _particles(
         "robust",
-        "particles with a half-step target: the best sensorless planner",
-        _calibrated,
+        "particles over the pose and a physics prior, half-step target: the best sensorless "
+        "planner",
+        _prior_models,
         ROBUST_SETTINGS,
+        belief=_calibrated,
     ),
     _particles(
         "particles-point",
@@ -260,23 +268,24 @@ for _spec in (
         _calibrated,
         PARTICLES_POINT_SETTINGS,
     ),
-    _particles("robust-point", "ablation: robust with a point belief", _calibrated, POINT_SETTINGS),
     _particles(
-        "robust-parametric",
-        "ablation: robust with the fitted disc model only (no residual table)",
-        _parametric_table,
-        ROBUST_SETTINGS,
+        "robust-nominal",
+        "ablation: robust without the physics prior (particles over the start pose only)",
+        _calibrated,
+        NOMINAL_SETTINGS,
     ),
     _particles(
-        "robust-prior",
-        "robust with particles over a physics prior (CoM, contact and floor friction)",
-        _prior_models,
-        ROBUST_SETTINGS,
-        belief=_calibrated,
+        "robust-point", "ablation: robust-nominal with a point belief", _calibrated, POINT_SETTINGS
+    ),
+    _particles(
+        "robust-parametric",
+        "ablation: robust-nominal with the fitted disc model only (no residual table)",
+        _parametric_table,
+        NOMINAL_SETTINGS,
     ),
     _particles(
         "world-model",
-        "robust predicting with cloned pymunk worlds (8 particles, 64 contacts)",
+        "robust-nominal predicting with cloned pymunk worlds (8 particles, 64 contacts)",
         _world_clone,
         WORLD_MODEL_SETTINGS,
     ),

@@ -31,7 +31,7 @@ POLICIES = (
     "robust",
     "robust-point",
     "robust-parametric",
-    "robust-prior",
+    "robust-nominal",
     "world-model",
 )
 TARGET_MS = 50.0
@@ -63,6 +63,7 @@ def bench(name: str, episodes: int) -> dict[str, float]:
         "decisions": len(ms),
         "median_ms": float(np.median(ms)),
         "mean_ms": float(ms.mean()),
+        "p99_ms": float(np.percentile(ms, 99)),
         "max_ms": float(ms.max()),
     }
 
@@ -71,19 +72,33 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--policies", nargs="+", default=list(POLICIES))
     parser.add_argument("--episodes", type=int, default=1)
+    parser.add_argument("--json", default=None, help="also write the figures to this file")
     args = parser.parse_args()
     print(
         f"{'policy':<18} {'set-up s':>8} {'decisions':>9} {'median ms':>9} {'mean ms':>8} "
-        f"{'max ms':>8}"
+        f"{'p99 ms':>8} {'max ms':>8}"
     )
+    rows = {}
     for name in args.policies:
-        r = bench(name, args.episodes)
-        flag = "" if r["mean_ms"] < TARGET_MS else f"  (over {TARGET_MS:.0f} ms)"
+        rows[name] = r = bench(name, args.episodes)
+        flag = "" if r["p99_ms"] < TARGET_MS else f"  (p99 over {TARGET_MS:.0f} ms)"
         print(
             f"{name:<18} {r['setup_s']:>8.2f} {r['decisions']:>9d} {r['median_ms']:>9.2f} "
-            f"{r['mean_ms']:>8.2f} {r['max_ms']:>8.2f}{flag}",
+            f"{r['mean_ms']:>8.2f} {r['p99_ms']:>8.2f} {r['max_ms']:>8.2f}{flag}",
             flush=True,
         )
+    if args.json:
+        import json
+        import os
+
+        doc = {
+            "command": "python benchmarks/bench_planners.py " + " ".join(sys.argv[1:]),
+            "episodes": args.episodes,
+            "cpus": os.cpu_count(),
+            "load_1min": os.getloadavg()[0],  # others' work on the machine as it started
+            "policies": rows,
+        }
+        Path(args.json).write_text(json.dumps(doc, indent=1) + "\n")
 
 
 if __name__ == "__main__":

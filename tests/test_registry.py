@@ -20,6 +20,7 @@ PLANNERS = (
     "particles",
     "robust",
     "particles-point",
+    "robust-nominal",
     "robust-point",
     "robust-parametric",
     "world-model",

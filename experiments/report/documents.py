@@ -48,6 +48,9 @@ SECTIONS: dict[str, Section] = {
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
+    "robustness-targets": Section(robustness.targets_section),
+    "robustness-tasks": Section(robustness.tasks_section),
+    "robustness-decisions": Section(robustness.decisions_section),
     "physics-fidelity": Section(physics.fidelity_summary),
 }
 #: Document -> the generated sections it must hold (in any order).
@@ -68,12 +71,19 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robust-z-tail",
     ),
     "docs/learned.md": ("learned-summary", "learned-table", "learned-reading", "learned-arena"),
-    "docs/robustness/README.md": ("robustness-summary", "robustness-median", "robustness-cells"),
+    "docs/robustness/README.md": (
+        "robustness-summary",
+        "robustness-targets",
+        "robustness-tasks",
+        "robustness-decisions",
+        "robustness-median",
+        "robustness-cells",
+    ),
     "docs/physics/README.md": ("physics-fidelity",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
-SOURCES = (physics.FIDELITY,)
+SOURCES = (physics.FIDELITY, robustness.DECISIONS)
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
 FIGURES = {arena.FIGURE: arena}
 

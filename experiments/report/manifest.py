@@ -75,6 +75,7 @@ DEFAULT_PLANNERS = (
     "particles-point",
     "particles",
     "robust-point",
+    "robust-nominal",
     "robust",
     "robust-parametric",
 )
@@ -85,6 +86,28 @@ TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and st
     "arc": ("--path", "arc"),
     "step0.1": ("--step-size", "0.1"),
 }
+
+#: Issue 12's other tasks (docs/robustness/README.md), under --randomize all on the reporting
+#: seeds: shapes and paths the tuning never saw (robust was tuned on the box and the S-curve)
+PRIOR_TASKS = {
+    "triangle": ("--shape", "triangle"),
+    "z_shape": ("--shape", "z_shape"),
+    "l_shape": ("--shape", "[[0,0],[0.6,0],[0.6,0.2],[0.2,0.2],[0.2,0.5],[0,0.5]]"),
+    "pentagon": (
+        "--shape",
+        "[[0.0,0.3],[-0.285,0.093],[-0.176,-0.243],[0.176,-0.243],[0.285,0.093]]",
+    ),
+    "straight": ("--path", "straight"),
+    "arc": ("--path", "arc"),
+}
+PRIOR_POLICIES = ("robust", "robust-nominal")  # with and without the physics prior
+PRIOR_PRESET = "all"
+
+
+def prior_name(policy: str, task: str) -> str:
+    """The name of issue 12's result of ``policy`` on ``task`` (a key of PRIOR_TASKS)."""
+    return f"evaluate/{policy}_belief_{PRIOR_PRESET}_{task}"
+
 
 MANIFEST: tuple[Result, ...] = (
     Result("compare", ("compare", "--episodes", str(EPISODES), "--json", "--no-plot")),
@@ -115,6 +138,20 @@ MANIFEST: tuple[Result, ...] = (
             ("robust", f"triangle_{TAIL_EPISODES}ep", ("--shape", "triangle")),
             ("robust", f"z_shape_{TAIL_EPISODES}ep", ("--shape", "z_shape")),
         )
+    ),
+    *(
+        _evaluate(
+            p,
+            "belief",
+            f"{PRIOR_PRESET}_{task}",
+            *opts,
+            "--randomize",
+            PRIOR_PRESET,
+            "--seed",
+            str(HELD_OUT_SEED),
+        )
+        for task, opts in PRIOR_TASKS.items()
+        for p in PRIOR_POLICIES
     ),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from experiments.report.manifest import EPISODES, HELD_OUT_SEED, get
-from experiments.report.tables import Results, bold, m, seeds_text, table
+from experiments.report.tables import Results, bold, m, ms, seeds_text, table
 from push_env.config import RANDOMIZE_KEYS
 
 RESULT = "robustness"  # its name in the manifest
@@ -230,3 +230,129 @@ def figure(doc: dict[str, Any], path: str | Path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+# ------------------------------------------------------ issue 12's targets, from the results
+#: Issue 12's targets for robust on the default task: preset -> (median, p90) bounds [m]
+#: (None: no bound). They are the issue's, not tuned to the results.
+TARGETS: dict[str, tuple[float, float | None]] = {
+    "nominal": (0.02, None),
+    "floor": (0.03, 0.08),
+    "contact": (0.03, 0.08),
+    "com": (0.03, 0.08),
+    "actuation": (0.03, 0.08),
+    "patches": (0.03, 0.08),
+    "all": (0.05, 0.12),
+}
+TASK_TARGETS: dict[str, float] = {"triangle": 0.08, "z_shape": 0.08}  # median under `all` [m]
+PLANNER, ABLATION = "robust", "robust-nominal"  # with and without the physics prior
+DECISIONS = "docs/robustness/decisions.json"  # benchmarks/bench_planners.py --json
+
+
+def _met(value: float, bound: float | None) -> bool:
+    return bound is None or value <= bound
+
+
+def _bound(bound: float | None) -> str:
+    return "–" if bound is None else f"≤ {bound:g}"
+
+
+def targets_table(doc: dict[str, Any]) -> str:
+    """Issue 12's targets on the default task: robust (with the prior) against them, and the
+    same planner without the prior."""
+    rows = []
+    for preset, (med_bound, p90_bound) in TARGETS.items():
+        c = _cell(doc, PLANNER, preset)
+        if c is None:
+            continue
+        s = c["summary"]
+        med, p90 = s["final_error_median_m"], s["final_error_p90_m"]
+        ok = _met(med, med_bound) and _met(p90, p90_bound)
+        a = _cell(doc, ABLATION, preset)
+        without = "–"
+        if a is not None:
+            sa = a["summary"]
+            without = f"{m(sa['final_error_median_m'])} / {m(sa['final_error_p90_m'])}"
+        rows.append(
+            [
+                preset,
+                f"{_bound(med_bound)} / {_bound(p90_bound)}",
+                f"{m(med)} / {m(p90)}",
+                "yes" if ok else "**no**",
+                without,
+            ]
+        )
+    head = [
+        "world",
+        "target median / p90 [m]",
+        f"`{PLANNER}` median / p90 [m]",
+        "met",
+        f"`{ABLATION}` (no prior) median / p90 [m]",
+    ]
+    return table(head, rows)
+
+
+def targets_section(r: Results) -> str:
+    """:func:`targets_table` of the committed robustness run, with its seeds."""
+    doc = _doc(r)
+    return (
+        f"Default task, sensorless, 20 episodes on {seeds_phrase(doc)}, from "
+        f"`docs/results/{RESULT}.json`:\n\n" + targets_table(doc)
+    )
+
+
+def tasks_section(r: Results) -> str:
+    """Issue 12's other tasks under ``all``: robust with and without the prior."""
+    from experiments.report.manifest import PRIOR_POLICIES, PRIOR_PRESET, PRIOR_TASKS, prior_name
+
+    rows = []
+    seeds = None
+    for task, opts in PRIOR_TASKS.items():
+        cells = []
+        for p in PRIOR_POLICIES:
+            out = r.output(prior_name(p, task))
+            s = out["summary"]
+            seeds = seeds or (out["episodes"][0]["seed"], out["episodes"][-1]["seed"])
+            cells.append((s["final_error_median_m"], s["final_error_p90_m"]))
+        bound = TASK_TARGETS.get(task)
+        met = "–" if bound is None else ("yes" if cells[0][0] <= bound else "**no**")
+        what = (
+            " ".join(opts) if task not in ("l_shape", "pentagon") else f"--shape {task}: {opts[1]}"
+        )
+        rows.append([f"`{what}`", *(f"{m(a)} / {m(b)}" for a, b in cells), _bound(bound), met])
+    head = [
+        "task",
+        *(f"`{p}` median / p90 [m]" for p in PRIOR_POLICIES),
+        "target median [m]",
+        "met",
+    ]
+    lo, hi = seeds if seeds else (HELD_OUT_SEED, HELD_OUT_SEED + EPISODES - 1)
+    return (
+        f"`sensorless-push evaluate --policy POLICY --randomize {PRIOR_PRESET} --seed {lo} "
+        f"--episodes 20 ...` on {seeds_text(lo, hi)} (reporting seeds); every task but the "
+        "shape or path named is the default one. None of these shapes or paths was used for "
+        "tuning (the box and the S-curve were).\n\n" + table(head, rows)
+    )
+
+
+def decisions_section(r: Results) -> str:
+    """Decision times of robust with and without the prior (benchmarks/bench_planners.py)."""
+    import json
+
+    doc = json.loads((r.root / DECISIONS).read_text())
+    rows = []
+    for name, v in doc["policies"].items():
+        rows.append(
+            [
+                f"`{name}`",
+                f"{v['setup_s']:.1f}",
+                v["decisions"],
+                ms(v["median_ms"]),
+                ms(v["p99_ms"]),
+            ]
+        )
+    return (
+        f"`{doc['command']}` ({doc['cpus']} CPUs, 1-minute load {doc['load_1min']:.1f} when it "
+        "started: other jobs shared the machine):\n\n"
+        + table(["policy", "set-up s", "decisions", "median ms", "p99 ms"], rows)
+    )
