@@ -87,6 +87,28 @@ TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and st
     "step0.1": ("--step-size", "0.1"),
 }
 
+
+#: Issue 11's sim-to-sim transfer (docs/physics/README.md): every planner but world-model (slow)
+#: and random (not a planner; ~300 pushes an episode), and the shipped agents, in both worlds on
+#: the reporting seeds; models identified in pymunk only. One compare per task, the ablations of
+#: particles/robust in one more, each on one worker (the quasi-static world is the cost).
+TRANSFER_TASKS = ("default", "triangle", "z_shape")
+TRANSFER_POLICIES = ("analytic", "analytic-ls", "calibrated", "particles", "robust", "learned")
+TRANSFER_ABLATIONS = ("particles-point", "robust-point", "robust-parametric")
+
+
+def _transfer(name: str, tasks: Sequence[str], policies: Sequence[str]) -> Result:
+    """``compare`` of ``policies`` on ``tasks`` over both physics as ``transfer/<name>``."""
+    return Result(
+        f"transfer/{name}",
+        ("compare", "--tasks", ",".join(tasks), "--observations", "belief")
+        + ("--physics", "pymunk,quasistatic", "--policies", ",".join(policies))
+        + ("--episodes", str(EPISODES), "--seed", str(HELD_OUT_SEED), "--workers", "1")
+        + ("--json", "--no-plot"),
+        slow=True,
+    )
+
+
 #: Issue 12's other tasks (docs/robustness/README.md), under --randomize all on the reporting
 #: seeds: shapes and paths the tuning never saw (robust was tuned on the box and the S-curve)
 PRIOR_TASKS = {
@@ -153,6 +175,7 @@ MANIFEST: tuple[Result, ...] = (
         for task, opts in PRIOR_TASKS.items()
         for p in PRIOR_POLICIES
     ),
+    *(_transfer(t, (t,), TRANSFER_POLICIES) for t in ("default", "triangle")),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
