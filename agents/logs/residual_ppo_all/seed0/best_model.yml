@@ -1,2 +1,2 @@
-final_error_m: 0.12142248336025377
-timesteps: 8192
+final_error_m: 0.11668028313208326
+timesteps: 16384

@@ -86,7 +86,7 @@ hyperparams:
     - 64
     - 64
 seed: 0
-timesteps: 16384
+timesteps: 24576
 n_envs: 2
 vec_env: dummy
 versions:
@@ -96,10 +96,14 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 8192
-  wall_s: 570.2
+  num_timesteps: 16384
+  wall_s: 989.3
   sessions:
   - steps: 8192
     wall_s: 570.2
     steps_per_s: 14.4
+    interrupted: false
+  - steps: 8192
+    wall_s: 419.1
+    steps_per_s: 19.5
     interrupted: false

@@ -1,2 +1,2 @@
-final_error_m: 0.09133376708823301
-timesteps: 8192
+final_error_m: 0.05816985976284352
+timesteps: 16384

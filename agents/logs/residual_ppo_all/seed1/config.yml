@@ -86,7 +86,7 @@ hyperparams:
     - 64
     - 64
 seed: 1
-timesteps: 8192
+timesteps: 16384
 n_envs: 2
 vec_env: dummy
 versions:
@@ -96,10 +96,14 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 8192
-  wall_s: 493.2
+  num_timesteps: 16384
+  wall_s: 1095.9
   sessions:
   - steps: 8192
     wall_s: 493.2
     steps_per_s: 16.6
+    interrupted: false
+  - steps: 8192
+    wall_s: 602.7
+    steps_per_s: 13.6
     interrupted: false

@@ -1,2 +1,2 @@
-final_error_m: 0.2088791892312893
-timesteps: 8192
+final_error_m: 0.08442149393643363
+timesteps: 16384

@@ -86,7 +86,7 @@ hyperparams:
     - 64
     - 64
 seed: 2
-timesteps: 8192
+timesteps: 16384
 n_envs: 2
 vec_env: dummy
 versions:
@@ -96,10 +96,14 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 8192
-  wall_s: 401.5
+  num_timesteps: 16384
+  wall_s: 985.5
   sessions:
   - steps: 8192
     wall_s: 401.5
     steps_per_s: 20.4
+    interrupted: false
+  - steps: 8192
+    wall_s: 584.0
+    steps_per_s: 14.0
     interrupted: false
