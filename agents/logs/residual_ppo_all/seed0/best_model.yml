@@ -1,2 +1,2 @@
-final_error_m: 0.11668028313208326
-timesteps: 16384
+final_error_m: 0.0340335991388368
+timesteps: 24576

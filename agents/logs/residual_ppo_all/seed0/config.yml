@@ -96,8 +96,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 16384
-  wall_s: 989.3
+  num_timesteps: 24576
+  wall_s: 1568.1
   sessions:
   - steps: 8192
     wall_s: 570.2
@@ -106,4 +106,8 @@ training:
   - steps: 8192
     wall_s: 419.1
     steps_per_s: 19.5
+    interrupted: false
+  - steps: 8192
+    wall_s: 578.8
+    steps_per_s: 14.2
     interrupted: false

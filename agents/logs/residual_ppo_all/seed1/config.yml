@@ -86,7 +86,7 @@ hyperparams:
     - 64
     - 64
 seed: 1
-timesteps: 16384
+timesteps: 24576
 n_envs: 2
 vec_env: dummy
 versions:
@@ -96,8 +96,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 16384
-  wall_s: 1095.9
+  num_timesteps: 24576
+  wall_s: 1612.6
   sessions:
   - steps: 8192
     wall_s: 493.2
@@ -106,4 +106,8 @@ training:
   - steps: 8192
     wall_s: 602.7
     steps_per_s: 13.6
+    interrupted: false
+  - steps: 8192
+    wall_s: 516.7
+    steps_per_s: 15.9
     interrupted: false

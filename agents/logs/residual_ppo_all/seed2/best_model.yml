@@ -1,2 +1,2 @@
-final_error_m: 0.08442149393643363
-timesteps: 16384
+final_error_m: 0.06149782977801712
+timesteps: 24576

@@ -86,7 +86,7 @@ hyperparams:
     - 64
     - 64
 seed: 2
-timesteps: 16384
+timesteps: 24576
 n_envs: 2
 vec_env: dummy
 versions:
@@ -96,8 +96,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 16384
-  wall_s: 985.5
+  num_timesteps: 24576
+  wall_s: 1452.7
   sessions:
   - steps: 8192
     wall_s: 401.5
@@ -106,4 +106,8 @@ training:
   - steps: 8192
     wall_s: 584.0
     steps_per_s: 14.0
+    interrupted: false
+  - steps: 8192
+    wall_s: 467.2
+    steps_per_s: 17.5
     interrupted: false
