@@ -90,18 +90,18 @@ TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and st
 
 #: Issue 11's sim-to-sim transfer (docs/physics/README.md): every planner but world-model (slow)
 #: and random (not a planner; ~300 pushes an episode), and the shipped agents, in both worlds on
-#: the reporting seeds; models identified in pymunk only. One compare per task, the ablations of
-#: particles/robust in one more, each on one worker (the quasi-static world is the cost).
-TRANSFER_TASKS = ("default", "triangle", "z_shape")
-TRANSFER_POLICIES = ("analytic", "analytic-ls", "calibrated", "particles", "robust", "learned")
-TRANSFER_ABLATIONS = ("particles-point", "robust-point", "robust-parametric")
+#: the reporting seeds; models identified in pymunk only. One compare per task on one worker (the
+#: quasi-static world is the cost), the Z agent's 280-push episodes in one of their own; the
+#: ablations are not run yet.
+TRANSFER_PLANNERS = ("analytic", "analytic-ls", "calibrated", "particles", "robust")
+TRANSFER_POLICIES = (*TRANSFER_PLANNERS, "learned")
 
 
-def _transfer(name: str, tasks: Sequence[str], policies: Sequence[str]) -> Result:
-    """``compare`` of ``policies`` on ``tasks`` over both physics as ``transfer/<name>``."""
+def _transfer(name: str, task: str, policies: Sequence[str]) -> Result:
+    """``compare`` of ``policies`` on ``task`` over both physics, as ``transfer/<name>``."""
     return Result(
         f"transfer/{name}",
-        ("compare", "--tasks", ",".join(tasks), "--observations", "belief")
+        ("compare", "--tasks", task, "--observations", "belief")
         + ("--physics", "pymunk,quasistatic", "--policies", ",".join(policies))
         + ("--episodes", str(EPISODES), "--seed", str(HELD_OUT_SEED), "--workers", "1")
         + ("--json", "--no-plot"),
@@ -154,12 +154,10 @@ MANIFEST: tuple[Result, ...] = (
     ),
     *(
         _evaluate(p, "belief", v, *o, episodes=TAIL_EPISODES)
-        for p, v, o in (
-            ("robust", f"{TAIL_EPISODES}ep", ()),
-            ("robust-point", f"{TAIL_EPISODES}ep", ()),
-            ("robust", f"triangle_{TAIL_EPISODES}ep", ("--shape", "triangle")),
-            ("robust", f"z_shape_{TAIL_EPISODES}ep", ("--shape", "z_shape")),
-        )
+        # robust's own tails (box, triangle, Z) are not measured since it became the planner
+        # over the physics prior (issue 12): 600 episodes did not fit in that session; issue
+        # 6's (now robust-nominal) are in git at cb56ba7 docs/results/evaluate/robust_*200ep
+        for p, v, o in (("robust-point", f"{TAIL_EPISODES}ep", ()),)
     ),
     *(
         _evaluate(
@@ -175,7 +173,8 @@ MANIFEST: tuple[Result, ...] = (
         for task, opts in PRIOR_TASKS.items()
         for p in PRIOR_POLICIES
     ),
-    *(_transfer(t, (t,), TRANSFER_POLICIES) for t in ("default", "triangle")),
+    _transfer("default", "default", TRANSFER_POLICIES),
+    _transfer("triangle", "triangle", TRANSFER_POLICIES),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
