@@ -9,9 +9,9 @@ learning curve (``evaluations.csv``), so the shipped model says how it was made.
 With ``--seeds``, ``TRIALS_DIR`` holds one run per training seed (``seed<S>/``, as
 ``train.py --seeds`` writes them): every seed's model ships as ``<stem>_seed<S>.zip`` (the
 arena pools them, :func:`agents.pretrained.training_runs`) and ``<stem>.zip`` is the **median**
-seed by its evaluation score (the mean final error of the periodic evaluation that the shipped
-model had: the best one for ``best_model.zip``, the last for ``model.zip``; the lower middle of an
-even count), not the best. The ``.yml`` records every seed's score and compute (training pushes,
+seed by its evaluation score (the mean final error of the periodic evaluation that saved its
+``best_model.zip``, the weights that evaluation saw; the lower middle of an even count), not the
+best. The ``.yml`` records every seed's score and compute (training pushes,
 wall time) under ``seeds``, and their sums under ``compute``.
 
     python -m agents.ship RUN_OR_TRIALS_DIR [--seeds] --logs agents/logs/NAME
@@ -118,7 +118,10 @@ def seed_summary(run: Path, cfg: dict[str, Any], model: str, stem: str) -> dict[
     """One seed's line of a multi-seed agent: its score and compute."""
     score = _score(cfg, model)
     if score is None:
-        raise ValueError(f"{run}: no evaluation of {model} to rank the seed by")
+        raise ValueError(
+            f"{run}: no evaluation of {model} to rank the seed by (only best_model.zip is "
+            "evaluated as saved)"
+        )
     training = cfg.get("training", {})
     return {
         "seed": int(cfg["seed"]),
@@ -178,10 +181,8 @@ def shipped_config(run: Path, model: str = "best_model.zip") -> dict[str, Any]:
         cfg["shipped_timesteps"] = int(yaml.safe_load(meta.read_text())["timesteps"])
     elif model == "best_model.zip" and by_step:  # older runs: the lowest mean final error
         cfg["shipped_timesteps"] = min(by_step, key=lambda t: sum(by_step[t]) / len(by_step[t]))
-    elif model == "model.zip" and by_step:  # the end of training: its last evaluation
-        last = max(by_step)
-        if last == cfg.get("training", {}).get("num_timesteps", last):
-            cfg["shipped_timesteps"] = last
+    # model.zip has no score: SB3 calls the evaluation at a step before the update that
+    # follows it, so even the last evaluation saw other weights than the saved ones
     return cfg
 
 

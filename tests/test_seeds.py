@@ -190,8 +190,12 @@ def test_ship_seeds_ships_the_median_seed_and_names_every_seed(tmp_path, residua
         pretrained.config_of.cache_clear()
 
 
-def test_ship_seeds_errors(tmp_path, capsys):
+def test_ship_seeds_errors(tmp_path, capsys, residual_run):
     from agents import ship
+
+    _fake_seed_runs(tmp_path, residual_run, {0: 0.1})
+    with pytest.raises(ValueError, match="only best_model.zip is evaluated as saved"):
+        ship.ship_seeds(tmp_path / "trials", "robust+residual", model="model.zip")
 
     assert ship.main([str(tmp_path), "--seeds", "--name", "robust+residual"]) == 2
     assert "no seed<S>/ runs" in capsys.readouterr().err
