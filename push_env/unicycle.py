@@ -81,12 +81,12 @@ class UnicyclePush:
             np.array([start[:2], end]), p.push_speed, p.dt, initial_heading=heading
         )
         push_states, _ = world.drive(ref, self.controller)
-        sunk = world.penetration(push_states[-1, :2])
+        held, sunk = world.relax(push_states[-1, :2])  # stands still while deep in the object
         back_to = self.clear_point(predicted, world.robot_state[:2], -normal)
         ref = reverse_reference(world.robot_state[:2], back_to, heading, p.push_speed, p.dt)
         back_states, _ = world.drive(ref, self.controller)
         settle = world.settle()
-        substeps = len(transit_states) + len(push_states) + len(back_states) + settle
+        substeps = len(transit_states) + len(push_states) + held + len(back_states) + settle
         path = np.concatenate([transit_states, push_states, back_states])[:, :2]
         return PushResult(
             pose_before=pose0,

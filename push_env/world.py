@@ -259,12 +259,9 @@ class PushWorld:
             pusher.velocity = (0.0, 0.0)
             _run_steps(self.space, p.dt, hold)
         sunk = self.penetration(end)
-        if hold and sunk > C.PUSHER_RELAX_DEPTH:  # a late contact: wait for the solver
-            limit = hold + C.PUSHER_MAX_HOLD_STEPS
-            while hold < limit and sunk > C.PUSHER_RELAX_DEPTH:
-                _run_steps(self.space, p.dt, 1)
-                hold += 1
-                sunk = self.penetration(end)
+        if hold:
+            held, sunk = self.relax(end, sunk)
+            hold += held
         # Back off: the object decelerates at mu g away from the pusher, so parking the pusher
         # now is the same as reversing it (it can no longer catch up with the object).
         pusher.velocity = (0.0, 0.0)
@@ -286,6 +283,19 @@ class PushWorld:
             sim_time=substeps * p.dt,
             penetration=sunk,
         )
+
+    def relax(self, centre: np.ndarray, sunk: float | None = None) -> tuple[int, float]:
+        """Hold the pusher still at ``centre`` while it sits deeper than PUSHER_RELAX_DEPTH in
+        the object (a contact begun in a stroke's last substeps: the solver removes ~6 % of an
+        overlap a substep), at most PUSHER_MAX_HOLD_STEPS substeps. Returns the substeps held
+        and the depth [m] then; ``sunk``: the depth now, if known."""
+        sunk = self.penetration(centre) if sunk is None else sunk
+        held = 0
+        while held < C.PUSHER_MAX_HOLD_STEPS and sunk > C.PUSHER_RELAX_DEPTH:
+            _run_steps(self.space, self.params.dt, 1)
+            held += 1
+            sunk = self.penetration(centre)
+        return held, sunk
 
     def penetration(self, centre: np.ndarray) -> float:
         """[m] How deep a pusher disc centred at ``centre`` (world) sinks into the object now."""

@@ -71,17 +71,23 @@ def test_unicycle_push_from_inside_the_safety_margin_does_not_raise() -> None:
     assert not info["transit_escape"]
 
 
-def test_the_deepest_push_of_the_long_fuzz_ends_within_the_bound() -> None:
-    """The 100,000-push fuzz's deepest push (2.1 mm: a concave object's second part touched in
-    the stroke's last substeps), replayed: the pusher now holds on until the contact relaxes."""
+@pytest.mark.parametrize(
+    ("case_file", "found"),
+    [("fuzz_deepest_push.json", 2e-3), ("fuzz_deepest_unicycle_push.json", 1.7e-3)],
+    ids=["teleport", "unicycle"],
+)
+def test_the_deepest_push_of_the_long_fuzz_ends_within_the_bound(case_file: str, found: float):
+    """The 100,000-push fuzz's deepest pushes (2.1 mm, then 1.76 mm with the unicycle robot: a
+    concave object's part touched in the stroke's last substeps), replayed: the pusher now
+    holds on until the contact relaxes (``PushWorld.relax``)."""
     import json
     from pathlib import Path
 
     from push_env import constants as C
     from push_env.fuzz import replay
 
-    case = json.loads((Path(__file__).parent / "data" / "fuzz_deepest_push.json").read_text())
-    assert case["penetration_m"] > 2e-3  # as found
+    case = json.loads((Path(__file__).parent / "data" / case_file).read_text())
+    assert case["penetration_m"] > found  # as found
     env, info = replay(case)
     env.close()
     assert info["penetration"] <= C.PUSHER_RELAX_DEPTH < MAX_OVERLAP
