@@ -40,7 +40,6 @@ SECTIONS: dict[str, Section] = {
     "robust-tasks": Section(robust.tasks_table),
     "robust-tail": Section(robust.tail_table),
     "robust-levers": Section(robust.levers_table),
-    "robust-z-tail": Section(robust.z_tail, inline=True),
     "learned-summary": Section(learned.summary),
     "learned-table": Section(learned.full_table),
     "learned-reading": Section(learned.reading),
@@ -52,6 +51,8 @@ SECTIONS: dict[str, Section] = {
     "robustness-tasks": Section(robustness.tasks_section),
     "robustness-decisions": Section(robustness.decisions_section),
     "physics-fidelity": Section(physics.fidelity_summary),
+    "physics-transfer": Section(physics.transfer_table),
+    "physics-transfer-reading": Section(physics.transfer_reading),
 }
 #: Document -> the generated sections it must hold (in any order).
 DOCUMENTS: dict[str, tuple[str, ...]] = {
@@ -68,7 +69,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robust-tasks",
         "robust-tail",
         "robust-levers",
-        "robust-z-tail",
+        "robustness-decisions",
     ),
     "docs/learned.md": ("learned-summary", "learned-table", "learned-reading", "learned-arena"),
     "docs/robustness/README.md": (
@@ -79,7 +80,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robustness-median",
         "robustness-cells",
     ),
-    "docs/physics/README.md": ("physics-fidelity",),
+    "docs/physics/README.md": ("physics-fidelity", "physics-transfer", "physics-transfer-reading"),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).

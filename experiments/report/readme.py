@@ -18,11 +18,11 @@ PLANNER_STEP = 0.18  # [m] the step of the reproduction row the README quotes (t
 RESULT_ROWS = (  # policy, observation, label
     ("analytic", "belief", "analytic (paper model)"),
     ("analytic-ls", "belief", "analytic-ls (limit surface)"),
-    (BEST, "belief", "robust (calibrated model, particles)"),
+    (BEST, "belief", "robust (calibrated model, particles, physics prior)"),
     (MODEL_BOUND, "belief", "world-model (cloned pymunk worlds)"),
     ("analytic", "true", "analytic (paper model)"),
     ("analytic-ls", "true", "analytic-ls (limit surface)"),
-    (BEST, "true", "robust (calibrated model, particles)"),
+    (BEST, "true", "robust (calibrated model, particles, physics prior)"),
 )
 OBSERVATION = {"belief": "sensorless", "true": "true pose"}
 

@@ -26,7 +26,8 @@ DESIGN = {
     "particles-point": ("`particles-point`", "point", "1 step", "calibrated"),
     "particles": ("`particles`", "64 particles", "1 step", "calibrated"),
     "robust-point": ("`robust-point`", "point", "1/2 step", "calibrated"),
-    "robust": ("`robust`", "64 particles", "1/2 step", "calibrated"),
+    "robust-nominal": ("`robust-nominal`", "64 particles", "1/2 step", "calibrated"),
+    "robust": ("`robust`", "64 particles x 16 worlds", "1/2 step", "calibrated + physics prior"),
     "robust-parametric": ("`robust-parametric`", "64 particles", "1/2 step", "fitted, no residual"),
     "world-model": ("`world-model`", "8 particles", "1/2 step", "cloned pymunk worlds"),
 }
@@ -34,7 +35,8 @@ README_ROWS = {  # the README's short table: policy -> label
     "analytic": "analytic (the paper)",
     "calibrated": "calibrated (paper planner + calibrated model)",
     "particles": "particles (+ 64-particle belief)",
-    "robust": "robust (+ half-step target)",
+    "robust-nominal": "robust-nominal (+ half-step target)",
+    "robust": "robust (+ a prior over the physics it cannot measure)",
     "world-model": "world-model (cloned pymunk worlds, the modelling bound)",
 }
 
@@ -47,16 +49,17 @@ def summary(r: Results) -> str:
     """robust.md's opening paragraphs: from the paper's planner to ``robust``, and the check on
     seeds never used for tuning."""
     a, b, h = r.ev("analytic"), r.ev(BEST), _held_out(r)
-    tail = r.ev(BEST, "belief", f"{TAIL_EPISODES}ep")
     lo, hi = b.seeds
     return (
-        "A calibrated push model and a particle belief over the start pose take the paper's "
+        "A calibrated push model and a particle belief over the start pose (and, since issue "
+        "12, over the physics the robot cannot measure) take the paper's "
         "sensorless task (0.7 m box, 4 m S-curve, 0.18 m pushes, start noise 1 cm / 1 deg, no "
         f"sensing) from a median final error of {m(a.median)} m to {m(b.median)} m "
         f"({seeds_text(lo, hi)}, the seeds the planner was tuned on). The worst of "
-        f"{len(b.final)} seeds ends {m(b.worst)} m from the path's end, the worst of "
-        f"{len(tail.final)} seeds {m(tail.worst)} m; the paper's robot got within 0.5 m. A push "
-        f"decision takes {ms(b.ms)} ms on average. The planner is "
+        f"{len(b.final)} seeds ends {m(b.worst)} m from the path's end; the paper's robot got "
+        "within 0.5 m. A push "
+        f"decision took {ms(b.ms)} ms on average in that run (the machine shared with other "
+        "jobs: the benchmark's figures are under *Decision times*). The planner is "
         "`sensorless-push evaluate --policy robust`.\n\n"
         f"Held-out check ({seeds_text(*h.seeds)}, never used for tuning): `{h.command}` gives "
         f"median {m(h.median)} m, p90 {m(h.p90)} m, mean lateral {m(h.lateral)} m, "
@@ -133,12 +136,7 @@ def tasks_table(r: Results) -> str:
     return table(head, rows)
 
 
-TAIL_ROWS = (
-    ("`robust`, box", BEST, f"{TAIL_EPISODES}ep"),
-    ("`robust-point`, box", "robust-point", f"{TAIL_EPISODES}ep"),
-    ("`robust`, triangle", BEST, f"triangle_{TAIL_EPISODES}ep"),
-    ("`robust`, Z shape", BEST, f"z_shape_{TAIL_EPISODES}ep"),
-)
+TAIL_ROWS = (("`robust-point`, box", "robust-point", f"{TAIL_EPISODES}ep"),)
 
 
 def tail_table(r: Results) -> str:
@@ -162,10 +160,23 @@ LEVERS = (  # lever, (policy, observation) before, after
     ("sensing the pose (closed loop)", ("analytic", "belief"), ("analytic", "true")),
     ("calibrated model alone", ("analytic", "belief"), ("calibrated", "belief")),
     ("particle belief", ("particles-point", "belief"), ("particles", "belief")),
-    ("half-step target", ("particles", "belief"), ("robust", "belief")),
-    ("point belief at the half-step target", ("robust", "belief"), ("robust-point", "belief")),
-    ("residual table", ("robust-parametric", "belief"), ("robust", "belief")),
-    ("cloned pymunk worlds (modelling bound)", ("robust", "belief"), ("world-model", "belief")),
+    ("half-step target", ("particles", "belief"), ("robust-nominal", "belief")),
+    (
+        "point belief at the half-step target",
+        ("robust-nominal", "belief"),
+        ("robust-point", "belief"),
+    ),
+    ("residual table", ("robust-parametric", "belief"), ("robust-nominal", "belief")),
+    (
+        "cloned pymunk worlds (modelling bound)",
+        ("robust-nominal", "belief"),
+        ("world-model", "belief"),
+    ),
+    (
+        "physics prior (issue 12; docs/robustness)",
+        ("robust-nominal", "belief"),
+        ("robust", "belief"),
+    ),
 )
 
 
@@ -189,12 +200,6 @@ def levers_table(r: Results) -> str:
             ]
         )
     return table(("lever", "policies", "median m", "p90 m", "mean lateral m"), rows)
-
-
-def z_tail(r: Results) -> str:
-    """Inline: the Z shape's share of poor episodes over 200 seeds."""
-    e = r.ev(BEST, "belief", f"z_shape_{TAIL_EPISODES}ep")
-    return f"{share(e.share_over)} of {len(e.final)} start poses end more than {SUCCESS_M:g} m off"
 
 
 def readme(r: Results) -> str:
