@@ -164,15 +164,12 @@ def variant_model(
     return replace(fine, table=calibrated.table + fine.table)
 
 
-_CACHE: dict[tuple[int, PhysicsPrior], list[Any]] = {}
-
-
 def variant_models(models: TaskModels, prior: PhysicsPrior) -> list[TabulatedModel]:
-    """The models of ``prior.variants()`` for a task, built once per process (~1 s each)."""
-    key = (id(models), prior)
-    hit = _CACHE.get(key)
-    if hit is None or hit[0] is not models:
+    """The models of ``prior.variants()`` for a task, built once per process (~1 s each) and
+    kept with the task's other models (:class:`TaskModels`' cache)."""
+
+    def make() -> list[TabulatedModel]:
         nominal = _coarse(models, models.parametric._after_touch)
-        hit = [models, [variant_model(models, v, nominal) for v in prior.variants()]]
-        _CACHE[key] = hit
-    return hit[1]
+        return [variant_model(models, v, nominal) for v in prior.variants()]
+
+    return models._get(f"variants {prior!r}", make)

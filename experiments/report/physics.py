@@ -11,7 +11,6 @@ policy that only works in the simulator it was fitted to shows as a large ratio.
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import numpy as np
@@ -31,7 +30,7 @@ BOUND_RATIO = 2.0
 
 def fidelity_summary(r: Results) -> str:
     """Worst (median) errors of each world of the fidelity run against the reference."""
-    doc = json.loads((r.root / FIDELITY).read_text())
+    doc = r.source(FIDELITY)
     out = []
     for world, s in doc["summary"].items():
         out.append(

@@ -316,9 +316,8 @@ def tasks_section(r: Results) -> str:
             cells.append((s["final_error_median_m"], s["final_error_p90_m"]))
         bound = TASK_TARGETS.get(task)
         met = "–" if bound is None else ("yes" if cells[0][0] <= bound else "**no**")
-        what = (
-            " ".join(opts) if task not in ("l_shape", "pentagon") else f"--shape {task}: {opts[1]}"
-        )
+        custom = opts[1].startswith("[")  # a shape or path given as JSON: name it
+        what = f"{opts[0]} {task}: {opts[1]}" if custom else " ".join(opts)
         rows.append([f"`{what}`", *(f"{m(a)} / {m(b)}" for a, b in cells), _bound(bound), met])
     head = [
         "task",
@@ -336,10 +335,8 @@ def tasks_section(r: Results) -> str:
 
 
 def decisions_section(r: Results) -> str:
-    """Decision times of robust with and without the prior (benchmarks/bench_planners.py)."""
-    import json
-
-    doc = json.loads((r.root / DECISIONS).read_text())
+    """Decision times of every planner (benchmarks/bench_planners.py's committed JSON)."""
+    doc = r.source(DECISIONS)
     rows = []
     for name, v in doc["policies"].items():
         rows.append(

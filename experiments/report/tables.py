@@ -3,6 +3,7 @@ number formats of the documents."""
 
 from __future__ import annotations
 
+import json
 import textwrap
 from collections.abc import Sequence
 from pathlib import Path
@@ -26,6 +27,13 @@ class Results:
     def record(self, name: str) -> dict[str, Any]:
         """The stored record: ``command``, ``version``, ``commit``, ``date``, ``output``."""
         return manifest.load(name, self.root, self._cache)
+
+    def source(self, path: str) -> dict[str, Any]:
+        """A committed benchmark's JSON (``documents.SOURCES``: outside docs/results), read once."""
+        key = f"source:{path}"
+        if key not in self._cache:
+            self._cache[key] = json.loads((self.root / path).read_text())
+        return self._cache[key]
 
     def output(self, name: str) -> dict[str, Any]:
         """The command's JSON document."""
