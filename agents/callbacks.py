@@ -73,20 +73,22 @@ def evaluate_policy_on(
 
 def reference(task: EvalTask, env: gym.Env, episodes: int, seed: int) -> tuple[str, dict]:
     """(name, metrics) of the reference planner on ``task``'s seeded episodes: the paper's
-    planner, or ``robust`` on the unwrapped env when ``task`` is the planner's information."""
+    planner, or the run's pinned base planner (``robust`` or ``robust-nominal``: the zero
+    residual) on the unwrapped env when ``task`` is the planner's information."""
     if not task.wrapped:
         from baselines import SamplingPlanner
 
         planner = SamplingPlanner.from_env(env, model="paper")
         return "analytic", evaluate_policy_on(task, env, planner, episodes, seed)
-    from agents.wrappers import PLANNER_KEYS, planner_env_kwargs
-    from baselines import registry
+    from agents.base_planner import recorded
+    from agents.wrappers import PLANNER_KEYS
 
+    base = recorded(task.env_kwargs)  # the run's pinned planner (the zero residual)
     kw = {k: v for k, v in task.env_kwargs.items() if k not in PLANNER_KEYS}
-    plain = gym.make(push_env.ENV_ID, **planner_env_kwargs(**kw))
+    plain = gym.make(push_env.ENV_ID, **base.env_kwargs(**kw))
     try:
-        planner = registry.make("robust").build(plain.unwrapped.task)
-        return "robust", evaluate_policy_on(task, plain, planner, episodes, seed)
+        planner = base.build(plain.unwrapped.task)
+        return base.name, evaluate_policy_on(task, plain, planner, episodes, seed)
     finally:
         plain.close()
 

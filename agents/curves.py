@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-REFERENCES = ("analytic", "robust")  # agents.callbacks.REFERENCES (no torch here)
+#: the reference rows of evaluations.csv: the paper's planner, or a run's base planner
+REFERENCES = ("analytic", "robust", "robust-nominal")
 
 
 def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:

@@ -109,7 +109,9 @@ class PlannerInfoPolicy:
     It computes the model's observation from the env's observations and its own actions with
     :class:`agents.wrappers.PlannerInformation`, exactly as the training wrapper did; with
     ``information="residual"`` (the hybrid ``robust+residual``) the model's action is a residual
-    on the planner's proposal (:func:`agents.wrappers.combine`). One env at a time (stateful).
+    on the planner's proposal (:func:`agents.wrappers.combine`). ``base`` is the planner the
+    model was trained on (:class:`agents.base_planner.BasePlanner`, recorded in its config;
+    default ``robust`` as the code defines it now). One env at a time (stateful).
     """
 
     def __init__(
@@ -120,6 +122,7 @@ class PlannerInfoPolicy:
         information: str = "spread",
         bounds: Any = None,
         config: dict[str, Any] | None = None,
+        base: Any = None,
     ) -> None:
         from agents.wrappers import INFORMATION, PlannerInformation, ResidualBounds
 
@@ -128,7 +131,7 @@ class PlannerInfoPolicy:
         self.model = model
         self.residual = information == "residual"
         self.bounds = bounds or ResidualBounds()
-        self.information = PlannerInformation(task, propose=self.residual)
+        self.information = PlannerInformation(task, propose=self.residual, base=base)
         self.action_space = task.action_space
         self.config = config or {}
         self._last: np.ndarray | None = None
@@ -234,6 +237,7 @@ def load_policy(
 def _planner_info_policy(
     model_zip: Path, model: Any, env: Task | gym.Env | None, information: str, config: dict
 ) -> PlannerInfoPolicy:
+    from agents.base_planner import recorded
     from agents.wrappers import residual_bounds_of
 
     if env is None:
@@ -245,6 +249,7 @@ def _planner_info_policy(
         information=information,
         bounds=residual_bounds_of(config["env_kwargs"]),
         config=config,
+        base=recorded(config["env_kwargs"]),  # the planner it was trained on, as recorded
     )
     want = model.observation_space.shape[-1]
     have = task.observation_space.shape[-1] + policy.information.size

@@ -22,7 +22,7 @@ import yaml
 
 AUTO = "auto"  # ``--resume`` without a value: the --out folder, if it has a checkpoint
 SPREAD = "belief+spread"  # the --observation of the planner's belief and particle spread
-RESIDUALS = ("robust",)  # planners a residual can be added to
+RESIDUALS = ("robust", "robust-nominal")  # planners a residual can be added to (BASES)
 BEST_META = "best_model.yml"  # timesteps and final error of the evaluation that saved it
 
 
@@ -47,20 +47,29 @@ def check_information(args: argparse.Namespace) -> None:
         raise ValueError(f"{what} trains on one shape from the task's start (no --start-xy/theta)")
 
 
+def base_of(args: argparse.Namespace) -> Any:
+    """The base planner of a run, as the code defines it now (``--residual``'s; ``robust`` for
+    ``--observation belief+spread``): :class:`agents.base_planner.BasePlanner`."""
+    from agents.base_planner import DEFAULT, BasePlanner
+
+    return BasePlanner.current(getattr(args, "residual", None) or DEFAULT)
+
+
 def planner_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """``SensorlessPushPlanner-v0`` keywords of a run (without the task's)."""
+    """``SensorlessPushPlanner-v0`` keywords of a run (without the task's), the base planner's
+    full record among them (``planner``: pinned for the run's life)."""
     info = information_of(args)
-    out: dict[str, Any] = {"information": info}
+    out: dict[str, Any] = {"information": info, "planner": base_of(args).to_dict()}
     if info == "residual":
         out.update(residual_contact=args.residual_contact, residual_stroke=args.residual_stroke)
     return out
 
 
-def belief_name(shape: str) -> str:
+def belief_name(shape: str, base: Any = None) -> str:
     """The name of the belief model the planner's env believes with (the calibrated one)."""
     from agents.wrappers import planner_env_kwargs
 
-    model = planner_env_kwargs(shape=shape)["belief_model"]
+    model = planner_env_kwargs(base, shape=shape)["belief_model"]
     return str(getattr(model, "name", type(model).__name__))
 
 
@@ -120,6 +129,7 @@ def auto_resume(args: argparse.Namespace) -> None:
     info = config.get("env_kwargs", {}).get("information")
     if info != information_of(args):
         raise ValueError(f"{run} was trained with information={info!r}: give the same options")
+    check_resumed_planner(run, args, config)
     if args.randomize is not None:
         from agents.training import randomize_option
 
@@ -127,6 +137,24 @@ def auto_resume(args: argparse.Namespace) -> None:
             raise ValueError(f"--randomize {args.randomize} differs from {run}'s world")
         args.randomize = None  # the run's config has it
     args.resume = str(run)
+
+
+def check_resumed_planner(
+    run: Path, args: argparse.Namespace, config: dict[str, Any] | None = None
+) -> None:
+    """ValueError unless resuming ``run`` trains on the base planner it started on
+    (:func:`agents.base_planner.check_resume`); a run without the planner's information has
+    none to check."""
+    if config is None:
+        path = run / "config.yml"
+        if not path.exists():
+            return  # nothing to resume there: training says so
+        config = yaml.safe_load(path.read_text())
+    if config.get("env_kwargs", {}).get("information") is None:
+        return
+    from agents.base_planner import check_resume
+
+    check_resume(run, config["env_kwargs"], getattr(args, "residual", None))
 
 
 def is_done(run: Path, timesteps: int | None) -> bool:

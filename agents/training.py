@@ -129,6 +129,8 @@ def check_args(args: argparse.Namespace) -> None:
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
     runs.auto_resume(args)
+    if args.resume and args.resume != runs.AUTO:
+        runs.check_resumed_planner(_run_dir(args.resume), args)
     if args.resume and args.randomize is not None:
         raise ValueError("--randomize cannot change a resumed run (its config.yml has the world)")
     randomize = randomize_option(args.randomize)
@@ -164,7 +166,7 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         shape=shapes[0], **task, **({"push_length_action": True} if info else {})
     ).to_dict()
     if info:
-        task_dict["belief_model"] = runs.belief_name(shapes[0])
+        task_dict["belief_model"] = runs.belief_name(shapes[0], runs.base_of(args))
     if multi:
         train_kwargs.update(shapes=shapes, start_xy=start.xy, start_theta=start.theta)
     else:
@@ -259,13 +261,20 @@ def _latest_checkpoint(run: Path) -> Path:
     return max(candidates, key=lambda p: p.stat().st_mtime)
 
 
+def _run_dir(path: str) -> Path:
+    """The run folder of ``--resume PATH`` (a folder or a model zip in it)."""
+    p = Path(path)
+    if p.is_dir():
+        return p
+    return p.parent.parent if p.parent.name == "checkpoints" else p.parent
+
+
 def _resume_source(path: str) -> tuple[Path, Path]:
     """(run folder, model zip) of ``--resume PATH``."""
     p = Path(path)
     if p.is_dir():
         return p, _latest_checkpoint(p)
-    run = p.parent.parent if p.parent.name == "checkpoints" else p.parent
-    return run, p
+    return _run_dir(path), p
 
 
 def _write_yaml(path: Path, data: dict[str, Any]) -> None:

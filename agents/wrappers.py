@@ -31,7 +31,7 @@ import numpy as np
 from gymnasium import spaces
 
 import push_env
-from baselines import registry
+from agents.base_planner import BasePlanner, recorded
 from baselines.particles import ParticlePlanner
 from baselines.sampling import decode_pose
 from push_env.constants import START_NOISE
@@ -39,14 +39,14 @@ from push_env.mechanics.frames import wrap_angle_mod
 from push_env.tasks import Task
 
 PLANNER_ENV_ID = "SensorlessPushPlanner-v0"
-PLANNER = "robust"  # the planner whose information (and, for the hybrid, actions) agents get
+PLANNER = "robust"  # the default planner whose information (for the hybrid: actions) agents get
 #: information -> observation mode of train.py: the planner's belief and spread; the hybrid.
 INFORMATION = ("spread", "residual")
 SPREAD_FEATURES = 3  # std along the path, across it, of the orientation (over the start's)
 SPREAD_MAX = 100.0  # features clip here: 1 m and 1.7 rad with the default start noise
 PROPOSAL_FEATURES = 2  # the planner's action: contact, stroke (in [-1, 1])
 #: Keywords of SensorlessPushPlanner-v0 that are not the task's.
-PLANNER_KEYS = ("information", "residual_contact", "residual_stroke")
+PLANNER_KEYS = ("information", "residual_contact", "residual_stroke", "planner")
 
 
 @dataclass(frozen=True)
@@ -89,13 +89,20 @@ def spread_scale(task: Task) -> tuple[float, float]:
 class PlannerInformation:
     """The planner's information, updated from observations and executed actions only.
 
-    ``planner`` is a :class:`ParticlePlanner` of the task (``robust``'s, by default); with
+    ``planner`` is a :class:`ParticlePlanner` of the task (default: ``base``'s, whose default is
+    ``robust`` as the code defines it now, :class:`agents.base_planner.BasePlanner`); with
     ``propose`` it plans every push (:attr:`proposal`), else it only carries particles.
     :meth:`start` after ``reset``, :meth:`step` after every push; both return the features
     (the observation, the spread, and with ``propose`` the proposal).
     """
 
-    def __init__(self, task: Task, planner: ParticlePlanner | None = None, propose: bool = False):
+    def __init__(
+        self,
+        task: Task,
+        planner: ParticlePlanner | None = None,
+        propose: bool = False,
+        base: BasePlanner | None = None,
+    ):
         if not task.push_length_action or task.discrete_actions is not None:
             raise ValueError(
                 "the planner's information needs robust's action space (continuous contact and "
@@ -103,7 +110,8 @@ class PlannerInformation:
                 f"push_length_action={task.push_length_action!r}"
             )
         self.task = task
-        self.planner = planner if planner is not None else registry.make(PLANNER).build(task)
+        self.base = base if base is not None else BasePlanner.current(PLANNER)
+        self.planner = planner if planner is not None else self.base.build(task)
         if not isinstance(self.planner, ParticlePlanner):
             raise ValueError(f"planner must be a ParticlePlanner, got {self.planner!r}")
         self.propose = bool(propose)
@@ -208,9 +216,9 @@ class SpreadObservation(gym.Wrapper):
     """Observation ``belief+spread``: the env's (calibrated) belief observation and the spread of
     the planner's particles that follow the pushes executed. Actions pass through."""
 
-    def __init__(self, env: gym.Env) -> None:
+    def __init__(self, env: gym.Env, base: BasePlanner | None = None) -> None:
         super().__init__(env)
-        self.information = PlannerInformation(env.unwrapped.task)
+        self.information = PlannerInformation(env.unwrapped.task, base=base)
         self.observation_space = self.information.observation_space(env.observation_space)
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
@@ -227,10 +235,12 @@ class ResidualAction(gym.Wrapper):
     push ``robust`` proposes (:func:`combine`, :class:`ResidualBounds`); the observation is the
     belief, the spread and the proposal. ``info["executed_action"]`` is the push made."""
 
-    def __init__(self, env: gym.Env, bounds: ResidualBounds | None = None) -> None:
+    def __init__(
+        self, env: gym.Env, bounds: ResidualBounds | None = None, base: BasePlanner | None = None
+    ) -> None:
         super().__init__(env)
         self.bounds = bounds or ResidualBounds()
-        self.information = PlannerInformation(env.unwrapped.task, propose=True)
+        self.information = PlannerInformation(env.unwrapped.task, propose=True, base=base)
         self.observation_space = self.information.observation_space(env.observation_space)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
 
@@ -246,10 +256,10 @@ class ResidualAction(gym.Wrapper):
         return self.information.step(executed, obs), reward, terminated, truncated, info
 
 
-def planner_env_kwargs(**task: Any) -> dict[str, Any]:
+def planner_env_kwargs(base: BasePlanner | None = None, **task: Any) -> dict[str, Any]:
     """``gym.make("SensorlessPush-v0")`` keywords of the task with the planner's belief model
-    and action space (``registry.make("robust").env_kwargs``)."""
-    return registry.make(PLANNER).env_kwargs(**task)
+    and action space (``registry.make(base.name).env_kwargs``; default ``robust``)."""
+    return (base or BasePlanner.current(PLANNER)).env_kwargs(**task)
 
 
 def make_planner_env(
@@ -257,20 +267,24 @@ def make_planner_env(
     residual_contact: float = ResidualBounds.contact,
     residual_stroke: float = ResidualBounds.stroke,
     render_mode: str | None = None,
+    planner: dict[str, Any] | None = None,
     **task: Any,
 ) -> gym.Env:
     """``SensorlessPushPlanner-v0``: SensorlessPush-v0 on ``task`` with the planner's belief
     model and actions, wrapped for ``information`` (``"spread"``: :class:`SpreadObservation`;
-    ``"residual"``: :class:`ResidualAction`). Every keyword is plain data (a run's config)."""
+    ``"residual"``: :class:`ResidualAction`). ``planner`` is the base planner's record
+    (:meth:`BasePlanner.to_dict`; None: ``robust`` as the code defines it now). Every keyword
+    is plain data (a run's config)."""
     if information not in INFORMATION:
         raise ValueError(f"information must be one of {list(INFORMATION)}, got {information!r}")
     for key in ("push_length_action", "action_type", "belief_model"):
         if key in task:
-            raise ValueError(f"{key} is the planner's ({PLANNER}'s), do not pass {key}=")
-    env = push_env.SensorlessPushEnv(render_mode=render_mode, **planner_env_kwargs(**task))
+            raise ValueError(f"{key} is the planner's, do not pass {key}=")
+    base = recorded({"planner": planner})
+    env = push_env.SensorlessPushEnv(render_mode=render_mode, **base.env_kwargs(**task))
     if information == "spread":
-        return SpreadObservation(env)
-    return ResidualAction(env, ResidualBounds(residual_contact, residual_stroke))
+        return SpreadObservation(env, base)
+    return ResidualAction(env, ResidualBounds(residual_contact, residual_stroke), base)
 
 
 def register() -> None:

@@ -4,9 +4,12 @@ planner's particles follow the push made; registration only with a shipped zip."
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
+import yaml
 
 import agents  # noqa: F401  (registers SensorlessPushPlanner-v0 and the shipped agents)
 import push_env
@@ -105,3 +108,104 @@ def test_robust_residual_is_registered_only_with_a_shipped_zip():
     if not shipped:
         with pytest.raises(ValueError, match="unknown policy 'robust\\+residual'"):
             registry.make("robust+residual")
+
+
+# ---------------------------------------------------------------- the pinned base planner
+def _actions(planner, env, seed: int, pushes: int = 4) -> list[bytes]:
+    obs, _ = env.reset(seed=seed)
+    out = []
+    for k in range(pushes):
+        action, _ = planner.predict(obs, episode_start=np.array([k == 0]), deterministic=True)
+        out.append(np.asarray(action).tobytes())
+        obs, *_ = env.step(action)
+    return out
+
+
+@pytest.mark.parametrize("name", ["robust", "robust-nominal"])
+def test_the_recorded_planner_is_the_registrys_bit_for_bit(name):
+    from agents.base_planner import BasePlanner
+
+    base = BasePlanner.current(name)
+    env = gym.make(push_env.ENV_ID, **base.env_kwargs())
+    spec = registry.make(name)
+    theirs = _actions(spec.build(env.unwrapped.task), env, 3)
+    record = BasePlanner.from_dict(yaml.safe_load(yaml.safe_dump(base.to_dict())))  # config.yml
+    assert record == base and record.digest == base.digest
+    assert _actions(record.build(env.unwrapped.task), env, 3) == theirs
+
+
+def test_a_record_names_every_setting_and_an_edited_one_is_refused():
+    from agents.base_planner import BasePlanner
+
+    robust = BasePlanner.current("robust").to_dict()
+    assert robust["settings"]["orientation_weight"] == registry.ROBUST_SETTINGS.orientation_weight
+    assert robust["prior"]["n_variants"] == registry.PRIOR.n_variants
+    assert BasePlanner.current("robust-nominal").to_dict()["prior"] is None
+    assert robust["digest"] != BasePlanner.current("robust-nominal").digest
+    edited = {**robust, "settings": {**robust["settings"], "n_particles": 8}}
+    with pytest.raises(ValueError, match="digest .* does not match"):
+        BasePlanner.from_dict(edited)
+    with pytest.raises(ValueError, match="unknown ParticleSettings field"):
+        BasePlanner.from_dict({**robust, "settings": {**robust["settings"], "nope": 1}})
+    with pytest.raises(ValueError, match="base planner must be one of"):
+        BasePlanner.current("analytic")
+
+
+def _fake_run(tmp_path, base) -> list[str]:
+    """A run folder whose config records ``base`` (and a model.zip to resume): train.py's
+    checks run before anything is loaded or trained."""
+    from agents.training import parse_args, run_config
+
+    out = tmp_path / "run"
+    argv = ["--algo", "ppo", "--residual", base.name, "--out", str(out), "--resume",
+            "--timesteps", "64"]  # fmt: skip
+    args = parse_args(argv)  # a fresh start: nothing to resume yet
+    config = run_config(args, {"n_timesteps": 64, "env_kwargs": {}})
+    assert config["env_kwargs"]["planner"] == base.to_dict()  # the run records its planner
+    out.mkdir()
+    (out / "config.yml").write_text(yaml.safe_dump(config))
+    (out / "model.zip").write_bytes(b"")
+    return argv
+
+
+def test_a_resumed_run_refuses_another_planner(tmp_path, monkeypatch, capsys):
+    from dataclasses import replace
+
+    from agents.base_planner import BasePlanner
+    from agents.training import main, parse_args
+
+    argv = _fake_run(tmp_path, BasePlanner.current("robust"))
+    assert parse_args(argv).resume == str(tmp_path / "run")  # same planner: it resumes
+    other = [a if a != "robust" else "robust-nominal" for a in argv]
+    assert main(other) == 2
+    err = capsys.readouterr().err
+    assert "was trained on 'robust', not 'robust-nominal'" in err and err.count("\n") == 1
+    changed = replace(registry.ROBUST_SETTINGS, orientation_weight=31.0)
+    monkeypatch.setattr(registry, "ROBUST_SETTINGS", changed)  # robust changes under the run
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "settings.orientation_weight: 30.0 -> 31.0" in err and "start a new run" in err
+    explicit = [a for a in argv if a != "--resume"] + ["--resume", str(tmp_path / "run")]
+    assert main(explicit) == 2  # --resume DIR is checked too
+    assert "will not continue on another planner" in capsys.readouterr().err
+
+
+def test_the_policy_of_a_run_uses_the_planner_it_recorded():
+    from agents.base_planner import BasePlanner
+    from agents.policy import _planner_info_policy
+    from baselines.particles import ParticlePlanner, ParticleSettings
+
+    pinned = BasePlanner("robust-nominal", ParticleSettings(n_particles=8, n_contacts=50), None)
+    env = gym.make(push_env.ENV_ID, **pinned.env_kwargs())
+    task = env.unwrapped.task
+    model = _Constant(np.zeros(2), task.observation_space.shape[0] + 5)
+    config = {"env_kwargs": {"information": "residual", "planner": pinned.to_dict()}}
+    policy = _planner_info_policy(Path("run/model.zip"), model, task, "residual", config)
+    assert policy.information.planner.settings == pinned.settings
+    from calibrate.task_models import TaskModels
+
+    own = ParticlePlanner.from_task(task, TaskModels.of_task(task).calibrated, pinned.settings)
+    expected = _actions(own, env, 1)
+    got = _actions(policy, env, 1)
+    assert got == expected
+    assert got != _actions(registry.make("robust-nominal").build(task), env, 1)  # not today's

@@ -87,9 +87,9 @@ def _env_and_belief(
     config = config_of(name) if config is None else config
     if config.get("env_kwargs", {}).get("information") is None:
         return env, None
-    from agents.wrappers import PLANNER
+    from agents.base_planner import recorded
 
-    planner = registry.make(PLANNER)
+    planner = registry.make(recorded(config["env_kwargs"]).name)  # its env: belief and actions
     return {**planner.env, **env}, planner.belief
 
 

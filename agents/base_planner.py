@@ -1,0 +1,183 @@
+"""The planner under a learned agent, pinned: its full settings recorded in the run's config.
+
+A run trained on the planner's information (``--observation belief+spread``, ``--residual
+robust|robust-nominal``) records :meth:`BasePlanner.to_dict` (the planner's name, every
+:class:`~baselines.particles.ParticleSettings` field, its :class:`~calibrate.variants.PhysicsPrior`
+or none, the calibration version of its models) and their digest in ``env_kwargs["planner"]``.
+Everything that uses the run builds the planner from that record (:meth:`BasePlanner.build`),
+never from the registry of the day: the training envs, the periodic evaluation's reference row,
+and the policy that runs the model (:class:`agents.policy.PlannerInfoPolicy`). A resumed run
+whose recorded planner is no longer the registry's planner of that name refuses to continue
+(:func:`check_resume`), so a run is trained on one planner throughout.
+
+:meth:`BasePlanner.current` reads the registry's constants (``ROBUST_SETTINGS``, ``PRIOR``,
+``NOMINAL_SETTINGS``); ``tests/test_residual.py`` checks that the planner built from them acts
+as ``registry.make(name).build`` does, bit for bit, so this module cannot drift from it unseen.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from baselines import registry
+from baselines.particles import ParticlePlanner, ParticleSettings
+from calibrate.storage import CALIBRATION_VERSION
+from calibrate.variants import PhysicsPrior
+from push_env.tasks import Task
+
+#: Planners a learned agent can be built on: name -> (its settings, its physics prior) in
+#: :mod:`baselines.registry` (read when a run starts).
+BASES = ("robust", "robust-nominal")
+DEFAULT = "robust"
+
+
+def _registry_parts(name: str) -> tuple[ParticleSettings, PhysicsPrior | None]:
+    if name == "robust":
+        return registry.ROBUST_SETTINGS, registry.PRIOR
+    if name == "robust-nominal":
+        return registry.NOMINAL_SETTINGS, None
+    raise ValueError(f"base planner must be one of {list(BASES)}, got {name!r}")
+
+
+def _plain(value: Any) -> Any:
+    """Tuples as lists, recursively (YAML and JSON round trips give lists)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
+
+
+@dataclass(frozen=True)
+class BasePlanner:
+    """A particle planner, fully specified: ``name`` (a :data:`BASES` entry), its ``settings``,
+    its physics ``prior`` (None: the calibrated model alone) and the ``calibration`` version
+    of the models it predicts with."""
+
+    name: str
+    settings: ParticleSettings
+    prior: PhysicsPrior | None
+    calibration: str = CALIBRATION_VERSION
+
+    def __post_init__(self) -> None:
+        if self.name not in BASES:
+            raise ValueError(f"base planner must be one of {list(BASES)}, got {self.name!r}")
+
+    @classmethod
+    def current(cls, name: str = DEFAULT) -> BasePlanner:
+        """The registry's planner ``name`` as the code defines it now."""
+        settings, prior = _registry_parts(name)
+        return cls(name, settings, prior)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (config.yml): name, settings, prior, calibration and their digest."""
+        body = {
+            "name": self.name,
+            "settings": _plain(asdict(self.settings)),
+            "prior": None if self.prior is None else _plain(asdict(self.prior)),
+            "calibration": str(self.calibration),
+        }
+        return {**body, "digest": _digest(body)}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> BasePlanner:
+        """The planner a run recorded (:meth:`to_dict`); ValueError for a record that is not
+        one (an unknown field, or a digest that does not match its content)."""
+        if not isinstance(data, dict) or "name" not in data or "settings" not in data:
+            raise ValueError(f"a base planner record needs name and settings, got {data!r}")
+        known = {f.name for f in fields(ParticleSettings)}
+        bad = sorted(set(data["settings"]) - known)
+        if bad:
+            raise ValueError(f"unknown ParticleSettings field(s) {bad} in the planner record")
+        s = dict(data["settings"])
+        s["process_noise"] = tuple(s.get("process_noise", (0.0, 0.0)))
+        prior = None
+        if data.get("prior") is not None:
+            p = dict(data["prior"])
+            for key in ("contact_friction", "floor_friction"):
+                if key in p:
+                    p[key] = tuple(p[key])
+            prior = PhysicsPrior(**p)
+        out = cls(data["name"], ParticleSettings(**s), prior, str(data.get("calibration", "")))
+        if "digest" in data and data["digest"] != out.digest:
+            raise ValueError(
+                f"the planner record's digest {data['digest']!r} does not match its content "
+                f"({out.digest!r}): it was edited"
+            )
+        return out
+
+    @property
+    def digest(self) -> str:
+        """sha256 (16 hex digits) of the record's content."""
+        return self.to_dict()["digest"]
+
+    def env_kwargs(self, **task: Any) -> dict[str, Any]:
+        """The plain env's keywords for the planner on ``task`` (its belief model, the
+        calibrated one, and its action space: ``registry.make(name).env_kwargs``)."""
+        return registry.make(self.name).env_kwargs(**task)
+
+    def build(self, task: Task) -> ParticlePlanner:
+        """The planner on ``task`` from this record (not from the registry of the day)."""
+        from calibrate.task_models import TaskModels
+        from calibrate.variants import variant_models
+
+        models = TaskModels.of_task(task)
+        model = models.calibrated if self.prior is None else variant_models(models, self.prior)
+        return ParticlePlanner.from_task(task, model, self.settings)
+
+    def differences(self, other: BasePlanner) -> list[str]:
+        """What differs between two records, ``field: mine -> other's``."""
+        a, b = _flat(self.to_dict()), _flat(other.to_dict())
+        return [
+            f"{k}: {a.get(k)!r} -> {b.get(k)!r}"
+            for k in sorted(set(a) | set(b))
+            if k != "digest" and a.get(k) != b.get(k)
+        ]
+
+
+def _digest(body: dict[str, Any]) -> str:
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _flat(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def recorded(env_kwargs: dict[str, Any]) -> BasePlanner:
+    """The planner a run's ``env_kwargs`` recorded; a run from before the record existed
+    (no ``planner`` key) gets :data:`DEFAULT` as the code defines it now."""
+    data = env_kwargs.get("planner")
+    return BasePlanner.current(DEFAULT) if data is None else BasePlanner.from_dict(data)
+
+
+def check_resume(run: Any, env_kwargs: dict[str, Any], name: str | None = None) -> None:
+    """ValueError unless resuming ``run`` (its config's ``env_kwargs``) trains on the planner it
+    started on: the one ``name`` asks for (if given) and the registry's planner of that name
+    as the code defines it now."""
+    data = env_kwargs.get("planner")
+    if data is None:
+        raise ValueError(
+            f"{run} recorded no base planner (a run from before planners were pinned): it cannot "
+            "be resumed on a known planner; start a new run"
+        )
+    was = BasePlanner.from_dict(data)
+    if name is not None and name != was.name:
+        raise ValueError(f"{run} was trained on {was.name!r}, not {name!r}: give --residual "
+                         f"{was.name} or start a new run")  # fmt: skip
+    now = BasePlanner.current(was.name)
+    if now.digest != was.digest:
+        raise ValueError(
+            f"{run} started on {was.name!r} {was.digest}, the code's {was.name!r} is now "
+            f"{now.digest} ({'; '.join(was.differences(now))}): it will not continue on another "
+            "planner; start a new run"
+        )
