@@ -100,7 +100,9 @@ class PlannerEvalCallback(BaseCallback):
 
     Logs ``eval/<task>/<metric>`` and the mean over tasks ``eval/<metric>`` to TensorBoard,
     appends rows to ``<out>/evaluations.csv`` and keeps the model with the lowest mean final
-    error as ``<out>/best_model.zip`` (its timesteps and error in ``best_model.yml``).
+    error as ``<out>/best_model.zip`` (its timesteps and error in ``best_model.yml``). With
+    ``at_start`` a fresh model is evaluated before training too (a residual that starts at its
+    planner: the planner itself is then a candidate of the model selection).
     """
 
     def __init__(
@@ -113,9 +115,11 @@ class PlannerEvalCallback(BaseCallback):
         episodes: int = 10,
         seed: int = 10_000,
         analytic: bool = True,
+        at_start: bool = False,
         verbose: int = 1,
     ) -> None:
         super().__init__(verbose)
+        self.at_start = bool(at_start)
         self.tasks = tasks
         self.shapes = shapes
         self.out = Path(out)
@@ -145,6 +149,8 @@ class PlannerEvalCallback(BaseCallback):
                 name, s = reference(task, env, self.episodes, self.seed)
                 self._reference[task.name] = s
                 self._write(task.name, name, s)
+        if self.at_start and self.model.num_timesteps == 0:  # the untrained model is a candidate
+            self.evaluate()
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:

@@ -4,8 +4,10 @@ The YAML files in ``agents/hyperparams/`` are in rl-baselines3-zoo's format (key
 so ``python -m rl_zoo3.train -conf agents/hyperparams/ppo.yml`` reads the same numbers as
 ``train.py``. Keys ``train.py`` understands besides the algorithm's own keyword arguments:
 ``n_timesteps``, ``policy``, ``n_envs``, ``normalize`` (a dict of ``VecNormalize`` keywords),
-``env_kwargs`` (``gym.make`` keywords: task fields and ``max_episode_steps``). Schedules are
-written ``lin_<initial value>`` as in the zoo; nothing is ``eval``-ed.
+``env_kwargs`` (``gym.make`` keywords: task fields and ``max_episode_steps``),
+``zero_init_action`` (PPO, SAC: the last layer of the policy's mean starts at zero, so a
+residual policy starts as its planner, bit for bit). Schedules are written ``lin_<initial
+value>`` as in the zoo; nothing is ``eval``-ed.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import yaml
 ALGOS = ("ppo", "sac", "dqn")
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 #: Keys of a hyperparameter entry that are not keyword arguments of the algorithm.
-SPECIAL_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs")
+SPECIAL_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "zero_init_action")
 _CLASSES = {
     "ppo": "stable_baselines3:PPO",
     "sac": "stable_baselines3:SAC",
@@ -108,7 +110,7 @@ def make_model(
 ) -> Any:
     """A fresh SB3 model of ``algo`` on ``env`` (a VecEnv) from a hyperparameter entry."""
     cls = algo_class(algo)
-    return cls(
+    model = cls(
         hyperparams.get("policy", "MlpPolicy"),
         env,
         seed=seed,
@@ -117,6 +119,26 @@ def make_model(
         device=device,
         **algo_kwargs(hyperparams),
     )
+    if hyperparams.get("zero_init_action"):
+        zero_action_layer(model)
+    return model
+
+
+def zero_action_layer(model: Any) -> None:
+    """Zero the weights and bias of the layer that outputs the policy's mean action (PPO's
+    ``action_net``, SAC's ``actor.mu``): the deterministic action is then exactly 0 for any
+    observation, and the gradients still reach that layer (its inputs are not zero)."""
+    import torch
+
+    policy = model.policy
+    layer = getattr(policy, "action_net", None)
+    if layer is None and hasattr(policy, "actor"):
+        layer = policy.actor.mu
+    if not isinstance(layer, torch.nn.Linear):
+        raise ValueError(f"zero_init_action needs PPO or SAC, got {type(model).__name__}")
+    with torch.no_grad():
+        layer.weight.zero_()
+        layer.bias.zero_()
 
 
 class _Dumper(yaml.SafeDumper):

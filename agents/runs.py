@@ -36,6 +36,11 @@ def information_of(args: argparse.Namespace) -> str | None:
 def check_information(args: argparse.Namespace) -> None:
     """ValueError naming an option the planner's information cannot train with."""
     info = information_of(args)
+    if info is None and (args.reward_final != 0.0 or args.reward_env != 1.0):
+        raise ValueError(
+            "--reward-final/--reward-env shape the planner's information runs only: give "
+            f"--residual or --observation {SPREAD}"
+        )
     if info is None:
         return
     what = "--residual" if info == "residual" else f"--observation {SPREAD}"
@@ -55,11 +60,19 @@ def base_of(args: argparse.Namespace) -> Any:
     return BasePlanner.current(getattr(args, "residual", None) or DEFAULT)
 
 
-def planner_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+def planner_kwargs(args: argparse.Namespace, time_limit: int | None = None) -> dict[str, Any]:
     """``SensorlessPushPlanner-v0`` keywords of a run (without the task's), the base planner's
-    full record among them (``planner``: pinned for the run's life)."""
+    full record among them (``planner``: pinned for the run's life) and, with
+    ``--reward-final/--reward-env``, the training reward's weights (``reward``, with the
+    training ``time_limit`` in it)."""
+    from agents.wrappers import REWARD_KEY, RewardWeights
+
     info = information_of(args)
     out: dict[str, Any] = {"information": info, "planner": base_of(args).to_dict()}
+    final, env = float(getattr(args, "reward_final", 0.0)), float(getattr(args, "reward_env", 1.0))
+    if final != 0.0 or env != 1.0:
+        weights = RewardWeights(env=env, final=final, time_limit=time_limit)
+        out[REWARD_KEY] = {"env": weights.env, "final": weights.final, "time_limit": time_limit}
     if info == "residual":
         out.update(residual_contact=args.residual_contact, residual_stroke=args.residual_stroke)
     return out
@@ -94,6 +107,21 @@ def add_options(p: argparse.ArgumentParser) -> None:
         type=float,
         default=0.05,
         help="a residual of 1 moves the contact by this fraction of the perimeter",
+    )
+    p.add_argument(
+        "--reward-final",
+        type=float,
+        default=0.0,
+        metavar="W",
+        help="[1/m] with the planner's information: add -W times the true final error at the "
+        "end of every training episode (the arena's score; agents.wrappers.RewardWeights)",
+    )
+    p.add_argument(
+        "--reward-env",
+        type=float,
+        default=1.0,
+        metavar="W",
+        help="with the planner's information: weight of the env's per-push reward",
     )
     p.add_argument(
         "--residual-stroke",

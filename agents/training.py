@@ -125,9 +125,10 @@ def check_args(args: argparse.Namespace) -> None:
     the planner's information (:func:`agents.runs.check_information`); ``--resume`` without a
     value against the run's config (:func:`agents.runs.auto_resume`)."""
     runs.check_information(args)
-    from agents.wrappers import ResidualBounds
+    from agents.wrappers import ResidualBounds, RewardWeights
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
+    RewardWeights(env=args.reward_env, final=args.reward_final)
     runs.auto_resume(args)
     if args.resume and args.resume != runs.AUTO:
         runs.check_resumed_planner(_run_dir(args.resume), args)
@@ -161,7 +162,9 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         from agents.wrappers import PLANNER_ENV_ID
 
         env_id = PLANNER_ENV_ID
-        train_kwargs.update(runs.planner_kwargs(args))
+        train_kwargs.update(runs.planner_kwargs(args, train_kwargs.get("max_episode_steps")))
+        if "reward" in train_kwargs:  # the reward's wrapper keeps the time limit (final term)
+            train_kwargs.pop("max_episode_steps", None)
     task_dict = push_env.PushTaskConfig(
         shape=shapes[0], **task, **({"push_length_action": True} if info else {})
     ).to_dict()
@@ -238,7 +241,10 @@ def eval_tasks(config: dict[str, Any]) -> list[Any]:
     t = config["tasks"]
     start = StartPoses(t["start_xy"], t["start_theta"])
     if config["env_id"] != TASKS_ENV_ID and config["env_id"] != push_env.ENV_ID:  # wrapped
-        kw = {k: v for k, v in config["env_kwargs"].items() if k != "max_episode_steps"}
+        from agents.wrappers import REWARD_KEY
+
+        drop = ("max_episode_steps", REWARD_KEY)  # evaluated on the full task, its own reward
+        kw = {k: v for k, v in config["env_kwargs"].items() if k not in drop}
         return [EvalTask(name=kw["shape"], env_kwargs=kw, env_id=config["env_id"])]
     task = {k: config["task"][k] for k in ("path", "observation", "action_type", "n_actions")}
     extra = {
@@ -386,6 +392,7 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
                 eval_freq=args.eval_freq,
                 episodes=args.eval_episodes,
                 analytic=not args.no_analytic and resume_zip is None,
+                at_start=bool(config["hyperparams"].get("zero_init_action")),
             )
         )
     start_steps = model.num_timesteps

@@ -209,3 +209,27 @@ def test_the_policy_of_a_run_uses_the_planner_it_recorded():
     got = _actions(policy, env, 1)
     assert got == expected
     assert got != _actions(registry.make("robust-nominal").build(task), env, 1)  # not today's
+
+
+def test_a_zero_initialized_residual_starts_as_its_planner_and_is_a_candidate(tmp_path):
+    import csv
+
+    from agents.training import train
+
+    out = train(["--algo", "ppo", "--residual", "robust-nominal", "--timesteps", "64",
+                 "--hyperparams", "agents/hyperparams/ppo_residual.yml", "--reward-final", "30",
+                 "--out", str(tmp_path / "run"), "--eval-freq", "64", "--eval-episodes", "1",
+                 "--n-envs", "1", "--no-progress", "-params", "n_steps:64", "batch_size:32",
+                 "n_epochs:1"])  # fmt: skip
+    with open(out / "evaluations.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["timesteps"], r["policy"]) for r in rows] == [
+        ("0", "robust-nominal"),
+        ("0", "learned"),
+        ("64", "learned"),
+    ]
+    metrics = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes")
+    assert [rows[0][k] for k in metrics] == [rows[1][k] for k in metrics]  # bit for bit
+    config = yaml.safe_load((out / "config.yml").read_text())
+    assert config["hyperparams"]["policy_kwargs"]["log_std_init"] == -2.0
+    assert config["env_kwargs"]["reward"] == {"env": 1.0, "final": 30.0, "time_limit": 100}

@@ -3,6 +3,7 @@ observations and actions only (sensorless), the residual's arithmetic, errors.""
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import gymnasium as gym
@@ -120,3 +121,79 @@ def test_bad_options_name_the_value():
     discrete = gym.make(push_env.ENV_ID, action_type="discrete")
     with pytest.raises(ValueError, match="push_length_action=False"):
         PlannerInformation(discrete.unwrapped.task)
+
+
+# ---------------------------------------------------------------- the training reward
+def _nominal() -> dict:
+    from agents.base_planner import BasePlanner
+
+    return BasePlanner.current("robust-nominal").to_dict()  # cheaper than robust's 16 worlds
+
+
+def _rollout(env: gym.Env, pushes: int, seed: int = 4) -> list[tuple]:
+    env.reset(seed=seed)
+    out = []
+    for _ in range(pushes):
+        obs, reward, term, trunc, info = env.step(np.zeros(2, np.float32))
+        out.append((obs, reward, term, trunc, info))
+        if term or trunc:
+            break
+    return out
+
+
+def test_the_final_term_charges_the_true_final_error_and_leaves_the_observation_alone():
+    kw = {"information": "residual", "planner": _nominal()}
+    plain = _rollout(gym.make(PLANNER_ENV_ID, **kw), 300)
+    shaped = _rollout(gym.make(PLANNER_ENV_ID, **kw, reward={"final": 10.0, "env": 0.5}), 300)
+    assert len(plain) == len(shaped) and plain[-1][2]  # the same episode, to its end
+    for (o1, r1, *_), (o2, _r2, _, _, info) in zip(plain, shaped, strict=True):
+        assert o1.tobytes() == o2.tobytes()  # sensorless: the reward's truth is not observed
+        assert info["reward_terms"]["env_weighted"] == 0.5 * r1
+    final = plain[-1][4]["final_error"]
+    assert final > 0 and shaped[-1][4]["reward_terms"]["final"] == -10.0 * final
+    assert all(s[4]["reward_terms"]["final"] == 0.0 for s in shaped[:-1])  # only at the end
+    assert sum(s[1] for s in shaped) == pytest.approx(0.5 * sum(p[1] for p in plain) - 10.0 * final)
+
+
+def test_the_time_limit_truncates_and_charges_the_final_error_there():
+    env = gym.make(
+        PLANNER_ENV_ID, information="residual", planner=_nominal(),
+        reward={"final": 2.0, "time_limit": 5},
+    )  # fmt: skip
+    steps = _rollout(env, 300)
+    assert len(steps) == 5 and steps[-1][3] and not steps[-1][2]  # truncated, not terminated
+    info = steps[-1][4]
+    end = env.unwrapped.task.path.end
+    assert info["final_error"] == float(np.hypot(*(info["true_pose"][:2] - end)))
+    assert info["reward_terms"]["final"] == -2.0 * info["final_error"] < -1.0  # 5 pushes in
+    assert len(_rollout(env, 300)) == 5  # the count restarts at reset
+
+
+def test_bad_reward_weights_are_value_errors_naming_them():
+    from agents.wrappers import RewardWeights
+
+    for bad, named in (
+        ({"final": -1.0}, "RewardWeights.final must be finite and >= 0, got -1.0"),
+        ({"env": float("nan")}, "RewardWeights.env"),
+        ({"time_limit": 0}, "RewardWeights.time_limit must be a positive integer, got 0"),
+        ({"finale": 1.0}, "unknown reward weight(s) ['finale']"),
+    ):
+        with pytest.raises(ValueError, match=re.escape(named)):
+            RewardWeights.of(bad)
+
+
+def test_train_py_records_the_reward_and_evaluates_without_it(capsys):
+    from agents.training import eval_tasks, main, parse_args, run_config
+
+    argv = ["--algo", "ppo", "--residual", "robust", "--reward-final", "10",
+            "--max-episode-steps", "100"]  # fmt: skip
+    config = run_config(parse_args(argv), {"n_timesteps": 64, "env_kwargs": {}})
+    kw = config["env_kwargs"]
+    assert kw["reward"] == {"env": 1.0, "final": 10.0, "time_limit": 100}
+    assert "max_episode_steps" not in kw  # the reward's wrapper keeps the limit
+    (task,) = eval_tasks(config)
+    assert "reward" not in task.env_kwargs and "max_episode_steps" not in task.env_kwargs
+    assert task.env_kwargs["planner"] == kw["planner"]
+    assert main(["--algo", "ppo", "--reward-final", "10", "--timesteps", "8"]) == 2
+    err = capsys.readouterr().err
+    assert "--reward-final/--reward-env shape the planner's information runs only" in err

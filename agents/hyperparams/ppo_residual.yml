@@ -1,0 +1,28 @@
+# PPO for the hybrid robust+residual (issue 13): ppo.yml with the changes that keep early
+# training near the planner (agents/logs/residual_ppo_all2/README.md says why):
+# - zero_init_action: the policy's mean starts at exactly zero, i.e. at the planner, bit for bit
+#   (train.py then evaluates the untrained model too: the planner is a model-selection candidate);
+# - log_std_init -2: exploration std e^-2 = 0.14 of the residual's bounds (ppo.yml's 1.0 is the
+#   whole bound: the first residual runs explored pushes up to 5 % of the perimeter away);
+# - 100 training pushes per episode (robust takes 40-56 under --randomize all; the final-error
+#   term of --reward-final is charged at the time limit too);
+# - 512 steps per env per update (2 envs: 1024), so an 8192-push chunk is 8 updates, not 4.
+# Not tuned: one setting, chosen before the run (there was no time for a search).
+SensorlessPush-v0:
+  n_timesteps: 300000
+  policy: MlpPolicy
+  n_envs: 2
+  env_kwargs:
+    max_episode_steps: 100
+  zero_init_action: true
+  n_steps: 512
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: [64, 64]
+    log_std_init: -2.0
