@@ -8,10 +8,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
+# As if the rl extra were not installed: the path finder does not find torch or
+# stable_baselines3, so importing them raises ModuleNotFoundError and find_spec is None (a
+# None in sys.modules instead breaks scipy.stats, which looks torch up there).
 HIDE_RL = """
-import runpy, sys
-for name in ("torch", "stable_baselines3"):  # as if the rl extra were not installed
-    sys.modules[name] = None
+import importlib.machinery, runpy, sys
+_find = importlib.machinery.PathFinder.find_spec
+def _hidden(cls, name, path=None, target=None):
+    if name.split(".")[0] in ("torch", "stable_baselines3"):
+        return None
+    return _find(name, path, target)
+importlib.machinery.PathFinder.find_spec = classmethod(_hidden)
 sys.argv = ["train.py", *sys.argv[1:]]
 runpy.run_path("train.py", run_name="__main__")
 """
