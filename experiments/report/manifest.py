@@ -154,10 +154,12 @@ MANIFEST: tuple[Result, ...] = (
     ),
     *(
         _evaluate(p, "belief", v, *o, episodes=TAIL_EPISODES)
-        # robust's own tails (box, triangle, Z) are not measured since it became the planner
-        # over the physics prior (issue 12): 600 episodes did not fit in that session; issue
-        # 6's (now robust-nominal) are in git at cb56ba7 docs/results/evaluate/robust_*200ep
-        for p, v, o in (("robust-point", f"{TAIL_EPISODES}ep", ()),)
+        for p, v, o in (
+            ("robust", f"{TAIL_EPISODES}ep", ()),
+            ("robust-point", f"{TAIL_EPISODES}ep", ()),
+            ("robust", f"triangle_{TAIL_EPISODES}ep", ("--shape", "triangle")),
+            ("robust", f"z_shape_{TAIL_EPISODES}ep", ("--shape", "z_shape")),
+        )
     ),
     *(
         _evaluate(
@@ -175,6 +177,7 @@ MANIFEST: tuple[Result, ...] = (
     ),
     _transfer("default", "default", TRANSFER_POLICIES),
     _transfer("triangle", "triangle", TRANSFER_POLICIES),
+    _transfer("z_shape", "z_shape", TRANSFER_POLICIES),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset

@@ -136,7 +136,12 @@ def tasks_table(r: Results) -> str:
     return table(head, rows)
 
 
-TAIL_ROWS = (("`robust-point`, box", "robust-point", f"{TAIL_EPISODES}ep"),)
+TAIL_ROWS = (
+    ("`robust`, box", BEST, f"{TAIL_EPISODES}ep"),
+    ("`robust-point`, box", "robust-point", f"{TAIL_EPISODES}ep"),
+    ("`robust`, triangle", BEST, f"triangle_{TAIL_EPISODES}ep"),
+    ("`robust`, Z shape", BEST, f"z_shape_{TAIL_EPISODES}ep"),
+)
 
 
 def tail_table(r: Results) -> str:
