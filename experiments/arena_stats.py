@@ -204,6 +204,8 @@ def with_statistics(
             "iqm": {"final_error_m": iqm(errors, reps=reps, seed=seed)},
             "profile": profile(errors, reps=reps, seed=seed),
         }
+        if len(row.get("training_runs", [])) > 1:
+            stats["iqm_per_seed"] = per_seed(row, reps=reps, seed=seed)
         out.append({**row, **stats})
     best: dict[tuple[Any, ...], dict[str, Any]] = {}
     for row in out:
@@ -234,6 +236,24 @@ def with_statistics(
             }
         )
     return {"rows": out, "improvement": improvements, "statistics": settings(reps, seed)}
+
+
+def per_seed(row: dict[str, Any], *, reps: int = REPS, seed: int = SEED) -> list[dict[str, Any]]:
+    """The IQM of each training seed's episodes of a pooled row (the spread between training
+    runs, which the pooled interval mixes with the spread between episodes)."""
+    errors = np.asarray(row["per_episode"]["final_error_m"], dtype=float)
+    seeds = row["per_episode"]["training_seed"]
+    out = []
+    for run in row["training_runs"]:
+        mask = np.array([s == run["training_seed"] for s in seeds])
+        out.append(
+            {
+                "training_seed": run["training_seed"],
+                "agent": run["agent"],
+                "final_error_m": iqm(errors[mask], reps=reps, seed=seed),
+            }
+        )
+    return out
 
 
 def format_iqm(doc: dict[str, Any]) -> str:

@@ -85,10 +85,14 @@ def planners() -> list[str]:
 
 
 def default_policies() -> list[str]:
-    """What ``compare`` runs by default: every planner but :data:`SLOW` ones, and ``learned``
-    before ``random``."""
+    """What ``compare`` runs by default: every planner but :data:`SLOW` ones, ``learned``, and
+    the shipped agents on the planner's information that are installed (the hybrid
+    ``robust+residual``, ``learned-spread``), before ``random``."""
     names = [n for n in planners() if n not in SLOW]
-    return [n for n in names if n != "random"] + [LEARNED] + ["random"] * ("random" in names)
+    installed = set(registry.installed())
+    informed = [n for n in pretrained.PLANNER_INFORMATION if n in installed]
+    tail = ["random"] * ("random" in names)
+    return [n for n in names if n != "random"] + [LEARNED, *informed] + tail
 
 
 def is_learned(policy: str) -> bool:
@@ -96,12 +100,39 @@ def is_learned(policy: str) -> bool:
     return policy == LEARNED or registry.make(policy).extra == "rl"
 
 
+SEED_RUN = "seed"  # a folder of train.py --seeds runs holds seed<S>/ folders
+
+
+def seed_folders(path: str | Path) -> list[tuple[int, Path]]:
+    """(seed, folder) of the ``seed<S>/`` runs in ``path`` (``train.py --seeds``), by seed."""
+    p = Path(path)
+    if not p.is_dir():
+        return []
+    found = []
+    for f in p.iterdir():
+        tail = f.name.removeprefix(SEED_RUN)
+        if f.is_dir() and f.name.startswith(SEED_RUN) and tail.isdigit():
+            if (f / "config.yml").exists():
+                found.append((int(tail), f))
+    return sorted(found)
+
+
 def training_runs(agent: str) -> list[tuple[int | None, str]]:
-    """(training seed, registry name) of every trained model of ``agent``: one per seed. Each
-    shipped agent is one model (one seed, from its yml) today; more seeds slot in here as more
-    names. A planner has none."""
+    """(training seed, registry name) of every trained model of ``agent``: one per seed, all
+    pooled in its row (runs = training seeds x episodes). A shipped multi-seed agent names
+    every seed (:func:`agents.pretrained.training_runs`); a folder of ``train.py --seeds`` runs
+    (``DIR``, or ``DIR/best_model.zip`` for the models chosen on the validation seeds) is its
+    seeds' ``model.zip`` (or ``best_model.zip``); a single run or zip is one model. A planner
+    has none."""
     if agent in pretrained.AGENTS:
-        return [(pretrained.config_of(agent).get("seed"), agent)]
+        return pretrained.training_runs(agent)
+    p = Path(agent)
+    model = None
+    if p.name in ("model.zip", "best_model.zip") and not p.exists():
+        p, model = p.parent, p.name
+    seeds = seed_folders(p)
+    if seeds:
+        return [(s, str(f / (model or "model.zip"))) for s, f in seeds]
     return [(None, agent)] if is_learned(agent) else []
 
 
@@ -109,6 +140,8 @@ def learned_agent_for(shape: Any, observation: str) -> str | None:
     """The shipped agent to run on ``shape`` with ``observation`` (None if there is none)."""
     fits = []
     for name in pretrained.available():
+        if name in pretrained.PLANNER_INFORMATION:  # robust's env and actions: named on its own
+            continue
         shapes, obs = pretrained.trained_for(name)
         if shape in shapes and obs == observation:
             fits.append((len(shapes), name))
@@ -123,7 +156,8 @@ def cell_policy(policy: str, shape: Any, observation: str) -> tuple[str, PolicyS
     name = learned_agent_for(shape, observation) if policy == LEARNED else policy
     if name is None:
         return None
-    spec = registry.make(name)
+    runs = training_runs(name)
+    spec = registry.make(runs[0][1] if runs else name)  # a seeds folder: its first run's env
     return None if spec.env.get("observation", observation) != observation else (name, spec)
 
 

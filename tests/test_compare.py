@@ -94,3 +94,88 @@ def test_without_the_arena_extra_compare_says_so_in_one_line(monkeypatch, capsys
     out = capsys.readouterr()
     assert out.err == 'sensorless-push compare needs the arena extra: pip install -e ".[arena]"\n'
     assert out.out == ""
+
+
+# ------------------------------------------------------------ multi-seed agents pool seeds
+@pytest.fixture(scope="module")
+def seed_runs(tmp_path_factory):
+    """Two seed<S>/ runs of a tiny residual on robust-nominal (seed 1's weights perturbed, so
+    the seeds act differently), as train.py --seeds writes them."""
+    import shutil
+
+    import torch
+    import yaml
+    from stable_baselines3 import PPO
+
+    from agents.training import train
+
+    root = tmp_path_factory.mktemp("trials")
+    run = train(["--algo", "ppo", "--residual", "robust-nominal", "--timesteps", "32",
+                 "--out", str(root / "seed0"), "--eval-freq", "32", "--eval-episodes", "1",
+                 "--n-envs", "1", "--no-progress", "--no-analytic", "-params", "n_steps:32",
+                 "batch_size:32", "n_epochs:1"])  # fmt: skip
+    shutil.copytree(run, root / "seed1", ignore=shutil.ignore_patterns("tb", "checkpoints"))
+    cfg = yaml.safe_load((root / "seed1" / "config.yml").read_text())
+    cfg["seed"] = 1
+    (root / "seed1" / "config.yml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    model = PPO.load(root / "seed1" / "model.zip", device="cpu")
+    with torch.no_grad():
+        model.policy.action_net.bias.fill_(0.5)  # another residual: another seed's behaviour
+    model.save(root / "seed1" / "model.zip")
+    return root
+
+
+def test_a_folder_of_seed_runs_is_one_row_whose_runs_are_its_seeds(seed_runs):
+    from experiments import arena_stats
+
+    kw = {"tasks": ["default"], "observations": ["belief"], "episodes": 2, "progress": False}
+    assert C.training_runs(str(seed_runs)) == [
+        (0, str(seed_runs / "seed0" / "model.zip")), (1, str(seed_runs / "seed1" / "model.zip"))
+    ]  # fmt: skip
+    best = C.training_runs(str(seed_runs / "best_model.zip"))
+    assert [name for _, name in best] == [str(seed_runs / f"seed{s}" / "best_model.zip")
+                                          for s in (0, 1)]  # fmt: skip
+    (row,) = C.compare(policies=[str(seed_runs)], **kw)
+    assert (row["kind"], row["episodes"]) == ("learned", 2)
+    assert [r["training_seed"] for r in row["training_runs"]] == [0, 1]
+    assert row["per_episode"]["training_seed"] == [0, 0, 1, 1]
+    alone = [C.compare(policies=[str(seed_runs / f"seed{s}")], **kw)[0] for s in (0, 1)]
+    pooled = row["per_episode"]["final_error_m"]
+    assert pooled == [e for r in alone for e in r["per_episode"]["final_error_m"]]
+    assert pooled[:2] != pooled[2:]  # the seeds differ: the row holds both
+    doc = arena_stats.with_statistics([row], reps=50)
+    (out,) = doc["rows"]
+    assert [s["training_seed"] for s in out["iqm_per_seed"]] == [0, 1]
+    for s, r in zip(out["iqm_per_seed"], alone, strict=True):
+        assert s["final_error_m"] == arena_stats.iqm(r["per_episode"]["final_error_m"], reps=50)
+    assert "| 2 seeds x 2 ep |" in arena_stats.format_iqm(doc)
+
+
+def test_installed_planner_information_agents_are_default_and_not_learned(
+    seed_runs, tmp_path, monkeypatch
+):
+    import shutil
+
+    from agents import pretrained, ship
+    from baselines import registry
+
+    shipped = "robust+residual" in pretrained.available()
+    assert ("robust+residual" in C.default_policies()) == shipped
+    folder = tmp_path / "pretrained"
+    folder.mkdir()
+    for f in ("learned.zip", "learned.yml"):  # the plain agent of the box, beside the hybrid
+        shutil.copy(pretrained.PRETRAINED_DIR / f, folder / f)
+    ship.ship_seeds(seed_runs, "robust+residual", folder=folder)
+    monkeypatch.setattr(pretrained, "PRETRAINED_DIR", folder)
+    pretrained.config_of.cache_clear()
+    try:
+        monkeypatch.setitem(registry._REGISTRY, "robust+residual", pretrained.spec_of(
+            "robust+residual"))  # fmt: skip
+        names = C.default_policies()
+        assert names.index("learned") < names.index("robust+residual") < names.index("random")
+        assert C.learned_agent_for("box", "belief") == "learned"  # never the hybrid
+        assert [s for s, _ in C.training_runs("robust+residual")] == [0, 1]
+        label, units = C.cell_units(C.TASKS["default"], "belief", "robust+residual", 1, 0)
+        assert label == "robust+residual" and len(units) == 2  # one episode per seed
+    finally:
+        pretrained.config_of.cache_clear()

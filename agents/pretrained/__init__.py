@@ -38,6 +38,9 @@ AGENTS: dict[str, tuple[str, dict[str, Any]]] = {
     "robust+residual": ("robust_residual", {}),  # the hybrid: a residual on robust's push
 }
 SEED_TAG = "@seed"  # <name>@seed<S>: training seed S of a multi-seed shipped agent
+#: The agents trained on the robust planner's information (its env, its actions): not a
+#: ``learned`` agent of the arena's plain cells, named on their own.
+PLANNER_INFORMATION = ("learned-spread", "robust+residual")
 
 
 def model_path(name: str) -> Path:
