@@ -8,7 +8,9 @@ Everything that uses the run builds the planner from that record (:meth:`BasePla
 never from the registry of the day: the training envs, the periodic evaluation's reference row,
 and the policy that runs the model (:class:`agents.policy.PlannerInfoPolicy`). A resumed run
 whose recorded planner is no longer the registry's planner of that name refuses to continue
-(:func:`check_resume`), so a run is trained on one planner throughout.
+(:func:`check_resume`), so a run is trained on one planner throughout; so does one whose
+planner, with the same settings, no longer acts as it did (its first pushes on the run's task,
+:meth:`BasePlanner.probe`, recorded as ``planner_probe``: the models or the code changed).
 
 :meth:`BasePlanner.current` reads the registry's constants (``ROBUST_SETTINGS``, ``PRIOR``,
 ``NOMINAL_SETTINGS``); ``tests/test_residual.py`` checks that the planner built from them acts
@@ -22,6 +24,8 @@ import json
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
+import numpy as np
+
 from baselines import registry
 from baselines.particles import ParticlePlanner, ParticleSettings
 from calibrate.storage import CALIBRATION_VERSION
@@ -32,6 +36,8 @@ from push_env.tasks import Task
 #: :mod:`baselines.registry` (read when a run starts).
 BASES = ("robust", "robust-nominal")
 DEFAULT = "robust"
+PROBE_PUSHES = 4  # pushes of the behavioural fingerprint (:meth:`BasePlanner.probe`)
+PROBE_KEY = "planner_probe"  # config.yml: the probe of the run's planner on its task
 
 
 def _registry_parts(name: str) -> tuple[ParticleSettings, PhysicsPrior | None]:
@@ -128,6 +134,30 @@ class BasePlanner:
         model = models.calibrated if self.prior is None else variant_models(models, self.prior)
         return ParticlePlanner.from_task(task, model, self.settings)
 
+    def probe(self, pushes: int = PROBE_PUSHES, **task: Any) -> str:
+        """sha256 (16 hex digits) of the planner's first ``pushes`` actions on ``task`` (its
+        nominal world, episode seed 0): what the planner *does*, so a change the record does not
+        name (its models' tables, the code) shows too."""
+        import gymnasium as gym
+
+        import push_env
+
+        task = {k: v for k, v in task.items() if k not in ("randomize", "max_episode_steps")}
+        env = gym.make(push_env.ENV_ID, **self.env_kwargs(**task))
+        try:
+            planner = self.build(env.unwrapped.task)
+            obs, _ = env.reset(seed=0)
+            h = hashlib.sha256()
+            for k in range(pushes):
+                action, _ = planner.predict(obs, episode_start=np.array([k == 0]))
+                h.update(np.asarray(action, dtype=np.float32).tobytes())
+                obs, _, terminated, truncated, _ = env.step(action)
+                if terminated or truncated:
+                    break
+            return h.hexdigest()[:16]
+        finally:
+            env.close()
+
     def differences(self, other: BasePlanner) -> list[str]:
         """What differs between two records, ``field: mine -> other's``."""
         a, b = _flat(self.to_dict()), _flat(other.to_dict())
@@ -160,10 +190,18 @@ def recorded(env_kwargs: dict[str, Any]) -> BasePlanner:
     return BasePlanner.current(DEFAULT) if data is None else BasePlanner.from_dict(data)
 
 
-def check_resume(run: Any, env_kwargs: dict[str, Any], name: str | None = None) -> None:
-    """ValueError unless resuming ``run`` (its config's ``env_kwargs``) trains on the planner it
-    started on: the one ``name`` asks for (if given) and the registry's planner of that name
-    as the code defines it now."""
+def task_of(env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The task keywords of a planner run's ``env_kwargs`` (without the planner's own)."""
+    from agents.wrappers import PLANNER_KEYS
+
+    return {k: v for k, v in env_kwargs.items() if k not in PLANNER_KEYS}
+
+
+def check_resume(run: Any, config: dict[str, Any], name: str | None = None) -> None:
+    """ValueError unless resuming ``run`` (its ``config``) trains on the planner it started on:
+    the one ``name`` asks for (if given), the registry's planner of that name as the code
+    defines it now, and acting as it did then (:meth:`BasePlanner.probe`, when recorded)."""
+    env_kwargs = config["env_kwargs"]
     data = env_kwargs.get("planner")
     if data is None:
         raise ValueError(
@@ -180,4 +218,11 @@ def check_resume(run: Any, env_kwargs: dict[str, Any], name: str | None = None) 
             f"{run} started on {was.name!r} {was.digest}, the code's {was.name!r} is now "
             f"{now.digest} ({'; '.join(was.differences(now))}): it will not continue on another "
             "planner; start a new run"
+        )
+    probe = config.get(PROBE_KEY)
+    if probe is not None and (acts := was.probe(**task_of(env_kwargs))) != probe:
+        raise ValueError(
+            f"{run} started on {was.name!r} {was.digest} whose first {PROBE_PUSHES} pushes on its "
+            f"task hashed {probe}; with the same settings they now hash {acts} (its models or "
+            "code changed): it will not continue on another planner; start a new run"
         )

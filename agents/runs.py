@@ -182,7 +182,7 @@ def check_resumed_planner(
         return
     from agents.base_planner import check_resume
 
-    check_resume(run, config["env_kwargs"], getattr(args, "residual", None))
+    check_resume(run, config, getattr(args, "residual", None))
 
 
 def is_done(run: Path, timesteps: int | None) -> bool:

@@ -175,6 +175,12 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
     else:
         train_kwargs["shape"] = shapes[0]
     train_kwargs = {k: v for k, v in train_kwargs.items() if v is not None}
+    probe = {}
+    if info:  # what the pinned planner does on the run's task (checked when it resumes)
+        from agents.base_planner import PROBE_KEY, BasePlanner, task_of
+
+        base = BasePlanner.from_dict(train_kwargs["planner"])
+        probe = {PROBE_KEY: base.probe(**task_of(train_kwargs))}
     return {
         "algo": args.algo,
         "env_id": env_id,
@@ -182,6 +188,7 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         "task": task_dict,
         "tasks": {"shapes": shapes, "start_xy": start.xy, "start_theta": start.theta},
         "hyperparams": hyperparams,
+        **probe,
         "seed": args.seed,
         "timesteps": args.timesteps,
         "n_envs": args.n_envs,

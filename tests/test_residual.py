@@ -233,3 +233,18 @@ def test_a_zero_initialized_residual_starts_as_its_planner_and_is_a_candidate(tm
     config = yaml.safe_load((out / "config.yml").read_text())
     assert config["hyperparams"]["policy_kwargs"]["log_std_init"] == -2.0
     assert config["env_kwargs"]["reward"] == {"env": 1.0, "final": 30.0, "time_limit": 100}
+
+
+def test_a_resumed_run_refuses_a_planner_that_acts_otherwise(tmp_path, capsys):
+    from agents.base_planner import PROBE_KEY, BasePlanner
+    from agents.training import main
+
+    argv = _fake_run(tmp_path, BasePlanner.current("robust-nominal"))
+    path = tmp_path / "run" / "config.yml"
+    config = yaml.safe_load(path.read_text())
+    assert len(config[PROBE_KEY]) == 16  # recorded when the run started
+    config[PROBE_KEY] = "0" * 16  # as if its tables had been rebuilt otherwise since
+    path.write_text(yaml.safe_dump(config))
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "with the same settings they now hash" in err and err.count("\n") == 1
