@@ -107,17 +107,18 @@ class BasePlanner:
                 if key in p:
                     p[key] = tuple(p[key])
             prior = PhysicsPrior(**p)
-        out = cls(data["name"], ParticleSettings(**s), prior, str(data.get("calibration", "")))
-        if "digest" in data and data["digest"] != out.digest:
+        stored = _digest({k: v for k, v in data.items() if k != "digest"})
+        if "digest" in data and data["digest"] != stored:
             raise ValueError(
                 f"the planner record's digest {data['digest']!r} does not match its content "
-                f"({out.digest!r}): it was edited"
+                f"({stored!r}): it was edited"
             )
-        return out
+        # fields the code has gained since take their defaults (the probe shows what they do)
+        return cls(data["name"], ParticleSettings(**s), prior, str(data.get("calibration", "")))
 
     @property
     def digest(self) -> str:
-        """sha256 (16 hex digits) of the record's content."""
+        """sha256 (16 hex digits) of the record's content (every field the code has now)."""
         return self.to_dict()["digest"]
 
     def env_kwargs(self, **task: Any) -> dict[str, Any]:

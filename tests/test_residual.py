@@ -135,7 +135,7 @@ def test_the_recorded_planner_is_the_registrys_bit_for_bit(name):
 
 
 def test_a_record_names_every_setting_and_an_edited_one_is_refused():
-    from agents.base_planner import BasePlanner
+    from agents.base_planner import BasePlanner, _digest
 
     robust = BasePlanner.current("robust").to_dict()
     assert robust["settings"]["orientation_weight"] == registry.ROBUST_SETTINGS.orientation_weight
@@ -145,6 +145,10 @@ def test_a_record_names_every_setting_and_an_edited_one_is_refused():
     edited = {**robust, "settings": {**robust["settings"], "n_particles": 8}}
     with pytest.raises(ValueError, match="digest .* does not match"):
         BasePlanner.from_dict(edited)
+    older = {**robust, "prior": dict(robust["prior"])}  # a record from before a field existed
+    del older["prior"]["n_variants"]
+    older["digest"] = _digest({k: v for k, v in older.items() if k != "digest"})
+    assert BasePlanner.from_dict(older).prior.n_variants == 16  # the field's default now
     with pytest.raises(ValueError, match="unknown ParticleSettings field"):
         BasePlanner.from_dict({**robust, "settings": {**robust["settings"], "nope": 1}})
     with pytest.raises(ValueError, match="base planner must be one of"):
