@@ -6,8 +6,12 @@
 #   whole bound: the first residual runs explored pushes up to 5 % of the perimeter away);
 # - 100 training pushes per episode (robust takes 40-56 under --randomize all; the final-error
 #   term of --reward-final is charged at the time limit too);
-# - 512 steps per env per update (2 envs: 1024), so an 8192-push chunk is 8 updates, not 4.
-# Not tuned: one setting, chosen before the run (there was no time for a search).
+# - 512 steps per env per update (2 envs: 1024), so an 8192-push chunk is 8 updates, not 4;
+# - learning rate 5e-5 (ppo.yml: 3e-4): Adam moves the zero-initialized mean by about the
+#   learning rate per gradient step whatever the signal, and every residual run drifted off the
+#   planner within 2048 pushes. Chosen from five 8192-push pilots (agents/logs/residual_diagnosis):
+#   on 30 validation episodes, IQM 0.038 m against robust's 0.039 (3e-4: 0.060).
+# Not tuned beyond that: one setting, chosen before the run (there was no time for a search).
 SensorlessPush-v0:
   n_timesteps: 300000
   policy: MlpPolicy
@@ -20,7 +24,7 @@ SensorlessPush-v0:
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: 0.0003
+  learning_rate: 0.00005
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs:
