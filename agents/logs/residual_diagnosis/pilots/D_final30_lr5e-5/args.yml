@@ -1,0 +1,31 @@
+algo: ppo
+timesteps: 8192
+n_envs: 2
+seed: 0
+shape:
+- box
+path: s_curve
+observation: belief
+residual: robust
+residual_contact: 0.05
+reward_final: 30.0
+reward_env: 1.0
+residual_stroke: 0.25
+randomize: all
+start_xy: 0.0
+start_theta: 0.0
+out: runs/pilot/D_final30_lr5e-5
+resume: null
+hyperparams: agents/hyperparams/ppo_residual.yml
+set:
+- learning_rate:0.00005
+max_episode_steps: null
+eval_freq: 2048
+eval_episodes: 10
+no_analytic: false
+checkpoint_freq: 2048
+vec_env: dummy
+torch_threads: 1
+device: cpu
+no_progress: true
+verbose: 0

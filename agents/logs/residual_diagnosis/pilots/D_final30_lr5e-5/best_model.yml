@@ -1,0 +1,2 @@
+final_error_m: 0.05602923865837137
+timesteps: 6144
