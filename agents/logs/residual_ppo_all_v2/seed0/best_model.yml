@@ -1,0 +1,2 @@
+final_error_m: 0.06174239759671157
+timesteps: 0
