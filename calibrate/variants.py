@@ -41,11 +41,14 @@ from push_env.mechanics.models.table import TabulatedModel
 
 if TYPE_CHECKING:  # pymunk is imported only when a model is built
     from calibrate.task_models import TaskModels
+    from push_env.world_params import WorldParams
 
-__all__ = ["PhysicsPrior", "Variant", "variant_model", "variant_models"]
+__all__ = ["PhysicsPrior", "Variant", "variant_model", "variant_models", "world_pushes"]
 
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # [rad] sunflower spiral (Vogel 1979)
 PLASTIC = 1.324717957244746  # the plastic number: R2 low-discrepancy sequence (Roberts 2018)
+LHS_SEED = 0  # seed of the Latin hypercube's pairing (scipy.stats.qmc): the same worlds every run
+DESIGNS = ("r2", "lhs")  # PhysicsPrior.design
 
 
 @dataclass(frozen=True)
@@ -71,6 +74,7 @@ class PhysicsPrior:
     contact_friction: tuple[float, float] = (0.25, 0.45)  # [-] pusher-object coefficient
     floor_friction: tuple[float, float] = (0.25, 0.45)  # [-] object-floor coefficient
     n_variants: int = 16
+    design: str = "r2"  # how the coefficients are spread: "r2" or "lhs" (see variants())
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.com_offset) and self.com_offset >= 0):
@@ -84,19 +88,30 @@ class PhysicsPrior:
             )
             if not ok:
                 raise ValueError(f"{name} must be a range (low, high), 0 < low <= high: {v!r}")
+        if self.design not in DESIGNS:
+            raise ValueError(f"design must be one of {DESIGNS}, got {self.design!r}")
         n = self.n_variants
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise ValueError(f"n_variants must be a positive integer, got {n!r}")
 
     def variants(self) -> list[Variant]:
         """``n_variants`` equally weighted worlds: CoM offsets on a sunflower (equal areas of
-        the disc), the coefficients on an R2 sequence (stratified, uncorrelated with the CoM)."""
+        the disc); the two coefficients on an R2 sequence (``design="r2"``, uncorrelated with
+        the CoM; with 16 worlds its contact coefficients fall in four clusters over 0.25-0.415,
+        mean 0.333, for the default range) or on a centred Latin hypercube (``"lhs"``: one
+        world in each of ``n_variants`` equal slices of each range, at its middle)."""
         n = self.n_variants
         k = np.arange(n)
         r = self.com_offset * np.sqrt((k + 0.5) / n)
         phi = k * GOLDEN_ANGLE
-        a1, a2 = 1.0 / PLASTIC, 1.0 / PLASTIC**2
-        u1, u2 = (0.5 + a1 * k) % 1.0, (0.5 + a2 * k) % 1.0
+        if self.design == "lhs":
+            from scipy.stats import qmc  # only here: scipy.stats is slow to import
+
+            u = qmc.LatinHypercube(d=2, scramble=False, seed=LHS_SEED).random(n)
+            u1, u2 = u[:, 0], u[:, 1]
+        else:
+            a1, a2 = 1.0 / PLASTIC, 1.0 / PLASTIC**2
+            u1, u2 = (0.5 + a1 * k) % 1.0, (0.5 + a2 * k) % 1.0
         (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
         return [
             Variant(
@@ -173,3 +188,29 @@ def variant_models(models: TaskModels, prior: PhysicsPrior) -> list[TabulatedMod
         return [variant_model(models, v, nominal) for v in prior.variants()]
 
     return models._get(f"variants {prior!r}", make)
+
+
+def world_pushes(
+    polygon: Polygon,
+    params: WorldParams,
+    v: Variant,
+    contacts: np.ndarray,
+    directions: np.ndarray,
+    strokes: np.ndarray,
+) -> np.ndarray:
+    """Poses (N, 3) after pushes from rest at the origin in a pymunk world with ``v``'s physics
+    (``params`` otherwise), along pusher lines (contacts, directions, strokes [m]): the truth
+    a variant's model is checked against."""
+    from push_env.world import PushWorld
+
+    world_params = replace(
+        params, contact_friction=v.contact_friction, floor_friction=v.floor_friction
+    )
+    world = PushWorld(polygon, world_params, com_offset=np.asarray(v.com_offset, dtype=float))
+    back = world_params.pusher_radius + world_params.approach_gap
+    out = np.zeros((len(contacts), 3))
+    for i in range(len(contacts)):
+        world.set_pose(np.zeros(3))
+        start = contacts[i] - back * directions[i]
+        out[i] = world.push(start, directions[i], float(strokes[i])).pose_after
+    return out

@@ -191,3 +191,14 @@ def test_quick_writes_every_world_for_its_policies(tmp_path, capsys):
     assert doc["quick"] and doc["policies"] == list(QUICK.policies)
     assert len(doc["rows"]) == len(QUICK.policies) * len(all_presets())
     assert all(len(r["episodes"]) == QUICK.episodes for r in doc["rows"])
+
+
+def test_the_contact_study_sees_one_plan_in_worlds_that_differ():
+    """experiments.prior_study's premise, on two tuning seeds: sensorless, robust pushes the
+    same plan whatever the world drew, so where it ends follows the world."""
+    from experiments.prior_study import open_loop
+
+    a, b = open_loop(seeds=(0, 1))
+    assert a["plan"] == b["plan"]
+    assert abs(a["contact_friction"] - b["contact_friction"]) > 0.05
+    assert a["final_error_m"] != b["final_error_m"]

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -13,9 +11,8 @@ from baselines import registry
 from baselines.particles import ParticlePlanner
 from calibrate.pushes import random_lines
 from calibrate.task_models import TaskModels
-from calibrate.variants import PhysicsPrior, Variant, variant_model
+from calibrate.variants import PhysicsPrior, Variant, variant_model, world_pushes
 from push_env.mechanics.models.table import TabulatedModel
-from push_env.world import PushWorld
 
 
 @pytest.fixture(scope="module")
@@ -50,20 +47,24 @@ def test_prior_validates_and_draws_its_ranges():
     }
 
 
+def test_the_latin_hypercube_puts_one_world_in_each_slice_of_a_range():
+    with pytest.raises(ValueError, match="design"):
+        PhysicsPrior(design="sobol")
+    n = 16
+    lhs = PhysicsPrior(design="lhs", n_variants=n).variants()
+    for name, (lo, hi) in (("contact_friction", (0.25, 0.45)), ("floor_friction", (0.25, 0.45))):
+        u = (np.array([getattr(v, name) for v in lhs]) - lo) / (hi - lo)
+        assert sorted(np.floor(u * n).astype(int)) == list(range(n))  # one world per slice
+        assert abs(u.mean() - 0.5) < 1e-12  # centred: the worlds' mean is the prior's
+    # the default design is the R2 sequence robust was tuned with: the same worlds as before
+    r2 = PhysicsPrior().variants()
+    assert [v.com_offset for v in r2] == [v.com_offset for v in lhs]
+    assert max(v.contact_friction for v in r2) < 0.42 < max(v.contact_friction for v in lhs)
+
+
 def _world_pushes(task, variant: Variant, n: int) -> tuple[np.ndarray, ...]:
-    params = replace(
-        task.world_params,
-        contact_friction=variant.contact_friction,
-        floor_friction=variant.floor_friction,
-    )
-    c, d, length = random_lines(task.polygon, params.pusher_radius, n, seed=3, step_size=0.18)
-    world = PushWorld(task.polygon, params, com_offset=np.array(variant.com_offset))
-    back = params.pusher_radius + params.approach_gap
-    out = np.zeros((n, 3))
-    for i in range(n):
-        world.set_pose(np.zeros(3))
-        out[i] = world.push(c[i] - back * d[i], d[i], float(length[i])).pose_after
-    return c, d, length, out
+    c, d, length = random_lines(task.polygon, task.pusher_radius, n, seed=3, step_size=0.18)
+    return c, d, length, world_pushes(task.polygon, task.world_params, variant, c, d, length)
 
 
 @pytest.mark.parametrize(

@@ -50,6 +50,7 @@ SECTIONS: dict[str, Section] = {
     "robustness-targets": Section(robustness.targets_section),
     "robustness-tasks": Section(robustness.tasks_section),
     "robustness-decisions": Section(robustness.decisions_section),
+    "robustness-study": Section(robustness.study_section),
     "physics-fidelity": Section(physics.fidelity_summary),
     "physics-transfer": Section(physics.transfer_table),
     "physics-transfer-reading": Section(physics.transfer_reading),
@@ -77,6 +78,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robustness-targets",
         "robustness-tasks",
         "robustness-decisions",
+        "robustness-study",
         "robustness-median",
         "robustness-cells",
     ),
@@ -84,7 +86,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
-SOURCES = (physics.FIDELITY, robustness.DECISIONS)
+SOURCES = (physics.FIDELITY, robustness.DECISIONS, robustness.STUDY)
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
 FIGURES = {arena.FIGURE: arena}
 

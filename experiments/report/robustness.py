@@ -353,3 +353,48 @@ def decisions_section(r: Results) -> str:
         "started: other jobs shared the machine):\n\n"
         + table(["policy", "set-up s", "decisions", "median ms", "p99 ms"], rows)
     )
+
+
+STUDY = "docs/robustness/contact_study.json"  # python -m experiments.prior_study --out ...
+
+
+def study_section(r: Results) -> str:
+    """What limits robust in the ``contact`` world (experiments.prior_study's committed JSON)."""
+    doc = r.source(STUDY)
+    lo, hi = doc["seeds"]
+    rows = doc["open_loop"]
+    mu = np.array([x["contact_friction"] for x in rows])
+    fit = doc["along_fit"]
+    n_plans = len(doc["plans"])
+    plans = "one plan" if n_plans == 1 else f"{n_plans} different plans"
+    cover = []
+    for name, values in doc["prior_contact_friction"].items():
+        v = np.array(values)
+        cover.append(f"`{name}` {v.min():.3f}-{v.max():.3f} (mean {v.mean():.3f})")
+    settings = [[x["name"], m(x["median_m"]), m(x["p90_m"])] for x in doc["settings"]]
+    acc = []
+    for x in doc["accuracy"]:
+        w = x["world"]
+        com = "({:+.3f}, {:+.3f})".format(*w["com_offset"])
+        acc.append(
+            [
+                f"CoM {com} m, contact {w['contact_friction']:g}, floor {w['floor_friction']:g}",
+                f"{x['variant_mm']:.2f} / {x['variant_deg']:.3f}",
+                f"{x['nominal_mm']:.2f} / {x['nominal_deg']:.3f}",
+            ]
+        )
+    return (
+        f"`{doc['command']}` ({doc['wall_s'] / 60:.0f} min), `--randomize {doc['preset']}`, "
+        f"default task, {seeds_text(lo, hi)} (tuning seeds):\n\n"
+        f"- **Open loop.** In the {len(rows)} episodes `robust` pushed {plans}. Where the "
+        f"object ends along the path's last tangent follows the contact coefficient the world "
+        f"drew ({mu.min():.2f}-{mu.max():.2f}): {fit['slope_m'] * 0.1 * 1e3:+.0f} mm per "
+        f"+0.1 (correlation r = {fit['r']:.2f}).\n"
+        f"- **The prior's worlds**, their contact coefficients: {'; '.join(cover)}.\n\n"
+        "The same episodes with one setting changed (final error [m]):\n\n"
+        + table(["setting", "median", "p90"], settings)
+        + "\n\nPer push (random pusher lines, never used to build either model), mean error "
+        "of the prior's model of a world and of the nominal model, against pymunk pushes in "
+        "that world:\n\n"
+        + table(["world", "its prior model mm / deg", "nominal model mm / deg"], acc)
+    )
