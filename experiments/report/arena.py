@@ -15,7 +15,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from experiments.report.manifest import RESULTS_DIR
+from experiments.report.manifest import HELD_OUT_SEED, RESULTS_DIR
 from experiments.report.tables import Results, table
 
 ARENA = "compare_arena"
@@ -161,11 +161,13 @@ def iqm_table(r: Results, observation: str = "belief") -> str:
         *(f"P(closer than best planner), {WORLD[w]}" for w in worlds),
     )
     s = doc["statistics"]
+    first, last = rows[0]["seeds"][0], rows[0]["seeds"][1]
+    held_out = first >= HELD_OUT_SEED
+    kind = "the reporting seeds, never used for tuning" if held_out else "the tuning seeds"
     return (
-        f"IQM [95 % interval] over {rows[0]['episodes']} episodes, seeds "
-        f"{rows[0]['seeds'][0]}-{rows[0]['seeds'][1]} (the tuning seeds), "
-        f"{OBSERVATION[observation]}, `sensorless-push compare --tasks default --randomize "
-        f"nominal,all`: {s['library']}, stratified bootstrap ({s['reps']} reps, {s['method']}, "
+        f"IQM [95 % interval] over {rows[0]['episodes']} episodes, seeds {first}-{last} "
+        f"({kind}), {OBSERVATION[observation]}, `{r.record(ARENA)['command']}`: "
+        f"{s['library']}, stratified bootstrap ({s['reps']} reps, {s['method']}, "
         f"seeded: reproducible). A learned agent's runs are its training seeds x episodes; each "
         "shipped agent is one model, so its interval covers episodes, not training seeds. "
         "P(closer than best planner): the probability that the agent ends closer to the goal "

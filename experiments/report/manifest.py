@@ -136,7 +136,7 @@ MANIFEST: tuple[Result, ...] = (
     Result(  # the arena's default task, nominal and randomized: the profile figure
         "compare_arena",
         ("compare", "--tasks", "default", "--randomize", "nominal,all")
-        + ("--episodes", str(EPISODES), "--json", "--no-plot"),
+        + ("--episodes", str(EPISODES), "--seed", str(HELD_OUT_SEED), "--json", "--no-plot"),
     ),
     *(_evaluate(p) for p in DEFAULT_PLANNERS),
     *(_evaluate(p, "true") for p in SENSING_PLANNERS),
