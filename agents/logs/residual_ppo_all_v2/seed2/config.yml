@@ -120,7 +120,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 2
-timesteps: 4096
+timesteps: 8192
 n_envs: 2
 vec_env: dummy
 versions:
@@ -130,10 +130,14 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 4096
-  wall_s: 199.7
+  num_timesteps: 8192
+  wall_s: 356.8
   sessions:
   - steps: 4096
     wall_s: 199.7
     steps_per_s: 20.5
+    interrupted: false
+  - steps: 4096
+    wall_s: 157.1
+    steps_per_s: 26.1
     interrupted: false
