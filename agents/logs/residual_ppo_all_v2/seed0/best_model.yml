@@ -1,2 +1,2 @@
-final_error_m: 0.06174239759671157
-timesteps: 0
+final_error_m: 0.04395706071620416
+timesteps: 12288

@@ -120,7 +120,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 2
-timesteps: 8192
+timesteps: 12288
 n_envs: 2
 vec_env: dummy
 versions:
@@ -130,8 +130,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 8192
-  wall_s: 356.8
+  num_timesteps: 12288
+  wall_s: 515.6
   sessions:
   - steps: 4096
     wall_s: 199.7
@@ -140,4 +140,8 @@ training:
   - steps: 4096
     wall_s: 157.1
     steps_per_s: 26.1
+    interrupted: false
+  - steps: 4096
+    wall_s: 158.8
+    steps_per_s: 25.8
     interrupted: false
