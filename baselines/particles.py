@@ -363,9 +363,16 @@ class ParticlePlanner:
         return (action if single else np.asarray([action])), state
 
     @property
+    def foreseen(self) -> np.ndarray:
+        """The particles (N, 3) as the planner foresees them after its last chosen push."""
+        p = self.particles if self._next is None else self._next
+        if p is None:
+            raise RuntimeError("no particles yet: call predict() first")
+        return p
+
+    @property
     def mean(self) -> np.ndarray:
         """Mean pose of the particles [x, y, theta] (the orientation as a circular mean)."""
-        p = self.particles if self._next is None else self._next
-        assert p is not None
+        p = self.foreseen
         th = math.atan2(float(np.sin(p[:, 2]).mean()), float(np.cos(p[:, 2]).mean()))
         return np.array([p[:, 0].mean(), p[:, 1].mean(), th])

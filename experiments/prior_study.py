@@ -26,6 +26,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from scipy.stats import spearmanr
 from tqdm import tqdm
 
 import push_env
@@ -99,7 +100,9 @@ def open_loop(
     settings: dict[str, Any] | None = None,
     prior: dict[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
-    """Each episode of robust (with these changes): plan digest, drawn world, final offset."""
+    """Each episode of robust (with these changes): plan digest, drawn world, final offset,
+    and what the planner itself foresaw: the median distance of its particles (pose x prior
+    world) from the path's end after its last push."""
     env = _env(preset)
     task = env.unwrapped.task
     policy = _planner(task, settings or {}, prior or {})
@@ -120,6 +123,9 @@ def open_loop(
                 "final_error_m": result.final_error_m,
                 "along_m": float(off @ tangent),
                 "across_m": float(tangent[0] * off[1] - tangent[1] * off[0]),
+                "foreseen_median_m": float(
+                    np.median(np.hypot(*(policy.foreseen[:, :2] - np.asarray(path.end)).T))
+                ),
             }
         )
     return rows
@@ -127,7 +133,11 @@ def open_loop(
 
 def _stats(rows: list[dict[str, Any]]) -> dict[str, float]:
     e = np.array([r["final_error_m"] for r in rows])
-    return {"median_m": float(np.median(e)), "p90_m": float(np.percentile(e, 90))}
+    return {
+        "median_m": float(np.median(e)),
+        "p90_m": float(np.percentile(e, 90)),
+        "foreseen_median_m": rows[0]["foreseen_median_m"],
+    }
 
 
 def settings_sweep(
@@ -175,6 +185,7 @@ def study(progress: bool = True) -> dict[str, Any]:
         name: [v.contact_friction for v in replace(prior, design=name).variants()]
         for name in ("r2", "lhs")
     }
+    sweep = settings_sweep(progress=progress)
     return {
         "command": "python -m experiments.prior_study --out docs/robustness/contact_study.json",
         "preset": PRESET,
@@ -187,7 +198,10 @@ def study(progress: bool = True) -> dict[str, Any]:
             "r": float(np.corrcoef(mu, along)[0, 1]),
         },
         "prior_contact_friction": coverage,
-        "settings": settings_sweep(progress=progress),
+        "settings": sweep,
+        "foreseen_vs_realized_spearman": float(
+            spearmanr([x["foreseen_median_m"] for x in sweep], [x["median_m"] for x in sweep])[0]
+        ),
         "accuracy": accuracy,
         "wall_s": time.perf_counter() - t0,
     }

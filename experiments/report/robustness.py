@@ -371,7 +371,10 @@ def study_section(r: Results) -> str:
     for name, values in doc["prior_contact_friction"].items():
         v = np.array(values)
         cover.append(f"`{name}` {v.min():.3f}-{v.max():.3f} (mean {v.mean():.3f})")
-    settings = [[x["name"], m(x["median_m"]), m(x["p90_m"])] for x in doc["settings"]]
+    settings = [
+        [x["name"], m(x["median_m"]), m(x["p90_m"]), m(x["foreseen_median_m"])]
+        for x in doc["settings"]
+    ]
     acc = []
     for x in doc["accuracy"]:
         w = x["world"]
@@ -391,8 +394,12 @@ def study_section(r: Results) -> str:
         f"drew ({mu.min():.2f}-{mu.max():.2f}): {fit['slope_m'] * 0.1 * 1e3:+.0f} mm per "
         f"+0.1 (correlation r = {fit['r']:.2f}).\n"
         f"- **The prior's worlds**, their contact coefficients: {'; '.join(cover)}.\n\n"
-        "The same episodes with one setting changed (final error [m]):\n\n"
-        + table(["setting", "median", "p90"], settings)
+        "The same episodes with one setting changed (final error [m]; foreseen: the median "
+        "distance of the planner's own particles from the path's end after its last push, "
+        "one number per plan):\n\n"
+        + table(["setting", "median", "p90", "foreseen median"], settings)
+        + "\n\nSpearman rank correlation of the foreseen and the realized median over the "
+        f"settings: {doc['foreseen_vs_realized_spearman']:.2f}."
         + "\n\nPer push (random pusher lines, never used to build either model), mean error "
         "of the prior's model of a world and of the nominal model, against pymunk pushes in "
         "that world:\n\n"
