@@ -120,7 +120,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 2
-timesteps: 12288
+timesteps: 16384
 n_envs: 2
 vec_env: dummy
 versions:
@@ -130,8 +130,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 12288
-  wall_s: 515.6
+  num_timesteps: 16384
+  wall_s: 666.2
   sessions:
   - steps: 4096
     wall_s: 199.7
@@ -144,4 +144,8 @@ training:
   - steps: 4096
     wall_s: 158.8
     steps_per_s: 25.8
+    interrupted: false
+  - steps: 4096
+    wall_s: 150.6
+    steps_per_s: 27.2
     interrupted: false
