@@ -120,7 +120,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 2
-timesteps: 20480
+timesteps: 24576
 n_envs: 2
 vec_env: dummy
 versions:
@@ -130,8 +130,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 20480
-  wall_s: 816.3
+  num_timesteps: 24576
+  wall_s: 964.0
   sessions:
   - steps: 4096
     wall_s: 199.7
@@ -152,4 +152,8 @@ training:
   - steps: 4096
     wall_s: 150.1
     steps_per_s: 27.3
+    interrupted: false
+  - steps: 4096
+    wall_s: 147.7
+    steps_per_s: 27.7
     interrupted: false
