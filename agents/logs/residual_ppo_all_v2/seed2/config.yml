@@ -120,7 +120,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 2
-timesteps: 24576
+timesteps: 28672
 n_envs: 2
 vec_env: dummy
 versions:
@@ -130,8 +130,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 24576
-  wall_s: 964.0
+  num_timesteps: 28672
+  wall_s: 1105.1
   sessions:
   - steps: 4096
     wall_s: 199.7
@@ -156,4 +156,8 @@ training:
   - steps: 4096
     wall_s: 147.7
     steps_per_s: 27.7
+    interrupted: false
+  - steps: 4096
+    wall_s: 141.1
+    steps_per_s: 29.0
     interrupted: false
