@@ -108,7 +108,13 @@ def parse_set(items: list[str]) -> dict[str, Any]:
         key, sep, value = item.partition(":")
         if not sep or not key:
             raise ValueError(f"hyperparameter overrides are key:value, got {item!r}")
-        out[key] = yaml.safe_load(value)
+        v = yaml.safe_load(value)
+        if isinstance(v, str):  # YAML 1.1 reads 5e-5 (no dot) as a string: a number meant
+            try:
+                v = float(v)
+            except ValueError:
+                pass
+        out[key] = v
     return out
 
 

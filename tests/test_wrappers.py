@@ -197,3 +197,10 @@ def test_train_py_records_the_reward_and_evaluates_without_it(capsys):
     assert main(["--algo", "ppo", "--reward-final", "10", "--timesteps", "8"]) == 2
     err = capsys.readouterr().err
     assert "--reward-final/--reward-env shape the planner's information runs only" in err
+
+
+def test_hyperparameter_overrides_read_exponents_as_numbers():
+    from agents.training import parse_set
+
+    out = parse_set(["learning_rate:5e-5", "clip_range:lin_0.2", "n_steps:64", "gamma:0.98"])
+    assert out == {"learning_rate": 5e-5, "clip_range": "lin_0.2", "n_steps": 64, "gamma": 0.98}
