@@ -132,8 +132,27 @@ def iqm_table(r: Results, observation: str = "belief") -> str:
     """IQM final error [95 % stratified-bootstrap interval] of every policy on the default task,
     nominal and ``--randomize all``; the runs each is over; for a learned agent, the probability
     that it ends closer than the best planner (rliable)."""
-    doc = r.output(ARENA)
-    rows = [x for x in _rows(r) if x["observation"] == observation]
+    return compare_table(r.output(ARENA), r.record(ARENA)["command"], observation)
+
+
+#: issue 13's hybrid, retrained (agents/logs/residual_ppo_all_v2/README.md): not shipped, its
+#: held-out arena is committed with its logs
+HYBRID = "agents/logs/residual_ppo_all_v2/arena_heldout.json"
+HYBRID_COMMAND = (
+    "sensorless-push compare --policies robust,runs/residual_ppo_all_v2,"
+    "runs/residual_ppo_all_v2/best_model.zip --tasks default --observations belief "
+    "--randomize nominal,all --episodes 20 --seed 1000 --workers 1 --no-plot --json"
+)
+
+
+def hybrid_section(r: Results) -> str:
+    """The retrained robust+residual (three training seeds) against robust, held out."""
+    return compare_table(r.source(HYBRID), HYBRID_COMMAND)
+
+
+def compare_table(doc: dict[str, Any], command: str, observation: str = "belief") -> str:
+    """:func:`iqm_table` of any ``compare --json`` document made by ``command``."""
+    rows = [x for x in doc["rows"] if x["observation"] == observation]
     by = {(x["agent"], x["randomize"]): x for x in rows}
     worlds = list(dict.fromkeys(x["randomize"] for x in rows))
     better = {
@@ -166,7 +185,7 @@ def iqm_table(r: Results, observation: str = "belief") -> str:
     kind = "the reporting seeds, never used for tuning" if held_out else "the tuning seeds"
     return (
         f"IQM [95 % interval] over {rows[0]['episodes']} episodes, seeds {first}-{last} "
-        f"({kind}), {OBSERVATION[observation]}, `{r.record(ARENA)['command']}`: "
+        f"({kind}), {OBSERVATION[observation]}, `{command}`: "
         f"{s['library']}, stratified bootstrap ({s['reps']} reps, {s['method']}, "
         f"seeded: reproducible). A learned agent's runs are its training seeds x episodes; each "
         "shipped agent is one model, so its interval covers episodes, not training seeds. "

@@ -44,6 +44,7 @@ SECTIONS: dict[str, Section] = {
     "learned-table": Section(learned.full_table),
     "learned-reading": Section(learned.reading),
     "learned-arena": Section(arena.iqm_table),
+    "learned-hybrid": Section(arena.hybrid_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -72,7 +73,13 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robust-levers",
         "robustness-decisions",
     ),
-    "docs/learned.md": ("learned-summary", "learned-table", "learned-reading", "learned-arena"),
+    "docs/learned.md": (
+        "learned-summary",
+        "learned-table",
+        "learned-reading",
+        "learned-arena",
+        "learned-hybrid",
+    ),
     "docs/robustness/README.md": (
         "robustness-summary",
         "robustness-targets",
@@ -86,7 +93,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
-SOURCES = (physics.FIDELITY, robustness.DECISIONS, robustness.STUDY)
+SOURCES = (physics.FIDELITY, robustness.DECISIONS, robustness.STUDY, arena.HYBRID)
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
 FIGURES = {arena.FIGURE: arena}
 
