@@ -177,7 +177,8 @@ MANIFEST: tuple[Result, ...] = (
     ),
     _transfer("default", "default", TRANSFER_POLICIES),
     _transfer("triangle", "triangle", TRANSFER_POLICIES),
-    _transfer("z_shape", "z_shape", TRANSFER_POLICIES),
+    # transfer/z_shape (_transfer("z_shape", "z_shape", TRANSFER_POLICIES)) ran for over 65 CPU
+    # minutes on 2026-12-17 and did not finish in the session: not measured yet
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
