@@ -15,8 +15,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from experiments.report.manifest import HELD_OUT_SEED, RESULTS_DIR
-from experiments.report.tables import Results, table
+from experiments.report.manifest import RESULTS_DIR
+from experiments.report.tables import Results, seeds_phrase, table
 
 ARENA = "compare_arena"
 FIGURE = f"{RESULTS_DIR}/{ARENA}.png"
@@ -180,12 +180,9 @@ def compare_table(doc: dict[str, Any], command: str, observation: str = "belief"
         *(f"P(closer than best planner), {WORLD[w]}" for w in worlds),
     )
     s = doc["statistics"]
-    first, last = rows[0]["seeds"][0], rows[0]["seeds"][1]
-    held_out = first >= HELD_OUT_SEED
-    kind = "the reporting seeds, never used for tuning" if held_out else "the tuning seeds"
     return (
-        f"IQM [95 % interval] over {rows[0]['episodes']} episodes, seeds {first}-{last} "
-        f"({kind}), {OBSERVATION[observation]}, `{command}`: "
+        f"IQM [95 % interval] over {rows[0]['episodes']} episodes, "
+        f"{seeds_phrase(*rows[0]['seeds'])}, {OBSERVATION[observation]}, `{command}`: "
         f"{s['library']}, stratified bootstrap ({s['reps']} reps, {s['method']}, "
         f"seeded: reproducible). A learned agent's runs are its training seeds x episodes; each "
         "shipped agent is one model, so its interval covers episodes, not training seeds. "

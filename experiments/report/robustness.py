@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from experiments.report.manifest import EPISODES, HELD_OUT_SEED, get
-from experiments.report.tables import Results, bold, m, ms, seeds_text, table
+from experiments.report.tables import Results, bold, m, ms, seeds_phrase, seeds_text, table
 from push_env.config import RANDOMIZE_KEYS
 
 RESULT = "robustness"  # its name in the manifest
@@ -23,18 +23,6 @@ FLOOR_M = 1e-4  # [m] final errors below this are drawn at it (log axis)
 def _cell(doc: dict[str, Any], policy: str, preset: str) -> dict[str, Any] | None:
     hits = [r for r in doc["rows"] if (r["policy"], r["preset"]) == (policy, preset)]
     return hits[0] if hits else None
-
-
-def seeds_phrase(doc: dict[str, Any]) -> str:
-    """``seeds 1000-1019 (reporting seeds, never used for tuning)`` or the tuning seeds."""
-    lo, hi = doc["seeds"]
-    if lo >= HELD_OUT_SEED:
-        kind = "the reporting seeds, never used for tuning"
-    elif hi < EPISODES:
-        kind = "the tuning seeds of the planners"
-    else:
-        kind = "partly the tuning seeds 0-19 of the planners"
-    return f"{seeds_text(lo, hi)} ({kind})"
 
 
 def preset_list(doc: dict[str, Any]) -> str:
@@ -106,7 +94,7 @@ def provenance(doc: dict[str, Any], full_command: str | None = None) -> str:
     task = ", ".join(f"{k} {v}" for k, v in doc["task"].items()) or "the default task"
     text = (
         f"`{doc['command']}`: {len(doc['policies'])} policies x {len(doc['presets'])} worlds, "
-        f"{doc['episodes']} episodes each on {seeds_phrase(doc)}; {task}, observation "
+        f"{doc['episodes']} episodes each on {seeds_phrase(*doc['seeds'])}; {task}, observation "
         f"`{doc['observation']}`. Final error: distance of the true CoM from the path's end "
         f"when the episode ends; success: within {doc['success_m']:g} m. Intervals: "
         f"{doc['interval']}."
@@ -296,7 +284,7 @@ def targets_section(r: Results) -> str:
     """:func:`targets_table` of the committed robustness run, with its seeds."""
     doc = _doc(r)
     return (
-        f"Default task, sensorless, 20 episodes on {seeds_phrase(doc)}, from "
+        f"Default task, sensorless, 20 episodes on {seeds_phrase(*doc['seeds'])}, from "
         f"`docs/results/{RESULT}.json`:\n\n" + targets_table(doc)
     )
 

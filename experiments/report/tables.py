@@ -146,6 +146,17 @@ def seeds_text(first: int, last: int) -> str:
     return f"seeds {first}-{last}"
 
 
+def seeds_phrase(first: int, last: int) -> str:
+    """``seeds 1000-1019 (the reporting seeds, never used for tuning)``, or which tuning seeds."""
+    if first >= manifest.HELD_OUT_SEED:
+        kind = "the reporting seeds, never used for tuning"
+    elif last < manifest.EPISODES:
+        kind = "the tuning seeds of the planners"
+    else:
+        kind = "partly the tuning seeds 0-19 of the planners"
+    return f"{seeds_text(first, last)} ({kind})"
+
+
 def wrap(text: str, width: int = 96) -> str:
     """Markdown prose wrapped at ``width`` (bullets with a hanging indent); tables, headings
     and code blocks as they are."""
@@ -186,6 +197,7 @@ __all__ = [
     "m",
     "minutes",
     "ms",
+    "seeds_phrase",
     "seeds_text",
     "share",
     "table",
