@@ -97,14 +97,15 @@ TRANSFER_PLANNERS = ("analytic", "analytic-ls", "calibrated", "particles", "robu
 TRANSFER_POLICIES = (*TRANSFER_PLANNERS, "learned")
 
 
-def _transfer(name: str, task: str, policies: Sequence[str]) -> Result:
-    """``compare`` of ``policies`` on ``task`` over both physics, as ``transfer/<name>``."""
+def _transfer(name: str, task: str, policies: Sequence[str], workers: int = 1) -> Result:
+    """``compare`` of ``policies`` on ``task`` over both physics, as ``transfer/<name>``, on
+    ``workers`` processes (the results do not depend on them)."""
     return Result(
         f"transfer/{name}",
         ("compare", "--tasks", task, "--observations", "belief")
         + ("--physics", "pymunk,quasistatic", "--policies", ",".join(policies))
-        + ("--episodes", str(EPISODES), "--seed", str(HELD_OUT_SEED), "--workers", "1")
-        + ("--json", "--no-plot"),
+        + ("--episodes", str(EPISODES), "--seed", str(HELD_OUT_SEED))
+        + ("--workers", str(workers), "--json", "--no-plot"),
         slow=True,
     )
 
@@ -177,8 +178,8 @@ MANIFEST: tuple[Result, ...] = (
     ),
     _transfer("default", "default", TRANSFER_POLICIES),
     _transfer("triangle", "triangle", TRANSFER_POLICIES),
-    # transfer/z_shape (_transfer("z_shape", "z_shape", TRANSFER_POLICIES)) ran for over 65 CPU
-    # minutes on 2026-12-17 and did not finish in the session: not measured yet
+    # the Z's quasi-static episodes are long (over 65 CPU minutes in all): on both cores, alone
+    _transfer("z_shape", "z_shape", TRANSFER_POLICIES, workers=2),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
