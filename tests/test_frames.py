@@ -20,6 +20,16 @@ from push_env.mechanics.frames import (
 def test_rotation_and_wrap():
     np.testing.assert_allclose(rotation(np.pi / 2) @ [1.0, 0.0], [0.0, 1.0], atol=1e-15)
     assert rotation(np.zeros((4, 3))).shape == (4, 3, 2, 2)
+
+
+def test_scalar_rotation_is_the_batched_one_bit_for_bit():
+    """The scalar fast path builds the same matrix as the stacked batch (determinism)."""
+    theta = np.random.default_rng(0).uniform(-10.0, 10.0, 200)
+    batched = rotation(theta)
+    for k, t in enumerate(theta):
+        one = rotation(float(t))
+        assert one.shape == (2, 2) and one.dtype == np.float64
+        assert one.tobytes() == batched[k].tobytes()
     np.testing.assert_allclose(wrap_angle([np.pi, -np.pi, 3 * np.pi, 0.5, -7.0]),
                                [-np.pi, -np.pi, -np.pi, 0.5, -7.0 + 2 * np.pi])  # fmt: skip
     w = wrap_angle(np.linspace(-20, 20, 1001))

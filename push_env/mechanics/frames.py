@@ -81,6 +81,8 @@ def rotation(theta: float | np.ndarray) -> np.ndarray:
     """Rotation matrices: scalar theta -> (2, 2), theta of shape (...) -> (..., 2, 2)."""
     theta = np.asarray(theta, dtype=float)
     c, s = np.cos(theta), np.sin(theta)
+    if theta.ndim == 0:  # the same numbers, without the stacking (5x faster: env.step's case)
+        return np.array([[c, -s], [s, c]])
     return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
 
 
