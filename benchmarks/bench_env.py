@@ -6,11 +6,12 @@ the share of the time spent stepping pymunk. The reference, measured in the same
 pymunk peer (it needs pymunk 6, so it runs in its own virtual environment).
 
     python benchmarks/bench_env.py [--pushes 3000] [--pusht-python /tmp/pusht/bin/python]
-        [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}]
+        [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}] [--iterations N]
 
 ``--floor-model`` runs the env's world with ``push_env.world_params.floor_params(..., MODEL)``
 (its cells and substep): ``coulomb``, the default world since issue 11, or ``joints``, the
-floor before it (for the before/after figures).
+floor before it (for the before/after figures). ``--iterations`` overrides the pymunk solver's
+iterations (issue 11's speed study; the world ships with ``SOLVER_ITERATIONS``).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import argparse
 import json
 import subprocess
 import time
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
@@ -30,10 +32,14 @@ from push_env.config import PHYSICS
 from push_env.world_params import FLOOR_MODELS, floor_params
 
 
-def bench_push_env(pushes: int, floor_model: str = "coulomb", **env_kwargs) -> dict[str, float]:
+def bench_push_env(
+    pushes: int, floor_model: str = "coulomb", iterations: int | None = None, **env_kwargs
+) -> dict[str, float]:
     env = gym.make(push_env.ENV_ID, **env_kwargs).unwrapped
     # the world of every episode is built from env.world_params (the env has no floor option)
     env.world_params = floor_params(env.world_params, floor_model)
+    if iterations is not None:
+        env.world_params = replace(env.world_params, iterations=iterations)
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, size=(pushes, 1)).astype(np.float32)
     stepping = [0.0]
@@ -107,11 +113,15 @@ def main() -> None:
     )
     parser.add_argument("--floor-model", choices=FLOOR_MODELS, default="coulomb")
     parser.add_argument("--physics", choices=PHYSICS, default="pymunk")
+    parser.add_argument("--iterations", type=int, default=None, help="pymunk solver iterations")
     args = parser.parse_args()
-    ours = bench_push_env(args.pushes, args.floor_model, physics=args.physics)
+    if args.iterations is not None and args.iterations < 1:
+        parser.error(f"--iterations must be >= 1, got {args.iterations}")
+    ours = bench_push_env(args.pushes, args.floor_model, args.iterations, physics=args.physics)
     print(
         f"SensorlessPush-v0, random policy, {args.pushes} pushes (one core), "
-        f"physics={args.physics}, floor_model={args.floor_model}:"
+        f"physics={args.physics}, floor_model={args.floor_model}, "
+        f"iterations={args.iterations or 'default'}:"
     )
     print(f"  pushes per second          {ours['pushes_per_s']:10.0f}   (target >= 500)")
     print(f"  simulated s per wall s     {ours['sim_s_per_wall_s']:10.0f}")

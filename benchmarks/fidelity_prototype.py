@@ -124,7 +124,18 @@ def _variant(cells: int, dt: float):
 
 # Variants: friction cells and physics step. 60 Hz halves the steps (mechanics.md section 3:
 # it changes a push's rotation by < 0.1 deg) to pay for more cells.
+def _iterations(n: int):
+    """The shipped world with ``n`` solver iterations instead of SOLVER_ITERATIONS (issue 11's
+    speed study: the solver is most of a substep's cost)."""
+
+    def factory(poly: Polygon, params: WorldParams) -> PushWorld:
+        return PushWorld(poly, replace(params, iterations=n))
+
+    return factory
+
+
 MODELS = {
+    "coulomb-it5": _iterations(5),
     "cell16": _variant(16, 1 / 120),
     "cell25h60": _variant(25, 1 / 60),
     "cell36h60": _variant(36, 1 / 60),

@@ -126,3 +126,44 @@ def test_the_committed_fidelity_page_is_rendered_from_its_json():
     assert summary["rotation_rel_max"] <= COULOMB_BOUNDS["rotation"]
     assert summary["lateral_rel_max"] <= COULOMB_BOUNDS["lateral"]
     assert summary["forward_abs_max"] <= COULOMB_BOUNDS["forward"]
+
+
+def _benchmark(name: str):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_quadrature_study_is_rendered_from_its_json_and_of_the_shipped_cells():
+    """docs/physics/quadrature.md renders quadrature.json, whose ``grid`` rows are the cells the
+    world ships (a change of the world's layout without a rerun of the study fails here)."""
+    import json
+    from pathlib import Path
+
+    quadrature = _benchmark("quadrature")
+    root = Path(__file__).resolve().parents[1]
+    payload = json.loads((root / "docs/physics/quadrature.json").read_text())
+    assert (root / "docs/physics/quadrature.md").read_text() == quadrature.render(payload)
+    shipped = WorldParams().min_friction_cells
+    rows = [r for r in payload["rows"] if r["layout"] == "grid" and r["asked"] == shipped]
+    assert {r["shape"] for r in rows} == {"box", "triangle", "z_shape"}
+    for r in rows:
+        assert r["cells"] == len(make_shape(r["shape"]).friction_cells(shipped)[1])
+
+
+def test_cvt_cells_tile_the_footprint():
+    """The study's tessellation: exactly n cells inside the polygon, loads summing to one,
+    centred on the centroid (the pressure's centre for a uniform body)."""
+    quadrature = _benchmark("quadrature")
+    poly = make_shape("triangle")
+    anchors, weights = quadrature.cvt_cells(poly, 25)
+    assert anchors.shape == (25, 2) and np.all(weights > 0)
+    assert weights.sum() == pytest.approx(1.0)
+    np.testing.assert_allclose(weights @ anchors, 0.0, atol=1e-12)
+    assert np.all(poly.contains(anchors))
+    assert weights.max() / weights.min() < 2.0  # a tessellation, not a clump
