@@ -139,8 +139,7 @@ class TrainingReward(gym.Wrapper):
             truncated = True
         ended = bool(terminated or truncated)
         if ended and "final_error" not in info:  # the time limit, not the env, ended it
-            end = self.env.unwrapped.task.path.end
-            info["final_error"] = float(np.hypot(*(np.asarray(info["true_pose"])[:2] - end)))
+            info["final_error"] = self.env.unwrapped.task.path.final_error(info["true_pose"])
         terms = {"env_weighted": self.env_term(reward), "final": self.final_term(info, ended)}
         info["reward_terms"] = {**info.get("reward_terms", {}), **terms}
         return obs, float(sum(terms.values())), terminated, truncated, info

@@ -346,7 +346,7 @@ class SensorlessPushEnv(gym.Env):
             reward_terms=terms,
         )
         if terminated or truncated:
-            info["final_error"] = float(np.hypot(*(true[:2] - self.path.end)))
+            info["final_error"] = self.path.final_error(true)
         if self.render_mode == "human":
             self.render()
         return self._observe(observed, obs_progress), reward, terminated, truncated, info

@@ -140,3 +140,10 @@ def test_one_point_projection_and_lookup_are_the_batched_ones_bit_for_bit(name):
         assert np.array_equal(path.point_at(float(a)), batch[i])
     s, d, c = path.project([np.nan, 0.0])  # no fast path for a non-finite point
     assert math.isnan(s) and math.isnan(d)
+
+
+def test_final_error_is_the_distance_from_the_end_of_a_pose_or_a_point():
+    path = Path(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]]))
+    assert path.final_error(np.array([1.0, 2.0])) == 0.0
+    assert path.final_error(np.array([4.0, 6.0, 0.3])) == 5.0  # a pose: its heading is ignored
+    assert path.final_error([1.0, 1.0]) == 1.0

@@ -78,6 +78,11 @@ class Path:
     def end(self) -> np.ndarray:
         return self.waypoints[-1].copy()
 
+    def final_error(self, xy: np.ndarray) -> float:
+        """[m] Distance of the point ``xy`` from the path's end: an episode's final error, of
+        the object's true position (the env's ``info["final_error"]``)."""
+        return float(np.hypot(*(np.asarray(xy, dtype=float)[:2] - self.waypoints[-1])))
+
     @cached_property
     def _lists(self) -> tuple[list[float], list[float], float]:
         return self.cumulative.tolist(), self._seg_len.tolist(), self.length
