@@ -129,8 +129,8 @@ def transfer_table(r: Results, names: list[str] | None = None) -> str:
         f"Final error [m] over {first['episodes']} episodes per cell "
         f"({seeds_text(*first['seeds'])}, {kind}), sensorless. The calibrated models were "
         "identified and the agents trained in the pymunk world only; ratio = quasistatic / "
-        "pymunk median. A learned agent runs only on the task it was trained for. One run per "
-        f"task:\n\n{commands}\n\n" + table(head, out)
+        "pymunk median. A learned agent runs only on the task it was trained for. The runs:"
+        f"\n\n{commands}\n\n" + table(head, out)
     )
 
 
