@@ -121,3 +121,30 @@ def test_the_prepared_outline_finds_the_same_contact_bit_for_bit(shape: str) -> 
         point, dist = contact_on_outline(v, c)
         ref_point, ref_dist = _nearest_vectorized(v, c)
         assert dist == ref_dist and np.array_equal(point, ref_point), c
+
+
+def test_a_disc_in_the_zs_concave_corner_pushes_the_edge_it_moves_into():
+    """A push of the Z agent's (seed 1013, the quasi-static world) that put the disc in the Z's
+    concave corner, touching two edges: the nearest one, which it moved away from, made the
+    push creep on by the sweep's ~1e-17 m forever. The contact is now the edge it pushes; the
+    push ends, the object moved and turned, and the disc touches it."""
+    import signal
+
+    def stuck(signum, frame):  # a regression would loop forever: fail instead
+        raise TimeoutError("the push did not end within 30 s")
+
+    world = QuasiStaticWorld(make_shape("z_shape"), WorldParams())
+    world.set_pose(np.array([3.413903187736515, -0.2651489711227505, 0.9396825296002123]))
+    start = np.array([3.099467238428906, -0.758882888268087])
+    direction = np.array([0.6589848653931984, 0.752156198660031])
+    previous = signal.signal(signal.SIGALRM, stuck)
+    signal.alarm(30)
+    try:
+        res = world.push(start, direction, 0.18)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    assert res.touched and not res.missed
+    moved = res.pose_after - res.pose_before
+    assert np.hypot(*moved[:2]) > 0.1 and abs(moved[2]) > np.radians(5)
+    assert world.penetration(res.pusher_end) < 1e-6

@@ -47,6 +47,19 @@ class Outline:
                 best = (qx, qy, d)
         return best
 
+    def touching(self, cx: float, cy: float, within: float) -> list[tuple[float, float, float]]:
+        """Every edge's point nearest ``(cx, cy)`` that lies within ``within`` of it (a disc in
+        a concave corner touches two edges at once)."""
+        out = []
+        for ax, ay, ex, ey, ee in self._edges:
+            t = ((cx - ax) * ex + (cy - ay) * ey) / ee
+            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+            qx, qy = ax + t * ex, ay + t * ey
+            d = float(np.hypot(cx - qx, cy - qy))
+            if d <= within:
+                out.append((qx, qy, d))
+        return out
+
 
 def contact_on_outline(vertices: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float]:
     """The outline point nearest ``centre`` (object frame) and its distance."""
