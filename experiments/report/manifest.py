@@ -95,7 +95,6 @@ TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and st
 #: ablations are not run yet.
 TRANSFER_PLANNERS = ("analytic", "analytic-ls", "calibrated", "particles", "robust")
 TRANSFER_POLICIES = (*TRANSFER_PLANNERS, "learned")
-TRANSFER_Z_POLICIES = ("particles", "robust", "learned")
 #: robust's ablations (docs/robust.md), in both worlds on the default task and the triangle
 TRANSFER_ABLATIONS = ("robust-nominal", "particles-point", "robust-point", "robust-parametric")
 
@@ -181,11 +180,8 @@ MANIFEST: tuple[Result, ...] = (
     ),
     _transfer("default", "default", TRANSFER_POLICIES),
     _transfer("triangle", "triangle", TRANSFER_POLICIES),
-    # the Z without the sampling planners, which end 0.9-2.4 m away in pymunk already (nothing to
-    # transfer): their 300-push episodes in the quasi-static world (the pushes sliding, on a
-    # 200 x 200 grid) took over 8 minutes each, and the full run was stopped after 100 CPU
-    # minutes (the Z agent's 280 pushes take about 4 s there)
-    _transfer("z_shape", "z_shape", TRANSFER_Z_POLICIES, workers=2),
+    # on two workers: its quasi-static episodes are the longest of the transfer runs
+    _transfer("z_shape", "z_shape", TRANSFER_POLICIES, workers=2),
     _transfer("ablations", "default,triangle", TRANSFER_ABLATIONS, workers=2),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
