@@ -3,6 +3,7 @@
     python benchmarks/fuzz.py [--pushes 100000] [--seed 0] [--workers 2] [--json FILE]
     python benchmarks/fuzz.py --units 0:10 --json a.json; ... --units 10:20 --json b.json
     python benchmarks/fuzz.py --merge a.json b.json [--json all.json]
+    python benchmarks/fuzz.py --physics quasistatic --pushes 2000 --push-timeout 60
 
 The run is cut into units of ``--chunk`` pushes, unit k fuzzing with seed ``seed + k``, so a long
 run can be made in pieces (``--units FIRST:STOP``, e.g. one session each) and merged after:
@@ -25,9 +26,9 @@ from concurrent.futures import ProcessPoolExecutor
 from push_env.fuzz import MAX_OVERLAP, FuzzReport, fuzz
 
 
-def _one(args: tuple[int, int]) -> FuzzReport:
-    pushes, seed = args
-    return fuzz(pushes, seed=seed)
+def _one(args: tuple[int, int, str, float | None]) -> FuzzReport:
+    pushes, seed, physics, push_timeout = args
+    return fuzz(pushes, seed=seed, physics=physics, push_timeout=push_timeout)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,13 +40,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", default=None, help="write the figures to this file")
     ap.add_argument("--units", default=None, help="FIRST:STOP: only these units of the run")
     ap.add_argument("--merge", nargs="+", default=None, help="JSON files of pieces of one run")
+    ap.add_argument("--physics", choices=("pymunk", "quasistatic"), default="pymunk")
+    ap.add_argument(
+        "--push-timeout", type=float, default=None, help="[s] a longer push is a failure (a hang)"
+    )
     args = ap.parse_args(argv)
     if args.merge:
         return _merge(args.merge, args.json)
     units = []
     left, k = args.pushes, 0
     while left > 0:
-        units.append((min(args.chunk, left), args.seed + k))
+        units.append((min(args.chunk, left), args.seed + k, args.physics, args.push_timeout))
         left -= args.chunk
         k += 1
     if args.units:
@@ -75,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     total.wall_s = time.perf_counter() - t0
     for exc in total.exceptions[:5]:
         print(exc, file=sys.stderr)
-    print(f"fuzz (seed {args.seed}, {args.workers} workers): {total.summary()}")
+    print(f"fuzz (seed {args.seed}, {args.workers} workers, {args.physics}): {total.summary()}")
     print(f"overlap bound {1e3 * MAX_OVERLAP:.1f} mm: {'ok' if total.ok else 'FAILED'}")
     if args.json:
         figures = {

@@ -160,8 +160,29 @@ def replay(deepest: dict[str, Any]) -> tuple[gym.Env, dict[str, Any]]:
     return env, info
 
 
-def fuzz(pushes: int, seed: int = 0, progress: bool = False) -> FuzzReport:
-    """Run random episodes until ``pushes`` pushes have been made; report what went wrong."""
+def _hung(signum: int, frame: Any) -> None:
+    raise TimeoutError("a push ran past the fuzz's push_timeout: a hang")
+
+
+def fuzz(
+    pushes: int,
+    seed: int = 0,
+    progress: bool = False,
+    physics: str = "pymunk",
+    push_timeout: float | None = None,
+) -> FuzzReport:
+    """Run random episodes until ``pushes`` pushes have been made; report what went wrong.
+
+    ``physics``: the world of every episode (the quasi-static one has no unicycle transit, so
+    its episodes teleport; the random draws are those of the pymunk fuzz). ``push_timeout``
+    [s]: a push that runs longer is a failure (a ``TimeoutError`` among the exceptions), not a
+    hang of the fuzz (POSIX alarm; the main thread of a process only)."""
+    import signal
+
+    if push_timeout is not None and not push_timeout > 0:
+        raise ValueError(f"push_timeout must be positive seconds, got {push_timeout!r}")
+    if push_timeout is not None:
+        signal.signal(signal.SIGALRM, _hung)
     rng = np.random.default_rng(seed)
     rep = FuzzReport()
     t0 = time.perf_counter()
@@ -172,6 +193,9 @@ def fuzz(pushes: int, seed: int = 0, progress: bool = False) -> FuzzReport:
         bar = tqdm(total=pushes, unit="push")
     while rep.pushes < pushes:
         kw = random_options(rng)
+        if physics != "pymunk":
+            kw["physics"] = physics
+            kw["transit"] = "teleport"
         try:
             env = gym.make(push_env.ENV_ID, **kw)
         except ValueError:
@@ -187,8 +211,14 @@ def fuzz(pushes: int, seed: int = 0, progress: bool = False) -> FuzzReport:
             while not done and rep.pushes < pushes:
                 action = random_action(env.action_space, rng)
                 actions.append(np.asarray(action).tolist())
-                obs, reward, term, trunc, info = env.step(action)
-                rep.pushes += 1
+                rep.pushes += 1  # counted when tried: a push that raises ends its episode
+                if push_timeout is not None:
+                    signal.setitimer(signal.ITIMER_REAL, push_timeout)
+                try:
+                    obs, reward, term, trunc, info = env.step(action)
+                finally:
+                    if push_timeout is not None:
+                        signal.setitimer(signal.ITIMER_REAL, 0)
                 done = term or trunc
                 values = [obs, [reward], info["true_pose"], info["belief_pose"]]
                 if not all(np.all(np.isfinite(v)) for v in values):

@@ -92,3 +92,17 @@ def test_the_deepest_push_of_the_long_fuzz_ends_within_the_bound(case_file: str,
     env.close()
     assert info["penetration"] <= C.PUSHER_RELAX_DEPTH < MAX_OVERLAP
     assert info["substeps"] > 0
+
+
+def test_the_quasistatic_world_fuzzes_clean_and_a_hang_is_a_failure():
+    """The fuzz runs the quasi-static world too (random concave polygons: its corner contacts),
+    and a push past ``push_timeout`` is recorded as a failure instead of hanging the fuzz."""
+    from push_env.fuzz import fuzz
+
+    rep = fuzz(40, seed=3, physics="quasistatic", push_timeout=60.0)
+    assert rep.pushes == 40 and rep.ok, rep.summary() + "".join(rep.exceptions)
+    stuck = fuzz(3, seed=3, physics="quasistatic", push_timeout=1e-4)
+    assert stuck.exceptions and all("TimeoutError" in e for e in stuck.exceptions)
+    assert not stuck.ok
+    with pytest.raises(ValueError, match="push_timeout"):
+        fuzz(1, push_timeout=0.0)
