@@ -86,26 +86,32 @@ def _motion(pose: np.ndarray) -> dict[str, float]:
     }
 
 
-def reference_cases(shapes, offsets, mu_cs, strokes, grid: int) -> list[dict]:
+def face_push(poly: Polygon, offset: float, mu_c: float, stroke: float, **cells_or_grid):
+    """The quasi-static push of a case (``face_start``, the default world's floor and disc),
+    on ``grid=`` cells across or on given ``cells=``."""
     params = WorldParams()
+    _, d, start = face_start(poly, offset, params.approach_gap, params.pusher_radius)
+    return quasistatic_push(
+        poly.vertices,
+        np.zeros(3),
+        start,
+        d,
+        stroke,
+        floor_friction=params.floor_friction,
+        contact_friction=mu_c,
+        pusher_radius=params.pusher_radius,
+        **cells_or_grid,
+    )
+
+
+def reference_cases(shapes, offsets, mu_cs, strokes, grid: int) -> list[dict]:
     rows = []
     for name in shapes:
         poly = make_shape(name)
         for mu_c in mu_cs:
             for off in offsets:
-                _, d, start = face_start(poly, off, params.approach_gap, params.pusher_radius)
                 t0 = time.perf_counter()
-                ref = quasistatic_push(
-                    poly.vertices,
-                    np.zeros(3),
-                    start,
-                    d,
-                    max(strokes),
-                    floor_friction=params.floor_friction,
-                    contact_friction=mu_c,
-                    pusher_radius=params.pusher_radius,
-                    grid=grid,
-                )
+                ref = face_push(poly, off, mu_c, max(strokes), grid=grid)
                 wall = time.perf_counter() - t0
                 for stroke in strokes:
                     rows.append(

@@ -36,11 +36,10 @@ import numpy as np
 
 from push_env.mechanics.floor_cells import spread_anchors
 from push_env.mechanics.geometry import Polygon, make_shape
-from push_env.mechanics.quasistatic import FrictionGrid, pressure_grid, quasistatic_push
-from push_env.world_params import WorldParams
+from push_env.mechanics.quasistatic import FrictionGrid, pressure_grid
 
 sys.path.insert(0, str(Path(__file__).parent))
-from fidelity import CONTACT_FRICTIONS, OFFSETS, SHAPES, STROKES, errors, face_start  # noqa: E402
+from fidelity import CONTACT_FRICTIONS, OFFSETS, SHAPES, STROKES, errors, face_push  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "docs/physics/fidelity.json"
@@ -76,22 +75,11 @@ def layout_cells(poly: Polygon, layout: str, n: int) -> FrictionGrid:
 
 def measure(rows: list[dict], shape: str, cells: FrictionGrid) -> dict[str, float]:
     """Worst relative rotation and lateral errors and absolute forward error on ``rows``."""
-    poly, params = make_shape(shape), WorldParams()
+    poly = make_shape(shape)
     errs = []
     for mu_c in CONTACT_FRICTIONS:
         for off in OFFSETS:
-            _, d, start = face_start(poly, off, params.approach_gap, params.pusher_radius)
-            push = quasistatic_push(
-                poly.vertices,
-                np.zeros(3),
-                start,
-                d,
-                max(STROKES),
-                floor_friction=params.floor_friction,
-                contact_friction=mu_c,
-                pusher_radius=params.pusher_radius,
-                cells=cells,
-            )
+            push = face_push(poly, off, mu_c, max(STROKES), cells=cells)
             for r in rows:
                 if (r["shape"], r["offset"], r["mu_c"]) == (shape, off, mu_c):
                     p = push.pose_at(r["stroke"])
