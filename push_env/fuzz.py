@@ -20,6 +20,7 @@ and ``benchmarks/fuzz.py`` (the long one).
 from __future__ import annotations
 
 import math
+import signal
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -176,13 +177,22 @@ def fuzz(
     ``physics``: the world of every episode (the quasi-static one has no unicycle transit, so
     its episodes teleport; the random draws are those of the pymunk fuzz). ``push_timeout``
     [s]: a push that runs longer is a failure (a ``TimeoutError`` among the exceptions), not a
-    hang of the fuzz (POSIX alarm; the main thread of a process only)."""
-    import signal
-
+    hang of the fuzz (POSIX alarm; the main thread of a process only; the previous SIGALRM
+    handler is put back at the end)."""
     if push_timeout is not None and not push_timeout > 0:
         raise ValueError(f"push_timeout must be positive seconds, got {push_timeout!r}")
-    if push_timeout is not None:
-        signal.signal(signal.SIGALRM, _hung)
+    if push_timeout is None:
+        return _fuzz(pushes, seed, progress, physics, None)
+    previous = signal.signal(signal.SIGALRM, _hung)
+    try:
+        return _fuzz(pushes, seed, progress, physics, push_timeout)
+    finally:
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _fuzz(
+    pushes: int, seed: int, progress: bool, physics: str, push_timeout: float | None
+) -> FuzzReport:
     rng = np.random.default_rng(seed)
     rep = FuzzReport()
     t0 = time.perf_counter()

@@ -49,7 +49,9 @@ class Outline:
 
     def touching(self, cx: float, cy: float, within: float) -> list[tuple[float, float, float]]:
         """Every edge's point nearest ``(cx, cy)`` that lies within ``within`` of it (a disc in
-        a concave corner touches two edges at once)."""
+        a concave corner touches two edges at once). The projection is :meth:`nearest`'s, kept
+        inline there: that is every substep's contact query, and a shared per-edge helper made
+        it 15 % slower (measured); this one runs only when the nearest edge is not pushed."""
         out = []
         for ax, ay, ex, ey, ee in self._edges:
             t = ((cx - ax) * ex + (cy - ay) * ey) / ee

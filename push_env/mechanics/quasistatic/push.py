@@ -118,19 +118,20 @@ class _Pusher:
         if dist > self.radius + _CONTACT_TOL:
             return None, point
         if u @ normal <= 0:  # the nearest edge is not pushed: is another touching one?
-            point, normal = self._pushed_contact(pose, centre, rot, u)
-            if point is None:
-                return None, self.contact(pose, centre)[0]
+            pushed = self._pushed_contact(pose, centre, rot, u)
+            if pushed is None:
+                return None, point
+            point, normal = pushed
         return solve_contact(self.cells, point, normal, u, self.mu_c, warm), point
 
     def _pushed_contact(self, pose, centre, rot, u):
         """In a concave corner the disc touches two edges; the nearest one (ties go to the
         first edge) may be one it moves away from while it pushes the other. Then the contact
-        is the touching point pushed hardest (largest ``u . n``); (None, None) if none is
-        pushed. Without this the loop crept on by the sweep's ~1e-17 m to the other edge,
+        is the touching point pushed hardest (largest ``u . n``): (point, normal), or None if
+        none is pushed. Without this the loop crept on by the sweep's ~1e-17 m to the other edge,
         forever (a Z push, 2026-12-17)."""
         lc = rot.T @ (centre - pose[:2])
-        best, best_un = (None, None), 0.0
+        best, best_un = None, 0.0
         for qx, qy, d in self.outline.touching(lc[0], lc[1], self.radius + _CONTACT_TOL):
             if d <= 0:
                 continue
