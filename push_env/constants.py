@@ -38,7 +38,14 @@ START_NOISE = (0.01, math.radians(1.0))  # [m, rad] std of hand placement error 
 
 # --- Simulation (pymunk), measured in mechanics.md section 3 --------------------------------
 DT = 1.0 / 120.0  # [s] physics substep of the joints floor; 60 Hz changes its rotation < 0.1 deg
-SOLVER_ITERATIONS = 10  # [-] pymunk solver iterations used for the measurements
+# [-] pymunk solver iterations. 10 until issue 11's speed study (docs/physics/README.md): 5 keep
+# the Coulomb floor's quasi-static fidelity (benchmarks/fidelity.py at 0.02 m/s: 1.7 % / 3.2 % /
+# 1.04 mm against 1.8 % / 3.2 % / 1.03 mm with 10) and take the env from 351 to 574 pushes/s
+# (benchmarks/bench_env.py, idle machine); at 0.2 m/s the worst rotation against the reference
+# goes 9.8 % -> 12.5 % (the solver is not converged on the worst pushes with 10 either)
+SOLVER_ITERATIONS = 5
+# [-] the joints floor's iterations (the floor before issue 11 keeps the world it was measured in)
+JOINTS_SOLVER_ITERATIONS = 10
 # [m] overlap pymunk leaves uncorrected (its default 0.1 is 10 cm in SI units). 1 mm before
 # issue 10; 0.1 mm, with the stop below, brings the pusher's end-of-push overlap down (below) and
 # takes the Coulomb floor's worst forward error from 1.29 to 1.03 mm (benchmarks/fidelity.py)

@@ -15,10 +15,18 @@ import numpy as np
 from push_env import constants as C
 
 FLOOR_MODELS = ("joints", "coulomb")  # WorldParams.floor_model: see the module docstring
-# the cells and substep of each floor model (floor_params), with their sources in constants
+# the cells, substep and solver iterations of each floor model (floor_params), with their sources in constants
 FLOOR_SETTINGS = {
-    "joints": {"min_friction_cells": C.MIN_FRICTION_CELLS, "dt": C.DT},
-    "coulomb": {"min_friction_cells": C.COULOMB_FRICTION_CELLS, "dt": C.COULOMB_DT},
+    "joints": {
+        "min_friction_cells": C.MIN_FRICTION_CELLS,
+        "dt": C.DT,
+        "iterations": C.JOINTS_SOLVER_ITERATIONS,
+    },
+    "coulomb": {
+        "min_friction_cells": C.COULOMB_FRICTION_CELLS,
+        "dt": C.COULOMB_DT,
+        "iterations": C.SOLVER_ITERATIONS,
+    },
 }
 
 
@@ -44,7 +52,8 @@ class WorldParams:
 
 
 def floor_params(params: WorldParams, floor_model: str) -> WorldParams:
-    """``params`` with ``floor_model`` and that model's cell count and substep (FLOOR_SETTINGS)."""
+    """``params`` with ``floor_model`` and that model's cells, substep and iterations
+    (FLOOR_SETTINGS)."""
     if floor_model not in FLOOR_SETTINGS:
         raise ValueError(f"floor_model must be one of {FLOOR_MODELS}, got {floor_model!r}")
     return replace(params, floor_model=floor_model, **FLOOR_SETTINGS[floor_model])
