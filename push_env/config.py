@@ -122,6 +122,9 @@ class PushTaskConfig:
     lookahead: tuple[float, ...] = LOOKAHEAD
     randomize: dict[str, Any] = field(default_factory=dict)
     physics: str = "pymunk"  # one of PHYSICS
+    # [-] pymunk solver iterations (numerical, not physical: for studies of how much a result
+    # depends on the solver, docs/physics/world_ensemble.md)
+    solver_iterations: int = C.SOLVER_ITERATIONS
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -184,6 +187,17 @@ class PushTaskConfig:
                 "transit='unicycle' needs physics='pymunk': the quasi-static world has no "
                 "dynamics to drive a robot with"
             )
+        iterations = self.solver_iterations
+        if isinstance(iterations, bool) or not isinstance(iterations, int | np.integer):
+            raise ValueError(f"solver_iterations must be a positive integer, got {iterations!r}")
+        if iterations < 1:
+            raise ValueError(f"solver_iterations must be a positive integer, got {iterations!r}")
+        if self.physics == "quasistatic" and iterations != C.SOLVER_ITERATIONS:
+            raise ValueError(
+                "solver_iterations applies to physics='pymunk' (the quasi-static world has no "
+                f"iterative solver), got {iterations!r}"
+            )
+        set_(self, "solver_iterations", int(iterations))
         _choice("action_type", self.action_type, ACTION_TYPES)
         set_(self, "safety_margin", _positive("safety_margin", self.safety_margin, allow_zero=True))
         if not isinstance(self.n_actions, int | np.integer) or self.n_actions < 2:

@@ -109,6 +109,7 @@ class SensorlessPushEnv(gym.Env):
             floor_friction=cfg.floor_friction,
             contact_friction=cfg.contact_friction,
             mass=cfg.mass,
+            iterations=cfg.solver_iterations,
         )
         self.task = Task.from_config(cfg, pusher_radius=self.world_params.pusher_radius)
         self.polygon: Polygon = self.task.polygon

@@ -61,6 +61,7 @@ class Task:
     transit: str  # "teleport" or "unicycle"
     safety_margin: float  # [m] clearance beyond the pusher radius during transit
     lookahead: tuple[float, ...]  # [m] observed path points ahead of the projection
+    solver_iterations: int = C.SOLVER_ITERATIONS  # [-] of the pymunk world (numerical)
     polygon: Polygon = field(compare=False, repr=False, default=None)  # type: ignore[assignment]
     path: Path = field(compare=False, repr=False, default=None)  # type: ignore[assignment]
 
@@ -142,6 +143,7 @@ class Task:
             contact_friction=self.contact_friction,
             mass=self.mass,
             pusher_radius=self.pusher_radius,
+            iterations=self.solver_iterations,
         )
 
     def belief(self) -> PushModel:
