@@ -98,3 +98,55 @@ def test_the_default_world_is_the_coulomb_floor_and_has_its_calibration():
     other = TaskModels(BOX, joints, 0.18, "box")
     other._cache["parametric"] = models.parametric  # the digest without an identification
     assert other.residual_digest != models.residual_digest
+
+
+def test_each_floor_keeps_its_solver_iterations():
+    from push_env import constants as C
+
+    assert floor_params(WorldParams(), "joints").iterations == C.JOINTS_SOLVER_ITERATIONS
+    assert floor_params(WorldParams(), "coulomb").iterations == C.SOLVER_ITERATIONS
+    assert WorldParams().iterations == C.SOLVER_ITERATIONS
+
+
+def test_solver_iterations_is_a_world_of_its_own():
+    """The env's ``solver_iterations`` reaches pymunk, changes the push a little, repeats bit
+    for bit, and names another calibration (never the shipped tables of another world)."""
+    import gymnasium as gym
+
+    import push_env
+    from push_env import constants as C
+
+    def pushed(iterations: int) -> np.ndarray:
+        env = gym.make(push_env.ENV_ID, solver_iterations=iterations)
+        env.reset(seed=3)
+        env.step(np.array([0.3], dtype=np.float32))
+        assert env.unwrapped.world.space.iterations == iterations
+        return env.unwrapped.world.pose.copy()
+
+    shipped = pushed(C.SOLVER_ITERATIONS)
+    other = pushed(C.SOLVER_ITERATIONS + 7)
+    assert np.array_equal(pushed(C.SOLVER_ITERATIONS + 7), other)
+    assert not np.array_equal(shipped, other)
+    assert np.abs(shipped - other).max() < 0.01  # the same physics, another solver state
+    task = push_env.Task.make(solver_iterations=C.SOLVER_ITERATIONS + 7)
+    assert TaskModels.of_task(task).params.iterations == C.SOLVER_ITERATIONS + 7
+    assert world_repr(task.world_params) != world_repr(push_env.Task.make().world_params)
+
+
+@pytest.mark.parametrize("bad", [0, -3, 2.5, True, "5"])
+def test_solver_iterations_is_validated(bad):
+    import gymnasium as gym
+
+    import push_env
+
+    with pytest.raises(ValueError, match="solver_iterations"):
+        gym.make(push_env.ENV_ID, solver_iterations=bad)
+
+
+def test_solver_iterations_is_pymunk_only():
+    import gymnasium as gym
+
+    import push_env
+
+    with pytest.raises(ValueError, match="solver_iterations.*pymunk"):
+        gym.make(push_env.ENV_ID, physics="quasistatic", solver_iterations=20)

@@ -28,10 +28,11 @@ def test_push_through_centre_translates_without_rotation():
     assert res.touched and not res.missed and not res.overlap
     # 0.18 m of push plus the slide after the pusher stops (mechanics.md: ~5-6 mm at 0.2 m/s)
     assert 0.18 <= dx <= 0.19
-    # the Coulomb floor's 36 cells are solved one after another (10 Gauss-Seidel iterations),
-    # which breaks the mirror symmetry at the 1e-6 level (measured 1.3e-6 rad, 0.0001 deg)
-    assert abs(dy) < 1e-5
-    assert abs(dth) < 1e-5
+    # the Coulomb floor's 36 cells are solved one after another (SOLVER_ITERATIONS Gauss-Seidel
+    # iterations), which breaks the mirror symmetry a little: measured 1.3e-5 m and 3.3e-5 rad
+    # (0.002 deg) with 5 iterations, 1.3e-6 m and 3.7e-6 rad with 10, 2e-9 rad with 20
+    assert abs(dy) < 5e-5
+    assert abs(dth) < 1e-4
 
 
 @pytest.mark.parametrize("offset, exact_deg", [(0.1, -6.5), (0.2, -11.14)])
@@ -73,7 +74,9 @@ def test_box_stops_when_pusher_stops():
     assert world.at_rest
     after = world.pose
     world.step_idle(2.0)
-    np.testing.assert_allclose(world.pose, after, atol=1e-7)
+    # the floor's stiction is an iterative solve: with 5 iterations the object left "at rest"
+    # (below REST_SPEED) still creeps 1.6e-6 m and 1.7e-6 rad in 2 s, with 10 iterations 7e-10 m
+    np.testing.assert_allclose(world.pose, after, atol=1e-5)
     assert res.sim_time < 0.18 / 0.2 + 0.5  # the push, then a short settle
 
 
