@@ -330,3 +330,25 @@ def test_ship_writes_the_shipped_layout_where_it_is_told(tmp_path, cache):
     assert _digests(DATA) == shipped and not cache.exists()
     key = world_key("triangle", WorldParams())
     assert load_params(key, path=str(written[0])) is not None
+
+
+def test_robust_md_held_out_table_is_the_shipped_calibration():
+    """docs/calibration/held_out.json (rendered into docs/robust.md) comes from the same
+    calibrate.ship run as the shipped parameters: its calibrated row is their held_out entry."""
+    import json
+    from pathlib import Path
+
+    from calibrate.ship import HELD_OUT_FILE
+    from calibrate.storage import world_key
+    from push_env.world_params import WorldParams
+
+    root = Path(__file__).resolve().parents[1]
+    doc = json.loads((root / HELD_OUT_FILE).read_text())
+    shipped = json.loads((root / "push_env/data/calibration.json").read_text())
+    assert set(doc["shapes"]) == {"box", "triangle", "z_shape"}
+    for shape, entry in doc["shapes"].items():
+        best = entry["rows"][-1]
+        assert best["model"] == "calibrated (+ residual)"
+        stored = shipped[world_key(shape, WorldParams())]["held_out"]
+        for k, v in stored.items():
+            assert round(best[k], 4) == v, (shape, k)

@@ -40,6 +40,7 @@ SECTIONS: dict[str, Section] = {
     "robust-tasks": Section(robust.tasks_table),
     "robust-tail": Section(robust.tail_table),
     "robust-levers": Section(robust.levers_table),
+    "robust-calibration": Section(robust.calibration_table),
     "learned-summary": Section(learned.summary),
     "learned-table": Section(learned.full_table),
     "learned-reading": Section(learned.reading),
@@ -71,6 +72,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robust-tasks",
         "robust-tail",
         "robust-levers",
+        "robust-calibration",
         "robustness-decisions",
     ),
     "docs/learned.md": (
@@ -93,7 +95,13 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
-SOURCES = (physics.FIDELITY, robustness.DECISIONS, robustness.STUDY, arena.HYBRID)
+SOURCES = (
+    physics.FIDELITY,
+    robustness.DECISIONS,
+    robustness.STUDY,
+    arena.HYBRID,
+    robust.CALIBRATION,
+)
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
 FIGURES = {arena.FIGURE: arena}
 

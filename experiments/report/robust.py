@@ -14,6 +14,7 @@ from experiments.report.tables import (
     seeds_text,
     share,
     table,
+    wrap,
 )
 
 BEST = "robust"  # the best sensorless planner of the registry (bold in every table)
@@ -231,3 +232,42 @@ def readme(r: Results) -> str:
         f"(`--seed {HELD_OUT_SEED} --episodes {len(h.final)}`), the median is {m(h.median)} m "
         f"and p90 {m(h.p90)} m:\n\n" + table((*head, "ms / decision"), rows)
     )
+
+
+#: calibrate.ship's held-out errors of every model (python -m calibrate.ship --held-out ...)
+CALIBRATION = "docs/calibration/held_out.json"
+CALIBRATION_SHAPES = (("box", "box"), ("triangle", "triangle"), ("z_shape", "Z"))
+CALIBRATION_MODELS = {  # calibrate.report's row names -> the table's
+    "paper (point contact)": "paper Eq. 1/2 (point contact)",
+    "limit_surface (point contact)": "limit surface (point contact)",
+    "disc, uncalibrated": "disc model, textbook parameters",
+    "disc, fitted (parametric)": "disc model, fitted (4 parameters)",
+    "calibrated (+ residual)": "**calibrated: fitted + residual**",
+}
+
+
+def calibration_table(r: Results) -> str:
+    """robust.md's held-out one-push errors of every model, per shape (mean / p90)."""
+    doc = r.source(CALIBRATION)
+    shapes = [(key, label) for key, label in CALIBRATION_SHAPES if key in doc["shapes"]]
+    first = doc["shapes"][shapes[0][0]]
+    head = ["model"]
+    for _, label in shapes:
+        head += [f"{label} position mm", f"{label} angle deg"]
+    rows = []
+    for name, label in CALIBRATION_MODELS.items():
+        cells = [label]
+        for key, _ in shapes:
+            e = {row["model"]: row for row in doc["shapes"][key]["rows"]}[name]
+            cells += [
+                f"{e['pos_mean_mm']:.2f} / {e['pos_p90_mm']:.2f}",
+                f"{e['ang_mean_deg']:.2f} / {e['ang_p90_deg']:.2f}",
+            ]
+        rows.append(cells)
+    intro = (
+        f"Held-out one-push errors of the shipped calibration (`{doc['command']}`; fitted on "
+        f"{first['train_pushes']} random pushes of seed {doc['seed']}, tested on "
+        f"{first['held_out_pushes']} pushes of seed {first['held_out_seed']}). Each cell is "
+        "mean / p90. The issue's target for the box is 3 mm / 0.5 deg."
+    )
+    return wrap(intro) + "\n\n" + table(head, rows)
