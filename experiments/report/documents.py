@@ -32,6 +32,7 @@ class Section:
 SECTIONS: dict[str, Section] = {
     "readme-results": Section(readme.results_table),
     "readme-robust": Section(robust.readme),
+    "readme-calibration": Section(robust.calibration_sentence, inline=True),
     "readme-reproduction-time": Section(readme.reproduction_time, inline=True),
     "readme-reproduction": Section(readme.reproduction),
     "readme-learned": Section(readme.comparison),
@@ -62,6 +63,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     "README.md": (
         "readme-results",
         "readme-robust",
+        "readme-calibration",
         "readme-reproduction-time",
         "readme-reproduction",
         "readme-learned",

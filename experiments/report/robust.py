@@ -271,3 +271,14 @@ def calibration_table(r: Results) -> str:
         "mean / p90. The issue's target for the box is 3 mm / 0.5 deg."
     )
     return wrap(intro) + "\n\n" + table(head, rows)
+
+
+def calibration_sentence(r: Results) -> str:
+    """The README's held-out error of the box's calibrated model against the paper's (inline)."""
+    rows = {row["model"]: row for row in r.source(CALIBRATION)["shapes"]["box"]["rows"]}
+    ours, paper = rows["calibrated (+ residual)"], rows["paper (point contact)"]
+    return (
+        f"{ours['pos_mean_mm']:.2f} mm / {ours['ang_mean_deg']:.2f} deg on the box, mean of "
+        f"{r.source(CALIBRATION)['shapes']['box']['held_out_pushes']} pushes, against "
+        f"{paper['pos_mean_mm']:.1f} mm / {paper['ang_mean_deg']:.1f} deg"
+    )
