@@ -4,6 +4,7 @@ and ``--check`` notices a hand edit, a changed value and a missing result."""
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -81,7 +82,11 @@ def test_a_changed_value_makes_its_documents_stale(tmp_path: Path) -> None:
 def test_reproduction_results_are_checked(tmp_path: Path) -> None:
     root = _copy(tmp_path)
     md = root / "docs/reproduction/results.md"
-    md.write_text(md.read_text().replace("0.653", "0.654", 1))
+    text = md.read_text()
+    number = re.search(r"\b0\.\d{3}\b", text)  # the first three-decimal number in a table
+    assert number is not None
+    edited = f"{float(number.group()) + 0.001:.3f}"
+    md.write_text(text[: number.start()] + edited + text[number.end() :])
     assert documents.check(root) == [
         "docs/reproduction/results.md is stale: it differs from what docs/results renders to; "
         "run sensorless-push report"
