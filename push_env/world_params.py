@@ -15,7 +15,8 @@ import numpy as np
 from push_env import constants as C
 
 FLOOR_MODELS = ("joints", "coulomb")  # WorldParams.floor_model: see the module docstring
-# the cells, substep and solver iterations of each floor model (floor_params), with their sources in constants
+# the cells, substep and solver iterations of each floor model (floor_params), with their
+# sources in constants
 FLOOR_SETTINGS = {
     "joints": {
         "min_friction_cells": C.MIN_FRICTION_CELLS,
