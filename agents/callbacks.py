@@ -81,10 +81,12 @@ def reference(task: EvalTask, env: gym.Env, episodes: int, seed: int) -> tuple[s
         planner = SamplingPlanner.from_env(env, model="paper")
         return "analytic", evaluate_policy_on(task, env, planner, episodes, seed)
     from agents.base_planner import recorded
-    from agents.wrappers import PLANNER_KEYS
+    from agents.wrappers import ACTION_KEYS, PLANNER_KEYS
 
     base = recorded(task.env_kwargs)  # the run's pinned planner (the zero residual)
-    kw = {k: v for k, v in task.env_kwargs.items() if k not in PLANNER_KEYS}
+    # the planner in its own action space (a "belief" run's may be a discrete contact)
+    drop = (*PLANNER_KEYS, *ACTION_KEYS)
+    kw = {k: v for k, v in task.env_kwargs.items() if k not in drop}
     plain = gym.make(push_env.ENV_ID, **base.env_kwargs(**kw))
     try:
         planner = base.build(plain.unwrapped.task)

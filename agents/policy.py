@@ -208,7 +208,7 @@ def load_policy(
     algo = config.get("algo") or guess_algo(model_zip)
     model = algo_class(algo).load(model_zip, device=device)
     information = config.get("env_kwargs", {}).get("information")
-    if information is not None:
+    if information not in (None, "belief"):  # "belief": the env's observation, a plain policy
         return _planner_info_policy(model_zip, model, env, information, config)
     shapes = tuple(config.get("tasks", {}).get("shapes", ("box",)))
     index = 0

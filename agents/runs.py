@@ -22,15 +22,16 @@ import yaml
 
 AUTO = "auto"  # ``--resume`` without a value: the --out folder, if it has a checkpoint
 SPREAD = "belief+spread"  # the --observation of the planner's belief and particle spread
+CALIBRATED = "calibrated"  # the --observation of the planner's (calibrated) belief only
 RESIDUALS = ("robust", "robust-nominal")  # planners a residual can be added to (BASES)
 BEST_META = "best_model.yml"  # timesteps and final error of the evaluation that saved it
 
 
 def information_of(args: argparse.Namespace) -> str | None:
-    """``"spread"``, ``"residual"`` or None (a plain SensorlessPush run)."""
+    """``"belief"``, ``"spread"``, ``"residual"`` or None (a plain SensorlessPush run)."""
     if getattr(args, "residual", None):
         return "residual"
-    return "spread" if args.observation == SPREAD else None
+    return {SPREAD: "spread", CALIBRATED: "belief"}.get(args.observation)
 
 
 def check_information(args: argparse.Namespace) -> None:
@@ -43,10 +44,13 @@ def check_information(args: argparse.Namespace) -> None:
         )
     if info is None:
         return
-    what = "--residual" if info == "residual" else f"--observation {SPREAD}"
-    if info == "residual" and args.observation == "true":
-        raise ValueError("--residual is sensorless: --observation must be belief or belief+spread")
-    if args.algo == "dqn":
+    what = "--residual" if info == "residual" else f"--observation {args.observation}"
+    if info == "residual" and args.observation not in ("belief", SPREAD):
+        raise ValueError(
+            "--residual is sensorless and observes belief+spread and the proposal: "
+            f"--observation must be belief or belief+spread, got {args.observation}"
+        )
+    if args.algo == "dqn" and info != "belief":
         raise ValueError(f"{what} needs a continuous action (contact and push length): ppo or sac")
     if len(args.shape) > 1 or args.start_xy > 0 or args.start_theta > 0:
         raise ValueError(f"{what} trains on one shape from the task's start (no --start-xy/theta)")
@@ -90,10 +94,12 @@ def add_options(p: argparse.ArgumentParser) -> None:
     """train.py's ``--observation`` and the hybrid's ``--residual`` options."""
     p.add_argument(
         "--observation",
-        choices=["belief", "true", SPREAD],
+        choices=["belief", "true", CALIBRATED, SPREAD],
         default="belief",
-        help=f"{SPREAD}: robust's calibrated belief, the spread of its particles and its "
-        "action space (contact and push length; agents.wrappers)",
+        help=f"{CALIBRATED}: the belief of robust's calibrated model (not the paper's) with the "
+        f"algorithm's action space (DQN: a discrete contact; PPO, SAC: contact and push length); "
+        f"{SPREAD}: that belief, the spread of robust's particles and its action space "
+        "(contact and push length; agents.wrappers)",
     )
     p.add_argument(
         "--residual",

@@ -171,8 +171,10 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         train_kwargs.update(runs.planner_kwargs(args, train_kwargs.get("max_episode_steps")))
         if "reward" in train_kwargs:  # the reward's wrapper keeps the time limit (final term)
             train_kwargs.pop("max_episode_steps", None)
+    # the planner's action space (contact and push length), but a discrete contact keeps its own
+    stroke = bool(info) and task.get("action_type") != "discrete"
     task_dict = push_env.PushTaskConfig(
-        shape=shapes[0], **task, **({"push_length_action": True} if info else {})
+        shape=shapes[0], **task, **({"push_length_action": True} if stroke else {})
     ).to_dict()
     if info:
         task_dict["belief_model"] = runs.belief_name(shapes[0], runs.base_of(args))

@@ -1,6 +1,11 @@
 """The robust planner's information for learned agents: its belief, its particles' spread and,
 for the hybrid, its proposed push.
 
+Three modes (:data:`INFORMATION`, a run's ``information``): ``"belief"`` (``train.py
+--observation calibrated``: the env's observation, believing with robust's calibrated model, and
+the task's own action space, so DQN's discrete contact too), ``"spread"`` (``belief+spread``) and
+``"residual"`` (the hybrid).
+
 No torch here. Everything is computed from the public task, the observations and the actions
 taken, never from the env's world or ``info``'s true pose (sensorless):
 
@@ -41,7 +46,10 @@ from push_env.tasks import Task
 PLANNER_ENV_ID = "SensorlessPushPlanner-v0"
 PLANNER = "robust"  # the default planner whose information (for the hybrid: actions) agents get
 #: information -> observation mode of train.py: the planner's belief and spread; the hybrid.
-INFORMATION = ("spread", "residual")
+INFORMATION = ("belief", "spread", "residual")
+#: The action keywords of the task that the ``"belief"`` information keeps (its own action space:
+#: a discrete contact for DQN); ``"spread"`` and ``"residual"`` take the planner's.
+ACTION_KEYS = ("push_length_action", "action_type", "n_actions")
 SPREAD_FEATURES = 3  # std along the path, across it, of the orientation (over the start's)
 SPREAD_MAX = 100.0  # features clip here: 1 m and 1.7 rad with the default start noise
 PROPOSAL_FEATURES = 2  # the planner's action: contact, stroke (in [-1, 1])
@@ -342,6 +350,16 @@ def planner_env_kwargs(base: BasePlanner | None = None, **task: Any) -> dict[str
     return (base or BasePlanner.current(PLANNER)).env_kwargs(**task)
 
 
+def belief_env_kwargs(planner_kwargs: dict[str, Any], task: dict[str, Any]) -> dict[str, Any]:
+    """The env keywords of the ``"belief"`` information: the planner's (its belief model),
+    with the task's action space where the task names a discrete one (then no push length)."""
+    if task.get("action_type") == "discrete":
+        kw = {**planner_kwargs, **{k: task[k] for k in ACTION_KEYS if k in task}}
+        kw["push_length_action"] = False
+        return kw
+    return planner_kwargs
+
+
 def make_planner_env(
     information: str = "spread",
     residual_contact: float = ResidualBounds.contact,
@@ -352,21 +370,28 @@ def make_planner_env(
     **task: Any,
 ) -> gym.Env:
     """``SensorlessPushPlanner-v0``: SensorlessPush-v0 on ``task`` with the planner's belief
-    model and actions, wrapped for ``information`` (``"spread"``: :class:`SpreadObservation`;
-    ``"residual"``: :class:`ResidualAction`). ``planner`` is the base planner's record
-    (:meth:`BasePlanner.to_dict`; None: ``robust`` as the code defines it now); ``reward`` the
-    training reward's weights (:class:`RewardWeights`; None: the env's reward). Every keyword
-    is plain data (a run's config)."""
+    model and actions, wrapped for ``information`` (``"belief"``: the belief only, no wrapper,
+    with the task's own action space where it names one (:data:`ACTION_KEYS`: a discrete
+    contact); ``"spread"``: :class:`SpreadObservation`; ``"residual"``: :class:`ResidualAction`).
+    ``planner`` is the base planner's record (:meth:`BasePlanner.to_dict`; None: ``robust`` as
+    the code defines it now); ``reward`` the training reward's weights (:class:`RewardWeights`;
+    None: the env's reward). Every keyword is plain data (a run's config)."""
     if information not in INFORMATION:
         raise ValueError(f"information must be one of {list(INFORMATION)}, got {information!r}")
+    own = ACTION_KEYS if information == "belief" else ()
     for key in ("push_length_action", "action_type", "belief_model"):
-        if key in task:
+        if key in task and key not in own:
             raise ValueError(f"{key} is the planner's, do not pass {key}=")
     base = recorded({"planner": planner})
     weights = RewardWeights.of(reward)
-    env: gym.Env = push_env.SensorlessPushEnv(render_mode=render_mode, **base.env_kwargs(**task))
+    kwargs = base.env_kwargs(**task)
+    if information == "belief":
+        kwargs = belief_env_kwargs(kwargs, task)
+    env: gym.Env = push_env.SensorlessPushEnv(render_mode=render_mode, **kwargs)
     if weights is not None:
         env = TrainingReward(env, weights)
+    if information == "belief":
+        return env
     if information == "spread":
         return SpreadObservation(env, base)
     return ResidualAction(env, ResidualBounds(residual_contact, residual_stroke), base)

@@ -204,3 +204,51 @@ def test_hyperparameter_overrides_read_exponents_as_numbers():
 
     out = parse_set(["learning_rate:5e-5", "clip_range:lin_0.2", "n_steps:64", "gamma:0.98"])
     assert out == {"learning_rate": 5e-5, "clip_range": "lin_0.2", "n_steps": 64, "gamma": 0.98}
+
+
+def test_calibrated_belief_keeps_a_discrete_contact_and_believes_with_robusts_model():
+    env = gym.make(PLANNER_ENV_ID, information="belief", action_type="discrete", n_actions=64)
+    task = env.unwrapped.task
+    assert isinstance(env.action_space, gym.spaces.Discrete) and env.action_space.n == 64
+    assert not task.push_length_action
+    assert task.belief_model is planner_env_kwargs()["belief_model"]  # robust's model
+    # the observation is the env's own (nothing appended), and it is robust's belief: a
+    # discrete contact k pushes where the continuous action (k + 0.5) / 64 does in robust's env
+    assert env.observation_space == env.unwrapped.observation_space
+    robust = gym.make(push_env.ENV_ID, **planner_env_kwargs())
+    paper = gym.make(push_env.ENV_ID, action_type="discrete", n_actions=64)
+    a, b, c = env.reset(seed=2)[0], robust.reset(seed=2)[0], paper.reset(seed=2)[0]
+    assert np.array_equal(a, b)
+    for k in (5, 17, 40):
+        a = env.step(k)[0]
+        b = robust.step(np.array([2 * (k + 0.5) / 64 - 1, 1.0], np.float32))[0]
+        c = paper.step(k)[0]
+        assert np.allclose(a, b, rtol=0, atol=1e-6)
+    assert not np.allclose(a, c, rtol=0, atol=1e-3)  # the paper's model believes otherwise
+    # without a discrete action type it takes robust's action space (contact and push length)
+    assert gym.make(PLANNER_ENV_ID, information="belief").action_space.shape == (2,)
+
+
+def test_train_py_trains_dqn_on_the_calibrated_belief_and_its_model_runs_there(tmp_path):
+    from agents.policy import LearnedPolicy, load_policy
+    from agents.training import main
+    from baselines import registry
+
+    out = tmp_path / "run"
+    assert main(["--algo", "dqn", "--observation", "calibrated", "--timesteps", "64",
+                 "--out", str(out), "--eval-freq", "64", "--eval-episodes", "1", "--no-progress",
+                 "--vec-env", "dummy", "--set", "learning_starts:16"]) == 0  # fmt: skip
+    spec = registry.make(str(out))
+    kw = spec.env_kwargs()
+    assert kw["action_type"] == "discrete" and not kw["push_length_action"]
+    assert kw["belief_model"] is planner_env_kwargs()["belief_model"]
+    env = gym.make(push_env.ENV_ID, **kw)
+    policy = spec.build(env.unwrapped.task)
+    assert isinstance(policy, LearnedPolicy)
+    assert isinstance(load_policy(out, env), LearnedPolicy)
+    obs, _ = env.reset(seed=0)
+    action, _ = policy.predict(obs, deterministic=True)
+    assert env.action_space.contains(action)
+    # its periodic evaluation ran beside robust (in robust's own action space)
+    rows = (out / "evaluations.csv").read_text().splitlines()
+    assert rows[1].split(",")[3] == "robust" and rows[-1].split(",")[3] == "learned"

@@ -2,7 +2,7 @@
 was made: algorithm, task, hyperparameters, command line, training time).
 
 Importing this module registers each shipped agent (``learned``, ``learned-true``,
-``learned-multi``, ``learned-multi-true``; ``learned-spread`` and the hybrid
+``learned-multi``, ``learned-multi-true``; ``learned-calibrated``, ``learned-spread`` and the hybrid
 ``robust+residual`` once their zips ship) and any ``model.zip`` path in
 :mod:`baselines.registry` (``extra="rl"``); a name whose zip is absent is not registered, so
 it is not :func:`baselines.registry.installed`. Nothing here imports torch until a policy is
@@ -34,13 +34,14 @@ AGENTS: dict[str, tuple[str, dict[str, Any]]] = {
     "learned-true": ("learned_true", {"observation": "true"}),
     "learned-multi": ("learned_multi", {}),
     "learned-multi-true": ("learned_multi_true", {"observation": "true"}),
+    "learned-calibrated": ("learned_calibrated", {}),  # robust's calibrated belief, DQN's contact
     "learned-spread": ("learned_spread", {}),  # observation belief+spread, robust's actions
     "robust+residual": ("robust_residual", {}),  # the hybrid: a residual on robust's push
 }
 SEED_TAG = "@seed"  # <name>@seed<S>: training seed S of a multi-seed shipped agent
 #: The agents trained on the robust planner's information (its env, its actions): not a
 #: ``learned`` agent of the arena's plain cells, named on their own.
-PLANNER_INFORMATION = ("learned-spread", "robust+residual")
+PLANNER_INFORMATION = ("learned-calibrated", "learned-spread", "robust+residual")
 
 
 def model_path(name: str) -> Path:
@@ -88,12 +89,21 @@ def _env_and_belief(
     """The env keywords and belief of shipped agent ``name`` (or of a run's ``config``):
     robust's for an agent trained on the planner's information."""
     config = config_of(name) if config is None else config
-    if config.get("env_kwargs", {}).get("information") is None:
+    information = config.get("env_kwargs", {}).get("information")
+    if information is None:
         return env, None
     from agents.base_planner import recorded
 
     planner = registry.make(recorded(config["env_kwargs"]).name)  # its env: belief and actions
+    if information == "belief":  # the planner's belief, the model's own action space
+        return {**_action_of(config), **env}, planner.belief
     return {**planner.env, **env}, planner.belief
+
+
+def _action_of(config: dict[str, Any]) -> dict[str, Any]:
+    """The action keywords a model was trained with (its task's), for its env."""
+    task = config.get("task", {})
+    return {k: task[k] for k in ("action_type", "n_actions", "push_length_action") if k in task}
 
 
 def spec_of(name: str) -> registry.PolicySpec:
