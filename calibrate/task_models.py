@@ -229,3 +229,10 @@ class TaskModels:
 
 
 _TASKS: dict[Any, TaskModels] = {}
+
+
+def forget_task_models() -> None:
+    """Forget every task's models in this process (:meth:`TaskModels.of_task` loads them again
+    from the cache and shipped data): after a new calibration is saved for a world whose models
+    this process, or a worker forked from it, already holds."""
+    _TASKS.clear()

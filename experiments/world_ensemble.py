@@ -39,6 +39,7 @@ from baselines import registry
 from calibrate.report import calibration_report, save_report
 from calibrate.ship import SHIPPED_SEED
 from calibrate.storage import CACHE_ENV
+from calibrate.task_models import forget_task_models
 from experiments.evaluation import evaluate_spec
 from push_env import constants as C
 from push_env.world_params import WorldParams
@@ -107,6 +108,9 @@ def ensemble(
             # study's cache (the workers read it from there)
             world = WorldParams(iterations=n)
             save_report(calibration_report("box", seed=calibration_seed, world=world), folder)
+            # this process may hold the models of an earlier calibration of the same world (the
+            # shipped world's other seeds), and the evaluation workers fork from it
+            forget_task_models()
             row: dict[str, Any] = {
                 "iterations": n,
                 "calibration_seed": calibration_seed,
