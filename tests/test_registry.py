@@ -25,7 +25,14 @@ PLANNERS = (
     "robust-parametric",
     "world-model",
 )
-LEARNED = ("learned", "learned-true", "learned-multi", "learned-multi-true")
+LEARNED = (
+    "learned",
+    "learned-true",
+    "learned-multi",
+    "learned-multi-true",
+    "learned-calibrated",
+)
+RESOLVED = ("learned-calibrated@seed0",)  # a training seed of a shipped agent: resolved, not listed
 
 
 def test_every_policy_is_named_once():
@@ -52,7 +59,7 @@ class Forbidden:
 TRUE_STATE = ("world", "world_truth", "_history", "_floor_patches")  # the env's, never the robot's
 
 
-@pytest.mark.parametrize("name", PLANNERS + LEARNED)
+@pytest.mark.parametrize("name", PLANNERS + LEARNED + RESOLVED)
 def test_every_name_builds_a_sensorless_policy_with_valid_actions(name):
     """Each policy acts on its env with every true-state attribute of the env poisoned."""
     spec = registry.make(name)

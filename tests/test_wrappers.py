@@ -110,8 +110,10 @@ def test_combine_zero_residual_keeps_the_bits_contact_wraps_stroke_clips():
 
 
 def test_bad_options_name_the_value():
-    with pytest.raises(ValueError, match="'belief'"):
-        make_planner_env(information="belief")
+    with pytest.raises(ValueError, match="'pose'"):
+        make_planner_env(information="pose")
+    with pytest.raises(ValueError, match="belief_model"):  # "belief" keeps the planner's model
+        make_planner_env(information="belief", belief_model="paper")
     with pytest.raises(ValueError, match="push_length_action"):
         make_planner_env(push_length_action=False)
     with pytest.raises(ValueError, match="contact must be in"):

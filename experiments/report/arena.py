@@ -135,6 +135,30 @@ def iqm_table(r: Results, observation: str = "belief") -> str:
     return compare_table(r.output(ARENA), r.record(ARENA)["command"], observation)
 
 
+def headline(r: Results) -> str:
+    """The arena's verdict in one sentence: the best learned agent (lowest nominal IQM) against
+    ``robust`` and against the best planner, sensorless, nominal and ``--randomize all``."""
+    rows = [x for x in _rows(r) if x["observation"] == "belief"]
+    iqm = {(x["agent"], x["randomize"]): x["iqm"]["final_error_m"]["point"] for x in rows}
+    runs = {x["agent"]: len(x["training_runs"]) for x in rows}
+    learned = [a for a, n in runs.items() if n]
+    planners = [a for a, n in runs.items() if not n and a != "random"]
+    best = min(learned, key=lambda a: iqm[(a, "nominal")])
+    top = min(planners, key=lambda a: iqm[(a, "nominal")])
+    n = runs[best]
+
+    def vs(world: str) -> str:
+        mine, theirs = iqm[(best, world)], iqm[("robust", world)]
+        return f"{mine:.3f} m against {theirs:.3f} m ({mine / theirs:.1f}x)"
+
+    return (
+        f"the best learned agent, `{best}` ({n} training seed{'s' * (n != 1)}), ends the default "
+        f"task at an IQM of {vs('nominal')} for `robust` in the nominal world and "
+        f"{vs('all')} under `--randomize all`; the best planner in the nominal world is "
+        f"`{top}` ({iqm[(top, 'nominal')]:.3f} m)"
+    )
+
+
 #: issue 13's hybrid, retrained (agents/logs/residual_ppo_all_v2/README.md): not shipped, its
 #: held-out arena is committed with its logs
 HYBRID = "agents/logs/residual_ppo_all_v2/arena_heldout.json"
@@ -184,8 +208,8 @@ def compare_table(doc: dict[str, Any], command: str, observation: str = "belief"
         f"IQM [95 % interval] over {rows[0]['episodes']} episodes, "
         f"{seeds_phrase(*rows[0]['seeds'])}, {OBSERVATION[observation]}, `{command}`: "
         f"{s['library']}, stratified bootstrap ({s['reps']} reps, {s['method']}, "
-        f"seeded: reproducible). A learned agent's runs are its training seeds x episodes; each "
-        "shipped agent is one model, so its interval covers episodes, not training seeds. "
+        f"seeded: reproducible). A learned agent's runs are its training seeds x episodes (its "
+        "interval covers both); an agent of one training seed has an interval over episodes only. "
         "P(closer than best planner): the probability that the agent ends closer to the goal "
         "than the planner of lowest IQM on the same episodes (ties 1/2).\n\n" + table(head, out)
     )

@@ -46,6 +46,7 @@ SECTIONS: dict[str, Section] = {
     "learned-table": Section(learned.full_table),
     "learned-reading": Section(learned.reading),
     "learned-arena": Section(arena.iqm_table),
+    "learned-headline": Section(arena.headline, inline=True),
     "learned-hybrid": Section(arena.hybrid_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
@@ -78,6 +79,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robustness-decisions",
     ),
     "docs/learned.md": (
+        "learned-headline",
         "learned-summary",
         "learned-table",
         "learned-reading",
