@@ -150,12 +150,15 @@ def learned_agent_for(shape: Any, observation: str) -> str | None:
 
 def cell_policy(policy: str, shape: Any, observation: str) -> tuple[str, PolicySpec] | None:
     """(label, registry entry) of a comparison policy on a task; ``learned`` is the shipped agent
-    for that shape and observation, a named agent runs only with the observation it needs (None:
-    no agent for the cell)."""
+    for that shape and observation, a named agent runs only with the observation it needs and a
+    shipped one on the shapes it was trained on (None: no agent for the cell)."""
     check_names([observation], [policy])
     name = learned_agent_for(shape, observation) if policy == LEARNED else policy
     if name is None:
         return None
+    agent = name.partition(pretrained.SEED_TAG)[0]
+    if agent in pretrained.available() and shape not in pretrained.trained_for(agent)[0]:
+        return None  # a shipped agent runs on the shapes it was trained on only
     runs = training_runs(name)
     spec = registry.make(runs[0][1] if runs else name)  # a seeds folder: its first run's env
     return None if spec.env.get("observation", observation) != observation else (name, spec)

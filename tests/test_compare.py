@@ -71,6 +71,10 @@ def test_a_named_agent_runs_only_with_its_observation() -> None:
     assert C.cell_policy("learned-true", "box", "belief") is None
     assert C.cell_policy("learned-true", "box", "true")[0] == "learned-true"
     assert C.cell_policy("learned", "triangle", "belief")[0] == "learned-multi"
+    # a shipped agent trained on the box alone has no cell on another shape (its seeds neither)
+    assert C.cell_policy("learned-true", "triangle", "true") is None
+    assert C.cell_policy("learned-calibrated@seed1", "z_shape", "belief") is None
+    assert C.cell_policy("learned-calibrated", "box", "belief")[0] == "learned-calibrated"
 
 
 def test_a_bad_policy_or_world_is_one_line_and_exit_2(capsys) -> None:

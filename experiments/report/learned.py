@@ -22,7 +22,6 @@ from experiments.report.tables import (
 COMPARE = "compare"
 #: Comparison task -> the ``evaluate`` variant of the same task (the default start poses).
 ROBUST_VARIANTS = {"default": "", "triangle": "triangle", "z_shape": "z_shape"}
-README_COLUMNS = ("analytic", "analytic-ls", BEST, "learned", "random")
 
 
 def _rows(r: Results) -> list[dict[str, Any]]:
@@ -61,7 +60,7 @@ def full_table(r: Results) -> str:
     rec = r.record(COMPARE)
     rows = []
     for task, obs in _groups(r):
-        for policy in ("analytic", "analytic-ls", BEST, "learned", "random"):
+        for policy in ("analytic", "analytic-ls", BEST, "learned", "learned-calibrated", "random"):
             s = _cell(r, task, obs, policy)
             if s is None:
                 continue

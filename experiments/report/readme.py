@@ -110,7 +110,7 @@ def reproduction(r: Results) -> str:
 COMPARE = "compare"
 #: Comparison task -> the ``evaluate`` variant of the same task (an old compare.json's robust).
 ROBUST_VARIANTS = {"default": "", "triangle": "triangle", "z_shape": "z_shape"}
-COMPARISON_COLUMNS = ("analytic", "analytic-ls", BEST, "learned", "random")
+COMPARISON_COLUMNS = ("analytic", "analytic-ls", BEST, "learned", "learned-calibrated", "random")
 COMPARISON_OBSERVATION = {"belief": "sensorless", "true": "sensing"}
 
 
