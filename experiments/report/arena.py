@@ -169,6 +169,22 @@ HYBRID_COMMAND = (
 )
 
 
+#: learned-calibrated's recipe trained under --randomize all (agents/logs/dqn_calibrated_all): not
+#: shipped, its held-out arena is committed with its logs
+RANDOMIZED = "agents/logs/dqn_calibrated_all/arena_heldout.json"
+RANDOMIZED_COMMAND = (
+    "sensorless-push compare --policies robust,runs/dqn_calibrated_all/best_model.zip "
+    "--tasks default --observations belief --randomize nominal,all --episodes 20 --seed 1000 "
+    "--workers 2 --no-plot --json"
+)
+
+
+def randomized_section(r: Results) -> str:
+    """learned-calibrated's recipe trained in the randomized world (three seeds) against
+    robust, held out."""
+    return compare_table(r.source(RANDOMIZED), RANDOMIZED_COMMAND)
+
+
 def hybrid_section(r: Results) -> str:
     """The retrained robust+residual (three training seeds) against robust, held out."""
     return compare_table(r.source(HYBRID), HYBRID_COMMAND)

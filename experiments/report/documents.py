@@ -48,6 +48,7 @@ SECTIONS: dict[str, Section] = {
     "learned-arena": Section(arena.iqm_table),
     "learned-headline": Section(arena.headline, inline=True),
     "learned-hybrid": Section(arena.hybrid_section),
+    "learned-randomized": Section(arena.randomized_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -84,6 +85,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-table",
         "learned-reading",
         "learned-arena",
+        "learned-randomized",
         "learned-hybrid",
     ),
     "docs/robustness/README.md": (
@@ -104,6 +106,7 @@ SOURCES = (
     robustness.DECISIONS,
     robustness.STUDY,
     arena.HYBRID,
+    arena.RANDOMIZED,
     robust.CALIBRATION,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
