@@ -172,7 +172,9 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         if "reward" in train_kwargs:  # the reward's wrapper keeps the time limit (final term)
             train_kwargs.pop("max_episode_steps", None)
     # the planner's action space (contact and push length), but a discrete contact keeps its own
-    stroke = bool(info) and task.get("action_type") != "discrete"
+    from agents.wrappers import keeps_own_actions
+
+    stroke = bool(info) and not keeps_own_actions(info, task)
     task_dict = push_env.PushTaskConfig(
         shape=shapes[0], **task, **({"push_length_action": True} if stroke else {})
     ).to_dict()

@@ -350,10 +350,17 @@ def planner_env_kwargs(base: BasePlanner | None = None, **task: Any) -> dict[str
     return (base or BasePlanner.current(PLANNER)).env_kwargs(**task)
 
 
+def keeps_own_actions(information: str | None, task: dict[str, Any]) -> bool:
+    """Whether a run of ``information`` on ``task`` keeps the task's action space (a
+    ``"belief"`` run with a discrete contact) instead of the planner's (contact and push
+    length)."""
+    return information == "belief" and task.get("action_type") == "discrete"
+
+
 def belief_env_kwargs(planner_kwargs: dict[str, Any], task: dict[str, Any]) -> dict[str, Any]:
     """The env keywords of the ``"belief"`` information: the planner's (its belief model),
     with the task's action space where the task names a discrete one (then no push length)."""
-    if task.get("action_type") == "discrete":
+    if keeps_own_actions("belief", task):
         kw = {**planner_kwargs, **{k: task[k] for k in ACTION_KEYS if k in task}}
         kw["push_length_action"] = False
         return kw

@@ -102,8 +102,10 @@ def _env_and_belief(
 
 def _action_of(config: dict[str, Any]) -> dict[str, Any]:
     """The action keywords a model was trained with (its task's), for its env."""
+    from agents.wrappers import ACTION_KEYS
+
     task = config.get("task", {})
-    return {k: task[k] for k in ("action_type", "n_actions", "push_length_action") if k in task}
+    return {k: task[k] for k in ACTION_KEYS if k in task}
 
 
 def spec_of(name: str) -> registry.PolicySpec:

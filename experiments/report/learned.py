@@ -22,6 +22,8 @@ from experiments.report.tables import (
 COMPARE = "compare"
 #: Comparison task -> the ``evaluate`` variant of the same task (the default start poses).
 ROBUST_VARIANTS = {"default": "", "triangle": "triangle", "z_shape": "z_shape"}
+#: The policies of the comparison tables (learned.md's and the README's), in column order.
+COLUMNS = ("analytic", "analytic-ls", BEST, "learned", "learned-calibrated", "random")
 
 
 def _rows(r: Results) -> list[dict[str, Any]]:
@@ -60,7 +62,7 @@ def full_table(r: Results) -> str:
     rec = r.record(COMPARE)
     rows = []
     for task, obs in _groups(r):
-        for policy in ("analytic", "analytic-ls", BEST, "learned", "learned-calibrated", "random"):
+        for policy in COLUMNS:
             s = _cell(r, task, obs, policy)
             if s is None:
                 continue

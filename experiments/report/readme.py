@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from experiments.report import arena
+from experiments.report.learned import COLUMNS, COMPARE, ROBUST_VARIANTS
 from experiments.report.manifest import MissingResult
 from experiments.report.robust import BEST, MODEL_BOUND
 from experiments.report.tables import Results, bold, m, minutes, seeds_text, table
@@ -107,10 +108,7 @@ def reproduction(r: Results) -> str:
     )
 
 
-COMPARE = "compare"
-#: Comparison task -> the ``evaluate`` variant of the same task (an old compare.json's robust).
-ROBUST_VARIANTS = {"default": "", "triangle": "triangle", "z_shape": "z_shape"}
-COMPARISON_COLUMNS = ("analytic", "analytic-ls", BEST, "learned", "learned-calibrated", "random")
+COMPARISON_COLUMNS = COLUMNS
 COMPARISON_OBSERVATION = {"belief": "sensorless", "true": "sensing"}
 
 
