@@ -49,7 +49,7 @@ PLANNER = "robust"  # the default planner whose information (for the hybrid: act
 INFORMATION = ("belief", "spread", "residual")
 #: The action keywords of the task that the ``"belief"`` information keeps (its own action space:
 #: a discrete contact for DQN); ``"spread"`` and ``"residual"`` take the planner's.
-ACTION_KEYS = ("push_length_action", "action_type", "n_actions")
+ACTION_KEYS = ("push_length_action", "action_type", "n_actions", "n_push_lengths")
 SPREAD_FEATURES = 3  # std along the path, across it, of the orientation (over the start's)
 SPREAD_MAX = 100.0  # features clip here: 1 m and 1.7 rad with the default start noise
 PROPOSAL_FEATURES = 2  # the planner's action: contact, stroke (in [-1, 1])

@@ -104,6 +104,7 @@ class ParticlePlanner:
         settings: ParticleSettings | None = None,
         push_length_action: bool = False,
         n_actions: int | None = None,
+        n_lengths: int = 1,
         closed_loop: bool = False,
         belief_model: Any = None,
     ) -> None:
@@ -129,11 +130,11 @@ class ParticlePlanner:
         self.belief_model = models[0] if belief_model is None else belief_model
         self.step_size = float(step_size)
         self.tolerance = float(tolerance)
-        self.push_length_action = bool(push_length_action)
+        self.codec = ActionCodec(step_size, bool(push_length_action), n_actions, n_lengths)
+        self.push_length_action = self.codec.push_length_action
         self.closed_loop = bool(closed_loop)
         self.lookahead = self.step_size * st.lookahead_steps
         self.gyration2 = float(polygon.moment_per_mass)  # [m^2]
-        self.codec = ActionCodec(self.step_size, self.push_length_action, n_actions)
         if n_actions is not None:
             s = candidate_fractions(n_actions)
         else:
@@ -177,6 +178,7 @@ class ParticlePlanner:
             settings=settings,
             push_length_action=task.push_length_action,
             n_actions=task.discrete_actions,
+            n_lengths=task.codec.n_lengths,
             closed_loop=task.closed_loop,
             belief_model=task.belief(),
         )
@@ -295,7 +297,10 @@ class ParticlePlanner:
             # the final approach: the contacts best for the end, with every stroke
             e2 = ((out[..., 0] - end[0]) ** 2 + (out[..., 1] - end[1]) ** 2).mean(axis=0)
             best = np.argsort(e2)[: st.n_end_contacts]
-            ls = self.step_size * np.arange(1, st.n_end_lengths + 1) / st.n_end_lengths
+            if self.discrete:  # the strokes the action space has
+                ls = self.codec.lengths()
+            else:
+                ls = self.step_size * np.arange(1, st.n_end_lengths + 1) / st.n_end_lengths
             idx = np.repeat(best, len(ls))
             lens = np.tile(ls, len(best))
             o2 = self._outcomes(belief, idx, lens)
@@ -356,8 +361,10 @@ class ParticlePlanner:
             self._advance()
         i, length = self.plan(belief)
         self.decisions += 1
-        if self.discrete:
-            action: Any = np.int64(self._index[i])
+        if self.discrete and self.codec.n_lengths > 1:
+            action: Any = np.int64(self.codec.encode(self.s[i], length))
+        elif self.discrete:
+            action = np.int64(self._index[i])
         else:
             action = self.codec.encode(self.s[i], length).astype(np.float32)
         return (action if single else np.asarray([action])), state

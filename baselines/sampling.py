@@ -65,6 +65,7 @@ class SamplingPlanner:
         action_space: gym.Space | None = None,
         n_actions: int | None = None,
         push_length_action: bool = False,
+        n_lengths: int = 1,
     ) -> None:
         if criterion not in CRITERIA:
             raise ValueError(f"criterion must be one of {list(CRITERIA)}, got {criterion!r}")
@@ -86,8 +87,8 @@ class SamplingPlanner:
         self.lookahead = self.step_size if lookahead is None else float(lookahead)
         self.max_rotation = math.atan(contact_friction)
         self.action_space = action_space
-        self.push_length_action = push_length_action
-        self.codec = ActionCodec(self.step_size, push_length_action, n_actions)
+        self.codec = ActionCodec(self.step_size, push_length_action, n_actions, n_lengths)
+        self.push_length_action = self.codec.push_length_action
         if n_actions is not None:  # discrete env: the candidates are its actions
             s = candidate_fractions(n_actions)
         else:
@@ -117,6 +118,7 @@ class SamplingPlanner:
             action_space=task.action_space,
             n_actions=task.discrete_actions,
             push_length_action=task.push_length_action,
+            n_lengths=task.codec.n_lengths,
             **kwargs,
         )
 
@@ -136,7 +138,7 @@ class SamplingPlanner:
         if self.push_length_action:
             remaining = float(np.hypot(*(self.path.end - pose[:2])))
             if progress + self.lookahead >= self.path.length:
-                length = float(np.clip(remaining, 1e-3, self.step_size))
+                length = self.codec.nearest_length(float(np.clip(remaining, 1e-3, self.step_size)))
         pred = self.model.predict(pose, self.points, self.normals, length)
         if self.criterion == "lookahead":
             tx, ty = self.path.point_at(progress + self.lookahead)
@@ -164,7 +166,10 @@ class SamplingPlanner:
         for pose in poses:  # one planning decision per env of the batch
             i, length = self.plan(pose)
             if self.discrete:
-                actions.append(self._index[i])
+                if self.codec.n_lengths == 1:
+                    actions.append(self._index[i])
+                else:  # contact i with the stroke of the plan (a full step but at the end)
+                    actions.append(self.codec.encode(self.s[i], length))
                 continue
             if length == self.step_size:
                 actions.append(self._actions[i])

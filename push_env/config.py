@@ -116,6 +116,9 @@ class PushTaskConfig:
     push_length_action: bool = False
     action_type: str = "continuous"
     n_actions: int = 64
+    # discrete only: strokes per contact, action k = contact k // L with stroke (k % L + 1) / L
+    # of step_size (1: every push a full step, the paper's); Discrete(n_actions * n_push_lengths)
+    n_push_lengths: int = 1
     lateral_weight: float = 1.0  # reward penalty per metre of lateral error, per push
     unreachable_penalty: float = 0.5  # reward penalty for a contact the pusher cannot reach
     goal_tolerance: float | None = None  # [m] default: half a step
@@ -202,6 +205,15 @@ class PushTaskConfig:
         set_(self, "safety_margin", _positive("safety_margin", self.safety_margin, allow_zero=True))
         if not isinstance(self.n_actions, int | np.integer) or self.n_actions < 2:
             raise ValueError(f"n_actions must be an integer >= 2, got {self.n_actions!r}")
+        lengths = self.n_push_lengths
+        if isinstance(lengths, bool) or not isinstance(lengths, int | np.integer) or lengths < 1:
+            raise ValueError(f"n_push_lengths must be a positive integer, got {lengths!r}")
+        if lengths != 1 and self.action_type != "discrete":
+            raise ValueError(
+                "n_push_lengths applies to action_type='discrete' (a continuous action sets the "
+                f"length with push_length_action=True), got n_push_lengths={lengths!r}"
+            )
+        set_(self, "n_push_lengths", int(lengths))
         set_(
             self,
             "lateral_weight",

@@ -42,7 +42,9 @@ class SensorlessPushEnv(gym.Env):
     object's perimeter, counter-clockwise from its first vertex; the push goes along the inward
     normal of that edge by ``step_size``. With ``push_length_action=True`` the space is
     ``Box(-1, 1, (2,))`` and the push length is ``step_size * (a[1] + 1) / 2`` (at least 1 mm).
-    With ``action_type="discrete"`` it is ``Discrete(n_actions)``: contact ``(k + 0.5) / n``.
+    With ``action_type="discrete"`` it is ``Discrete(n_actions)``: contact ``(k + 0.5) / n``;
+    with ``n_push_lengths=L`` as well, ``Discrete(n_actions * L)``: contact ``(k // L + 0.5) / n``
+    and push length ``(k % L + 1) / L * step_size``.
 
     ## Observation Space
     ``Box(float32)`` of ``6 + 2 K`` values, for the *observed* pose (the belief by default, the
@@ -150,7 +152,10 @@ class SensorlessPushEnv(gym.Env):
             cfg = self.config
             discrete = cfg.action_type == "discrete"
             codec = ActionCodec(
-                cfg.step_size, cfg.push_length_action, cfg.n_actions if discrete else None
+                cfg.step_size,
+                cfg.push_length_action,
+                cfg.n_actions if discrete else None,
+                cfg.n_push_lengths,
             )
             self._action_codec = codec
         return codec.decode(action)

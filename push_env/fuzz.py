@@ -92,6 +92,8 @@ def random_options(rng: np.random.Generator) -> dict[str, Any]:
     if kind < 0.2:
         kw["action_type"] = "discrete"
         kw["n_actions"] = int(rng.integers(2, 64))
+        # strokes too, 1-4 per contact, without a draw (the episodes' draws stay as they were)
+        kw["n_push_lengths"] = 1 + kw["n_actions"] % 4
     elif kind < 0.6:
         kw["push_length_action"] = True
     if rng.uniform() < 0.3:

@@ -62,6 +62,7 @@ class Task:
     safety_margin: float  # [m] clearance beyond the pusher radius during transit
     lookahead: tuple[float, ...]  # [m] observed path points ahead of the projection
     solver_iterations: int = C.SOLVER_ITERATIONS  # [-] of the pymunk world (numerical)
+    n_push_lengths: int = 1  # strokes per contact of the discrete action space
     polygon: Polygon = field(compare=False, repr=False, default=None)  # type: ignore[assignment]
     path: Path = field(compare=False, repr=False, default=None)  # type: ignore[assignment]
 
@@ -107,20 +108,22 @@ class Task:
 
     @property
     def discrete_actions(self) -> int | None:
-        """Number of discrete actions, or None for the continuous action space."""
+        """Number of discrete contacts, or None for the continuous action space (the space has
+        ``n_push_lengths`` actions per contact: :attr:`codec`)."""
         return self.n_actions if self.action_type == "discrete" else None
 
     @property
     def codec(self) -> ActionCodec:
         """The action codec of the task: action <-> (perimeter fraction, push length)."""
-        return ActionCodec(self.step_size, self.push_length_action, self.discrete_actions)
+        lengths = self.n_push_lengths if self.action_type == "discrete" else 1
+        return ActionCodec(self.step_size, self.push_length_action, self.discrete_actions, lengths)
 
     @property
     def action_space(self) -> spaces.Space:
         """A new action space of the task (the env's ``action_space``)."""
         shape = self.codec.shape
         if not shape:
-            return spaces.Discrete(self.n_actions)
+            return spaces.Discrete(self.codec.size)
         return spaces.Box(-1.0, 1.0, shape, np.float32)
 
     @property

@@ -84,3 +84,35 @@ def test_bad_codecs_and_encodes_raise():
         ActionCodec(STEP).encode(1.5)
     with pytest.raises(ValueError, match=r"length must be in \[0, 0\.18\].*0\.3"):
         ActionCodec(STEP, push_length_action=True).encode(0.5, 0.3)
+
+
+def test_discrete_strokes_round_trip():
+    codec = ActionCodec(STEP, n_actions=8, n_lengths=4)
+    assert codec.discrete and codec.push_length_action and codec.size == 32 and codec.shape == ()
+    np.testing.assert_allclose(codec.lengths(), [0.045, 0.09, 0.135, 0.18], rtol=0, atol=1e-15)
+    assert codec.lengths()[-1] == STEP  # the last stroke is exactly the full step
+    for k in range(32):
+        s, ln = codec.decode(k)
+        assert s == (k // 4 + 0.5) / 8 and ln == codec.lengths()[k % 4]
+        assert int(codec.encode(s, ln)) == k
+    assert int(codec.encode(0.3)) == 2 * 4 + 3  # no length: the full step
+    # a length between strokes takes the nearest, and nearest_length says which
+    assert codec.decode(int(codec.encode(0.3, 0.1)))[1] == codec.nearest_length(0.1) == 0.09
+    assert codec.nearest_length(0.001) == 0.045 and codec.nearest_length(1.0) == STEP
+    np.testing.assert_array_equal(codec.fractions(np.arange(32)), np.repeat(codec.candidates(), 4))
+    # one stroke is the contact-only codec, bit for bit
+    one, plain = ActionCodec(STEP, n_actions=8, n_lengths=1), ActionCodec(STEP, n_actions=8)
+    assert one == plain and [one.decode(k) for k in range(8)] == [plain.decode(k) for k in range(8)]
+    assert not one.push_length_action and one.size == 8
+    with pytest.raises(ValueError, match=r"\[0, 32\).*32"):
+        codec.decode(32)
+
+
+def test_bad_stroke_counts_raise():
+    for bad in (0, 2.5, True, -1):
+        with pytest.raises(ValueError, match="n_lengths"):
+            ActionCodec(STEP, n_actions=8, n_lengths=bad)
+    with pytest.raises(ValueError, match="n_lengths applies to discrete"):
+        ActionCodec(STEP, push_length_action=True, n_lengths=4)
+    with pytest.raises(ValueError, match="no finite set of strokes"):
+        ActionCodec(STEP).lengths()

@@ -183,6 +183,42 @@ def test_push_length_action_and_discrete_action():
     d.step(7)
 
 
+def test_discrete_contact_and_stroke():
+    env = make(action_type="discrete", n_actions=4, n_push_lengths=4)
+    assert env.action_space == gym.spaces.Discrete(16)
+    assert env.unwrapped.task.codec.push_length_action
+    contact = make(action_type="discrete", n_actions=4)
+    # contact 3 of 4 is s = 0.875, as in the test above; stroke 1 of 4 is half a step
+    env.reset(seed=0)
+    contact.reset(seed=0)
+    _, _, _, _, info = env.step(3 * 4 + 1)
+    assert info["belief_pose"][0] == pytest.approx(0.09)
+    # the full stroke is the contact-only action, bit for bit
+    env.reset(seed=0)
+    a = env.step(3 * 4 + 3)
+    b = contact.step(3)
+    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a[4]["true_pose"], b[4]["true_pose"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        from gymnasium.utils.env_checker import check_env
+
+        check_env(env.unwrapped)
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        ({"action_type": "discrete", "n_push_lengths": 0}, "n_push_lengths.*0"),
+        ({"action_type": "discrete", "n_push_lengths": 2.0}, "n_push_lengths.*2.0"),
+        ({"n_push_lengths": 4}, "n_push_lengths applies to action_type='discrete'.*4"),
+    ],
+)
+def test_bad_stroke_counts_are_clear_errors(kw, match):
+    with pytest.raises(ValueError, match=match):
+        make(**kw)
+
+
 def test_env_pickles_mid_episode_and_continues_identically():
     env = make()
     env.reset(seed=2)

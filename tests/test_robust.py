@@ -51,6 +51,31 @@ def test_robust_reaches_the_end_of_the_s_curve(box_model):
     assert res.decision_s / res.pushes < 0.2  # generous: the target is 50 ms on a quiet core
 
 
+def test_robust_on_discrete_contacts_and_strokes_ends_with_a_short_stroke(box_model):
+    """Discrete(64 x 4): the planner's final approach tries the space's own strokes, so the
+    pushes it foresees are the pushes the env makes, and it lands as in the continuous space."""
+    env = gym.make(
+        push_env.ENV_ID,
+        action_type="discrete",
+        n_actions=64,
+        n_push_lengths=4,
+        belief_model=box_model,
+    )
+    planner = _robust(env, box_model)
+    codec = env.unwrapped.task.codec
+    obs, _ = env.reset(seed=0)
+    strokes, done, k = [], False, 0
+    while not done:
+        a, _ = planner.predict(obs, episode_start=np.array([k == 0]))
+        assert env.action_space.contains(int(a))
+        strokes.append(codec.decode(int(a))[1])
+        obs, _, terminated, truncated, info = env.step(a)
+        done, k = terminated or truncated, k + 1
+    assert terminated and min(strokes) < codec.step_size  # a short stroke at the end
+    assert set(strokes) <= set(codec.lengths().tolist())
+    assert info["final_error"] < 0.05, info["final_error"]
+
+
 def test_particle_mean_tracks_the_truth_better_than_the_point_belief(box_model):
     """Issue 6: same seeds, same pushes (the planner's), the same model for both beliefs."""
     env = _env(box_model)
