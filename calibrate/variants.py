@@ -48,7 +48,7 @@ __all__ = ["PhysicsPrior", "Variant", "variant_model", "variant_models", "world_
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # [rad] sunflower spiral (Vogel 1979)
 PLASTIC = 1.324717957244746  # the plastic number: R2 low-discrepancy sequence (Roberts 2018)
 LHS_SEED = 0  # seed of the Latin hypercube's pairing (scipy.stats.qmc): the same worlds every run
-DESIGNS = ("r2", "lhs")  # PhysicsPrior.design
+DESIGNS = ("r2", "lhs", "antithetic")  # PhysicsPrior.design
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,7 @@ class PhysicsPrior:
     contact_friction: tuple[float, float] = (0.25, 0.45)  # [-] pusher-object coefficient
     floor_friction: tuple[float, float] = (0.25, 0.45)  # [-] object-floor coefficient
     n_variants: int = 16
-    design: str = "r2"  # how the coefficients are spread: "r2" or "lhs" (see variants())
+    design: str = "r2"  # how the worlds are spread: "r2", "lhs" or "antithetic" (variants())
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.com_offset) and self.com_offset >= 0):
@@ -99,7 +99,24 @@ class PhysicsPrior:
         the disc); the two coefficients on an R2 sequence (``design="r2"``, uncorrelated with
         the CoM; with 16 worlds its contact coefficients fall in four clusters over 0.25-0.415,
         mean 0.333, for the default range) or on a centred Latin hypercube (``"lhs"``: one
-        world in each of ``n_variants`` equal slices of each range, at its middle)."""
+        world in each of ``n_variants`` equal slices of each range, at its middle). With
+        ``"antithetic"``, the first half of the worlds are the ``"r2"`` design of half as many
+        and the second half their mirror images about the prior's centre (CoM ``-o``, each
+        coefficient ``low + high - mu``; an odd count adds the centre itself), so the worlds'
+        mean is exactly the nominal world."""
+        if self.design == "antithetic":
+            half = replace(self, n_variants=self.n_variants // 2, design="r2").variants()
+            (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
+            mirror = [
+                Variant(
+                    (-v.com_offset[0], -v.com_offset[1]),
+                    c0 + c1 - v.contact_friction,
+                    f0 + f1 - v.floor_friction,
+                )
+                for v in half
+            ]
+            centre = [Variant((0.0, 0.0), (c0 + c1) / 2, (f0 + f1) / 2)] * (self.n_variants % 2)
+            return half + mirror + centre
         n = self.n_variants
         k = np.arange(n)
         r = self.com_offset * np.sqrt((k + 0.5) / n)

@@ -273,6 +273,10 @@ def _document(
         "command": command_line(setup),
         "quick": setup.quick,
         "policies": list(setup.policies),
+        # the shipped agents' training seeds, and which seed's model ran here (the median's)
+        "training": {
+            p: pretrained.training_of(p) for p in setup.policies if p in pretrained.available()
+        },
         "presets": list(setup.presets),
         "randomize": {p: preset_randomize(p) for p in setup.presets},
         "task": dict(setup.task),

@@ -68,6 +68,20 @@ def test_the_document_keeps_every_episode_and_its_statistics(capsys):
         assert s["success_ci95"][0] <= s["success_rate"] <= s["success_ci95"][1]
     assert set(doc["run"]) >= {"backend", "workers", "wall_s", "episode_wall_s"}
     assert doc["command"].startswith("sensorless-push robustness --policies analytic,random")
+    assert doc["training"] == {}  # planners: no training seeds
+
+
+def test_the_document_names_a_shipped_agents_training_seeds():
+    """A multi-seed agent runs as its median seed; the JSON says which, and all of them."""
+    name = "learned-calibrated"
+    cfg = agents.pretrained.config_of(name)
+    doc = robustness(Setup((name,), (NOMINAL,), episodes=1, seed=1000), progress=False)
+    assert doc["training"][name] == {
+        "model": "learned_calibrated.zip",
+        "training_seeds": [s["seed"] for s in cfg["seeds"]],
+        "shipped_seed": cfg["median_seed"],
+    }
+    assert doc["training"][name]["shipped_seed"] in doc["training"][name]["training_seeds"]
 
 
 def test_a_randomized_world_differs_from_nominal_on_the_same_seeds(capsys):

@@ -66,6 +66,18 @@ def config_of(name: str) -> dict[str, Any]:
         return yaml.safe_load(f) or {}
 
 
+def training_of(name: str) -> dict[str, Any]:
+    """Which training runs shipped agent ``name`` is: its model file, every training seed and
+    the seed whose model runs under ``name`` (for a multi-seed agent, the median seed)."""
+    cfg = config_of(name)
+    seeds = [int(s["seed"]) for s in cfg.get("seeds", [])] or [cfg.get("seed")]
+    return {
+        "model": model_path(name).name,
+        "training_seeds": seeds,
+        "shipped_seed": cfg.get("median_seed", cfg.get("seed")),
+    }
+
+
 def trained_for(name: str) -> tuple[tuple[str, ...], str]:
     """(shapes, observation) that shipped agent ``name`` was trained on."""
     cfg = config_of(name)
