@@ -75,6 +75,9 @@ class PhysicsPrior:
     floor_friction: tuple[float, float] = (0.25, 0.45)  # [-] object-floor coefficient
     n_variants: int = 16
     design: str = "r2"  # how the worlds are spread: "r2", "lhs" or "antithetic" (variants())
+    # [-] share of the worlds that are the nominal one (the prior's centre): a prior that holds
+    # the nominal values likelier than the edges of the ranges; 0 = the design's worlds only
+    nominal_share: float = 0.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.com_offset) and self.com_offset >= 0):
@@ -93,6 +96,9 @@ class PhysicsPrior:
         n = self.n_variants
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise ValueError(f"n_variants must be a positive integer, got {n!r}")
+        share = self.nominal_share
+        if not (isinstance(share, int | float) and 0.0 <= share < 1.0):
+            raise ValueError(f"nominal_share must be in [0, 1), got {share!r}")
 
     def variants(self) -> list[Variant]:
         """``n_variants`` equally weighted worlds: CoM offsets on a sunflower (equal areas of
@@ -103,7 +109,15 @@ class PhysicsPrior:
         ``"antithetic"``, the first half of the worlds are the ``"r2"`` design of half as many
         and the second half their mirror images about the prior's centre (CoM ``-o``, each
         coefficient ``low + high - mu``; an odd count adds the centre itself), so the worlds'
-        mean is exactly the nominal world."""
+        mean is exactly the nominal world. With ``nominal_share`` s, ``round(s n)`` of the
+        worlds are the centre (CoM at the centroid, each coefficient mid-range) and the design
+        spreads the others."""
+        centre = self.n_variants and round(self.nominal_share * self.n_variants)
+        if centre:
+            (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
+            rest = replace(self, n_variants=self.n_variants - centre, nominal_share=0.0)
+            mid = Variant((0.0, 0.0), (c0 + c1) / 2, (f0 + f1) / 2)
+            return [mid] * centre + (rest.variants() if rest.n_variants else [])
         if self.design == "antithetic":
             half = replace(self, n_variants=self.n_variants // 2, design="r2").variants()
             (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction

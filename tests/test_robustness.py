@@ -216,3 +216,16 @@ def test_the_contact_study_sees_one_plan_in_worlds_that_differ():
     assert a["plan"] == b["plan"]
     assert abs(a["contact_friction"] - b["contact_friction"]) > 0.05
     assert a["final_error_m"] != b["final_error_m"]
+
+
+def test_the_end_study_measures_the_truth_the_belief_and_the_particles():
+    """experiments.end_bias on one tuning seed: the truth's offset is the final error, and
+    without a prior the particles' mean is the only world's (one world, one range end)."""
+    from experiments.end_bias import end_offsets
+
+    (row,) = end_offsets("robust-point", seeds=(0,))
+    assert np.hypot(*row["truth_m"]) == pytest.approx(row["final_error_m"], abs=1e-9)
+    assert row["worlds_along_m"] == [row["particles_m"][0]]
+    (prior,) = end_offsets(({}, {}), seeds=(0,))
+    assert len(prior["worlds_along_m"]) == 16  # the shipped prior's worlds
+    assert min(prior["worlds_along_m"]) < prior["particles_m"][0] < max(prior["worlds_along_m"])

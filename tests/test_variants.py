@@ -62,6 +62,30 @@ def test_the_latin_hypercube_puts_one_world_in_each_slice_of_a_range():
     assert max(v.contact_friction for v in r2) < 0.42 < max(v.contact_friction for v in lhs)
 
 
+def test_antithetic_worlds_mirror_the_r2_half_about_the_centre():
+    for n in (16, 7):
+        vs = PhysicsPrior(design="antithetic", n_variants=n).variants()
+        half = PhysicsPrior(n_variants=n // 2).variants()
+        assert len(vs) == n and vs[: n // 2] == half
+        a = np.array([[*v.com_offset, v.contact_friction, v.floor_friction] for v in vs])
+        np.testing.assert_allclose(a.mean(axis=0), [0.0, 0.0, 0.35, 0.35], atol=1e-15)
+        for v, m in zip(half, vs[n // 2 : 2 * (n // 2)], strict=True):
+            assert m.com_offset == (-v.com_offset[0], -v.com_offset[1])
+            assert m.contact_friction == pytest.approx(0.7 - v.contact_friction, abs=1e-15)
+
+
+def test_a_nominal_share_puts_that_many_worlds_at_the_centre():
+    with pytest.raises(ValueError, match="nominal_share.*1.0"):
+        PhysicsPrior(nominal_share=1.0)
+    with pytest.raises(ValueError, match="nominal_share.*-0.1"):
+        PhysicsPrior(nominal_share=-0.1)
+    vs = PhysicsPrior(nominal_share=0.25).variants()
+    centre = Variant((0.0, 0.0), 0.35, 0.35)
+    assert len(vs) == 16 and vs[:4] == [centre] * 4
+    assert vs[4:] == PhysicsPrior(n_variants=12).variants()  # the design spreads the rest
+    assert PhysicsPrior(nominal_share=0.0).variants() == PhysicsPrior().variants()
+
+
 def _world_pushes(task, variant: Variant, n: int) -> tuple[np.ndarray, ...]:
     c, d, length = random_lines(task.polygon, task.pusher_radius, n, seed=3, step_size=0.18)
     return c, d, length, world_pushes(task.polygon, task.world_params, variant, c, d, length)

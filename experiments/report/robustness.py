@@ -393,3 +393,46 @@ def study_section(r: Results) -> str:
         "that world:\n\n"
         + table(["world", "its prior model mm / deg", "nominal model mm / deg"], acc)
     )
+
+
+END_BIAS = "docs/robustness/end_bias.json"  # python -m experiments.end_bias --out ...
+
+
+def end_section(r: Results) -> str:
+    """Where robust ends in the nominal world (experiments.end_bias's committed JSON)."""
+    doc = r.source(END_BIAS)
+    lo, hi = doc["seeds"]
+    rows = []
+    for x in doc["variants"]:
+        w0, w1 = x["worlds_along_range_m"]
+        spread = "–" if w0 == w1 else f"{w0:+.3f} to {w1:+.3f}"
+        rows.append(
+            [
+                x["name"],
+                m(x["median_m"]),
+                f"{x['truth_along_m']:+.3f}",
+                f"{x['belief_along_m']:+.3f}",
+                f"{x['particles_along_m']:+.3f}",
+                spread,
+            ]
+        )
+    return (
+        f"`{doc['command']}` ({doc['wall_s'] / 60:.0f} min), the nominal world, default task, "
+        f"{seeds_text(lo, hi)} (tuning seeds). Offsets along the path's last tangent from its "
+        "end [m] (negative: short of it), means over the episodes: of the true object, of the "
+        "env's belief (the calibrated model's point prediction of the same pushes: in the "
+        "nominal world, the world's own model) and of the planner's particles (what it foresees "
+        "after its last push); and the range of the prior's worlds, each world's particles' "
+        "mean:\n\n"
+        + table(
+            [
+                "planner",
+                "median final error",
+                "truth along",
+                "belief along",
+                "particles along",
+                "the prior's worlds along",
+            ],
+            rows,
+        )
+    )
