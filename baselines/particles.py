@@ -33,6 +33,8 @@ from push_env.tasks import Task
 
 __all__ = ["ParticlePlanner", "ParticleSettings"]
 
+END_STATISTICS = ("mean", "median")  # ParticleSettings.end_statistic
+
 
 @dataclass(frozen=True)
 class ParticleSettings:
@@ -49,6 +51,9 @@ class ParticleSettings:
     end_margin: float = 0.01  # [m] pushes this close to ending the episode count as ending it
     process_noise: tuple[float, float] = (0.0, 0.0)  # [m, rad] per push, model error
     seed: int = 0
+    # how the last push places the particles on the goal: "mean" (least mean squared distance,
+    # the mean on the goal) or "median" (least mean distance, each axis' median on the goal)
+    end_statistic: str = "mean"
 
     def __post_init__(self) -> None:
         for name in ("n_particles", "n_contacts", "n_end_contacts", "n_end_lengths"):
@@ -64,6 +69,10 @@ class ParticleSettings:
         pn = self.process_noise
         if len(pn) != 2 or not all(math.isfinite(v) and v >= 0 for v in pn):
             raise ValueError(f"process_noise must be two values >= 0, got {pn!r}")
+        if self.end_statistic not in END_STATISTICS:
+            raise ValueError(
+                f"end_statistic must be one of {list(END_STATISTICS)}, got {self.end_statistic!r}"
+            )
 
 
 def _stack(models: list[Any]) -> TabulatedModel | None:
@@ -321,9 +330,14 @@ class ParticlePlanner:
         choice = int(np.argmin(costs + np.where(terms, np.inf, 0.0))) if (~terms).any() else -1
         if terms.any():  # pushes after which the env stops: end with the best, if close
             ex, ey = outs[..., 0] - end[0], outs[..., 1] - end[1]
-            rms = np.where(terms, np.sqrt((ex * ex + ey * ey).mean(axis=0)), np.inf)
-            k = int(np.argmin(rms))
-            bias = math.hypot(float(ex[:, k].mean()), float(ey[:, k].mean()))
+            if st.end_statistic == "median":
+                score = np.where(terms, np.hypot(ex, ey).mean(axis=0), np.inf)
+                k = int(np.argmin(score))
+                bias = math.hypot(float(np.median(ex[:, k])), float(np.median(ey[:, k])))
+            else:
+                rms = np.where(terms, np.sqrt((ex * ex + ey * ey).mean(axis=0)), np.inf)
+                k = int(np.argmin(rms))
+                bias = math.hypot(float(ex[:, k].mean()), float(ey[:, k].mean()))
             # the bar rises with every push declined, so the episode surely ends
             if choice < 0 or bias <= st.accept_error * (1 + self._declined):
                 choice = k

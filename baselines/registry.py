@@ -217,8 +217,11 @@ def _particles(
 NOMINAL_SETTINGS = ParticleSettings()
 #: robust: particles over the pose and the physics prior. Their orientations spread with the
 #: unknown CoM, so that spread is priced 3x higher (tuned on the box, S-curve, seeds 0..9 of
-#: --randomize com: median 0.045 m at 10, 0.028 at 30, 0.037 at 100)
-ROBUST_SETTINGS = ParticleSettings(orientation_weight=30.0)
+#: --randomize com: median 0.045 m at 10, 0.028 at 30, 0.037 at 100). The prior's worlds end a
+#: plan spread unevenly along the path (-0.04 to +0.12 m: docs/robustness/end_bias.json), so the
+#: last push puts their median on the goal, not their mean (seeds 0..9, medians, mean -> median:
+#: nominal 0.030 -> 0.015 m, com 0.031 -> 0.021, all 0.028 -> 0.035; 2026-12-21)
+ROBUST_SETTINGS = ParticleSettings(orientation_weight=30.0, end_statistic="median")
 #: What robust is told of the physics it cannot measure: issue 12's ranges (a CoM within 3 cm,
 #: contact and floor coefficients in 0.35 +- 0.1), as 16 worlds.
 PRIOR = PhysicsPrior()

@@ -1,6 +1,8 @@
 """Robust sensorless planners (baselines/particles.py, world_model.py): particles, calibrated
 model, world model."""
 
+from dataclasses import replace
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -152,6 +154,7 @@ def test_batch_of_several_envs_is_refused(box_model):
         ({"lookahead_steps": -1.0}, "lookahead_steps"),
         ({"orientation_weight": float("nan")}, "orientation_weight"),
         ({"process_noise": (0.001,)}, "process_noise"),
+        ({"end_statistic": "mode"}, "end_statistic.*mode"),
     ],
 )
 def test_bad_settings_raise_naming_the_value(kwargs, match):
@@ -214,3 +217,27 @@ def test_calibrate_command_reports_before_and_after(capsys):
     )
     out = capsys.readouterr().out
     assert "disc, uncalibrated" in out and "disc, fitted" in out
+
+
+def test_the_last_push_puts_the_median_or_the_mean_of_the_worlds_on_the_goal():
+    """robust's worlds end a plan spread unevenly along the path: with end_statistic="median"
+    its last push brings each axis' median of its particles to the goal, with "mean" the mean
+    (the default task, seed 0; each within the acceptance bar of its statistic, which rises by
+    1 cm per push declined), and the median's is the plan that ends nearer the truth here."""
+    spec = registry.make("robust")
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
+    task = env.unwrapped.task
+    assert spec.build(task).settings.end_statistic == "median"
+    end = np.asarray(task.path.end)
+    final = {}
+    for statistic, centre, other in (("median", np.median, np.mean), ("mean", np.mean, np.median)):
+        planner = spec.build(task)
+        object.__setattr__(planner, "settings", replace(planner.settings, end_statistic=statistic))
+        res = run_episode(env, planner, seed=0)
+        assert res.terminated
+        off = planner.foreseen[:, :2] - end
+        bar = planner.settings.accept_error * (1 + planner._declined)
+        assert np.hypot(*centre(off, axis=0)) <= bar + 1e-12, statistic
+        assert np.hypot(*other(off, axis=0)) > np.hypot(*centre(off, axis=0)), statistic
+        final[statistic] = res.final_error_m
+    assert final["median"] < final["mean"]
