@@ -179,6 +179,22 @@ RANDOMIZED_COMMAND = (
 )
 
 
+#: DQN in robust's action space (contact x stroke, agents/hyperparams/dqn_strokes.yml), trained in
+#: the nominal world and under --randomize all (agents/logs/dqn_strokes_*): one held-out arena
+STROKES = "agents/logs/dqn_strokes_nominal/arena_heldout.json"
+STROKES_COMMAND = (
+    "sensorless-push compare --policies robust,runs/dqn_strokes_nominal/best_model.zip,"
+    "runs/dqn_strokes_all/best_model.zip --tasks default --observations belief "
+    "--randomize nominal,all --episodes 20 --seed 1000 --workers 2 --no-plot --json"
+)
+
+
+def strokes_section(r: Results) -> str:
+    """DQN with the push-length action (three seeds, nominal- and randomized-trained) against
+    robust, held out."""
+    return compare_table(r.source(STROKES), STROKES_COMMAND)
+
+
 def randomized_section(r: Results) -> str:
     """learned-calibrated's recipe trained in the randomized world (three seeds) against
     robust, held out."""

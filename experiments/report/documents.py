@@ -49,6 +49,7 @@ SECTIONS: dict[str, Section] = {
     "learned-headline": Section(arena.headline, inline=True),
     "learned-hybrid": Section(arena.hybrid_section),
     "learned-randomized": Section(arena.randomized_section),
+    "learned-strokes": Section(arena.strokes_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -87,6 +88,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-reading",
         "learned-arena",
         "learned-randomized",
+        "learned-strokes",
         "learned-hybrid",
     ),
     "docs/robustness/README.md": (
@@ -110,6 +112,7 @@ SOURCES = (
     robustness.END_BIAS,
     arena.HYBRID,
     arena.RANDOMIZED,
+    arena.STROKES,
     robust.CALIBRATION,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.

@@ -1,0 +1,2 @@
+final_error_m: 0.06169135053474549
+timesteps: 180000

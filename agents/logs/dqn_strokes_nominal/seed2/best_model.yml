@@ -1,0 +1,2 @@
+final_error_m: 0.043148709765513486
+timesteps: 150000
