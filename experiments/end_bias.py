@@ -11,11 +11,12 @@ three poses:
 - the planner's **particles**: the mean of what it foresees after its last push (pose x the
   prior's worlds), and each world's particles' mean along the path.
 
-Variants: the shipped planner; its prior with one parameter known (its range a point, or no
-CoM offset); the prior's worlds designed otherwise (``antithetic``; a share of the worlds at the
-prior's centre, ``nominal_share``); and the planners without the prior (``robust-nominal``,
-``robust-point``). ``docs/robustness/README.md`` renders it
-(``experiments.report.robustness.end_section``).
+Variants: the shipped planner (its last push puts the median of its particles on the goal)
+and the same with the mean there, as it was before 2026-12-21; its prior with one parameter
+known (its range a point, or no CoM offset); the prior's worlds designed otherwise
+(``antithetic``; a share of the worlds at the prior's centre, ``nominal_share``); and the
+planners without the prior (``robust-nominal``, ``robust-point``). ``docs/robustness/README.md``
+renders it (``experiments.report.robustness.end_section``).
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ TUNING_SEEDS = tuple(range(10))  # the tuning seeds: the reporting seeds 1000.. 
 #: without the prior)
 VARIANTS: dict[str, tuple[dict[str, Any], dict[str, Any]] | str] = {
     "robust (shipped)": ({}, {}),
+    "robust, last push on the mean (before 2026-12-21)": ({"end_statistic": "mean"}, {}),
     "floor coefficient known": ({}, {"floor_friction": (0.35, 0.35)}),
     "contact coefficient known": ({}, {"contact_friction": (0.35, 0.35)}),
     "CoM known (no offset)": ({}, {"com_offset": 0.0}),
