@@ -80,6 +80,13 @@ _CACHE: OrderedDict[tuple[str, str], tuple[gym.Env, Any]] = OrderedDict()
 _CACHE_SIZE = 4  # envs and policies kept per process (units arrive grouped by task)
 
 
+def forget_policies() -> None:
+    """Close and forget the envs and policies this process keeps (:func:`_env_and_policy`):
+    after a new calibration of a world whose models they were built with."""
+    while _CACHE:
+        _CACHE.popitem(last=False)[1][0].close()
+
+
 def _env_and_policy(unit: EpisodeUnit) -> tuple[gym.Env, Any]:
     """The env and policy of a unit: kept per process for one-seed units (a reused env and
     policy give the same episode as fresh ones), fresh for a chained unit."""

@@ -68,12 +68,19 @@ def test_bad_input_is_a_value_error(kwargs, match, tmp_path):
         we.ensemble(**kwargs, cache=tmp_path, progress=False)
 
 
-def test_committed_page_renders_from_its_json():
-    doc = json.loads((ROOT / "docs/physics/world_ensemble.json").read_text())
-    assert (ROOT / "docs/physics/world_ensemble.md").read_text() == we.markdown(doc)
+@pytest.mark.parametrize("stem", ["world_ensemble", "world_ensemble_median"])
+def test_committed_page_renders_from_its_json(stem):
+    doc = json.loads((ROOT / f"docs/physics/{stem}.json").read_text())
+    assert (ROOT / f"docs/physics/{stem}.md").read_text() == we.markdown(doc)
     assert doc["shipped_iterations"] == we.C.SOLVER_ITERATIONS
+    assert len([r for r in doc["worlds"] if r["shipped"]]) == 1
+
+
+def test_the_current_robust_ensemble_holds_the_committed_result():
+    """world_ensemble_median.json is of robust as it is now (its last push on the median;
+    world_ensemble.json is of the planner before, with the mean)."""
+    doc = json.loads((ROOT / "docs/physics/world_ensemble_median.json").read_text())
     shipped = [r for r in doc["worlds"] if r["shipped"]]
-    assert len(shipped) == 1
     # the shipped world's robust row is the committed evaluate result (same seeds, same world,
     # its calibration identified again by the study: equal to 2.6e-13 m, measured, not bit for
     # bit; another calibration seed moves episodes by millimetres)
@@ -87,16 +94,25 @@ def test_each_world_is_evaluated_with_its_own_calibration(monkeypatch, tmp_path)
     holds of the first must be forgotten before the workers fork (they once were not, and the
     three seeds' rows came out bit-identical to the shipped one's)."""
     from calibrate import task_models
+    from experiments import evaluation
 
     events = []
     sentinel = object()
 
+    class Env:
+        def close(self):
+            pass
+
     def fake_report(shape, *, seed, world):
         task_models._TASKS["held"] = sentinel  # what an evaluation of the last world left
+        # and the planner an in-process (one worker) evaluation keeps (it once was kept, and
+        # with --workers 1 the other seeds' rows came out bit-identical to the first's)
+        evaluation._CACHE[("robust", "held")] = (Env(), sentinel)
         return (seed, world.iterations)
 
     def fake_evaluate(name, spec, overrides, **kw):
-        events.append(("held" in task_models._TASKS, overrides["solver_iterations"]))
+        held = "held" in task_models._TASKS or ("robust", "held") in evaluation._CACHE
+        events.append((held, overrides["solver_iterations"]))
         return {"episodes": [{"final_error_m": 0.01}] * kw["episodes"]}
 
     monkeypatch.setattr(we, "calibration_report", fake_report)
