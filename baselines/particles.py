@@ -375,10 +375,10 @@ class ParticlePlanner:
             self._advance()
         i, length = self.plan(belief)
         self.decisions += 1
-        if self.discrete and self.codec.n_lengths > 1:
-            action: Any = np.int64(self.codec.encode(self.s[i], length))
-        elif self.discrete:
-            action = np.int64(self._index[i])
+        if self.discrete:  # contact i's action with the stroke of the plan
+            action: Any = np.int64(
+                self._index[i] * self.codec.n_lengths + self.codec.stroke(length)
+            )
         else:
             action = self.codec.encode(self.s[i], length).astype(np.float32)
         return (action if single else np.asarray([action])), state

@@ -165,11 +165,8 @@ class SamplingPlanner:
         actions = []
         for pose in poses:  # one planning decision per env of the batch
             i, length = self.plan(pose)
-            if self.discrete:
-                if self.codec.n_lengths == 1:
-                    actions.append(self._index[i])
-                else:  # contact i with the stroke of the plan (a full step but at the end)
-                    actions.append(self.codec.encode(self.s[i], length))
+            if self.discrete:  # contact i's action with the stroke of the plan
+                actions.append(self._index[i] * self.codec.n_lengths + self.codec.stroke(length))
                 continue
             if length == self.step_size:
                 actions.append(self._actions[i])

@@ -100,6 +100,11 @@ class PhysicsPrior:
         if not (isinstance(share, int | float) and 0.0 <= share < 1.0):
             raise ValueError(f"nominal_share must be in [0, 1), got {share!r}")
 
+    def centre(self) -> Variant:
+        """The prior's centre: the CoM at the centroid, each coefficient mid-range."""
+        (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
+        return Variant((0.0, 0.0), (c0 + c1) / 2, (f0 + f1) / 2)
+
     def variants(self) -> list[Variant]:
         """``n_variants`` equally weighted worlds: CoM offsets on a sunflower (equal areas of
         the disc); the two coefficients on an R2 sequence (``design="r2"``, uncorrelated with
@@ -112,12 +117,10 @@ class PhysicsPrior:
         mean is exactly the nominal world. With ``nominal_share`` s, ``round(s n)`` of the
         worlds are the centre (CoM at the centroid, each coefficient mid-range) and the design
         spreads the others."""
-        centre = self.n_variants and round(self.nominal_share * self.n_variants)
+        centre = round(self.nominal_share * self.n_variants)
         if centre:
-            (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
             rest = replace(self, n_variants=self.n_variants - centre, nominal_share=0.0)
-            mid = Variant((0.0, 0.0), (c0 + c1) / 2, (f0 + f1) / 2)
-            return [mid] * centre + (rest.variants() if rest.n_variants else [])
+            return [self.centre()] * centre + (rest.variants() if rest.n_variants else [])
         if self.design == "antithetic":
             half = replace(self, n_variants=self.n_variants // 2, design="r2").variants()
             (c0, c1), (f0, f1) = self.contact_friction, self.floor_friction
@@ -129,8 +132,7 @@ class PhysicsPrior:
                 )
                 for v in half
             ]
-            centre = [Variant((0.0, 0.0), (c0 + c1) / 2, (f0 + f1) / 2)] * (self.n_variants % 2)
-            return half + mirror + centre
+            return half + mirror + [self.centre()] * (self.n_variants % 2)
         n = self.n_variants
         k = np.arange(n)
         r = self.com_offset * np.sqrt((k + 0.5) / n)

@@ -282,8 +282,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         doc["json"] = args.out.name
     if args.markdown:
         words += ["--markdown", str(args.markdown)]
-    if len(words) > 1 and doc["command"] != " ".join(words):
-        doc["command"] = " ".join(words)
+    doc["command"] = " ".join(words)
     text = json.dumps(doc, indent=1) + "\n"
     if args.out:
         args.out.write_text(text)

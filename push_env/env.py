@@ -8,7 +8,6 @@ import gymnasium as gym
 import numpy as np
 
 from push_env.config import PushTaskConfig
-from push_env.mechanics.actions import ActionCodec
 from push_env.mechanics.floor_cells import max_com_offset
 from push_env.mechanics.frames import rotate_vectors, to_local, to_world
 from push_env.mechanics.geometry import Polygon
@@ -148,16 +147,8 @@ class SensorlessPushEnv(gym.Env):
     def contact_of(self, action: Any) -> tuple[float, float]:
         """(perimeter fraction s, push length) of an action; ValueError on a bad action."""
         codec = self.__dict__.get("_action_codec")
-        if codec is None:  # the one codec (push_env.mechanics.actions), built once per env
-            cfg = self.config
-            discrete = cfg.action_type == "discrete"
-            codec = ActionCodec(
-                cfg.step_size,
-                cfg.push_length_action,
-                cfg.n_actions if discrete else None,
-                cfg.n_push_lengths,
-            )
-            self._action_codec = codec
+        if codec is None:  # the one codec (push_env.mechanics.actions), the task's, built once
+            codec = self._action_codec = self.task.codec
         return codec.decode(action)
 
     def _is_reachable(self, s: float) -> bool:

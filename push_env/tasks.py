@@ -115,8 +115,9 @@ class Task:
     @property
     def codec(self) -> ActionCodec:
         """The action codec of the task: action <-> (perimeter fraction, push length)."""
-        lengths = self.n_push_lengths if self.action_type == "discrete" else 1
-        return ActionCodec(self.step_size, self.push_length_action, self.discrete_actions, lengths)
+        return ActionCodec(
+            self.step_size, self.push_length_action, self.discrete_actions, self.n_push_lengths
+        )
 
     @property
     def action_space(self) -> spaces.Space:

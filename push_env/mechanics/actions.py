@@ -84,19 +84,28 @@ class ActionCodec:
             raise ValueError("a continuous codec has no finite set of strokes")
         return (np.arange(self.n_lengths) + 1.0) / self.n_lengths * self.step_size
 
+    def stroke(self, length: float | None) -> int:
+        """Index of the stroke nearest ``length`` [m] (None: the full step); 0 for a codec
+        without discrete strokes."""
+        if self.n_lengths == 1 or length is None:
+            return self.n_lengths - 1
+        return int(self._strokes(np.asarray(length, dtype=float)))
+
+    def _strokes(self, length: np.ndarray) -> np.ndarray:
+        k = self.n_lengths
+        return np.clip(np.rint(length / self.step_size * k) - 1, 0, k - 1).astype(np.int64)
+
     def nearest_length(self, length: float) -> float:
         """[m] The stroke an action can make closest to ``length``: one of :meth:`lengths` for a
-        discrete codec with strokes, ``length`` itself (clipped to the step) otherwise."""
-        if self.n_actions is None or self.n_lengths == 1:
-            return (
-                float(min(max(length, 0.0), self.step_size))
-                if self.push_length_action
-                else (self.step_size)
-            )
-        k = int(
-            np.clip(np.rint(length / self.step_size * self.n_lengths) - 1, 0, self.n_lengths - 1)
+        discrete codec, ``length`` itself (clipped to the step) for a continuous one with a
+        push length, else the full step."""
+        if self.n_actions is not None:
+            return float(self.lengths()[self.stroke(length)])
+        return (
+            float(min(max(length, 0.0), self.step_size))
+            if self.push_length_action
+            else (self.step_size)
         )
-        return float(self.lengths()[k])
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -124,9 +133,9 @@ class ActionCodec:
             if not 0 <= k < size:
                 raise ValueError(f"action must be in [0, {size}), got {action!r}")
             contact, stroke = divmod(k, self.n_lengths)
-            if self.n_lengths == 1:
-                return (k + 0.5) / self.n_actions, self.step_size
-            return (contact + 0.5) / self.n_actions, float(self.lengths()[stroke])
+            return (contact + 0.5) / self.n_actions, (
+                stroke + 1.0
+            ) / self.n_lengths * self.step_size
         a = np.asarray(action, dtype=float).reshape(-1)
         if a.shape != self.shape:
             raise ValueError(f"action must have shape {self.shape}, got {action!r}")
@@ -172,8 +181,7 @@ class ActionCodec:
             cell = np.clip(np.floor(sa * n), 0, n - 1).astype(np.int64)
             if ln is None:
                 return cell
-            stroke = np.clip(np.rint(ln / self.step_size * k) - 1, 0, k - 1).astype(np.int64)
-            return cell * k + np.broadcast_to(stroke, cell.shape)
+            return cell * k + np.broadcast_to(self._strokes(ln), cell.shape)
         cols = [2.0 * sa - 1.0]
         if ln is not None:
             cols.append(np.broadcast_to(2.0 * ln / self.step_size - 1.0, sa.shape))
