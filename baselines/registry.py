@@ -215,13 +215,17 @@ def _particles(
 
 #: The particle planner of issue 6 (start pose only); robust-nominal, robust-parametric.
 NOMINAL_SETTINGS = ParticleSettings()
-#: robust: particles over the pose and the physics prior. Their orientations spread with the
-#: unknown CoM, so that spread is priced 3x higher (tuned on the box, S-curve, seeds 0..9 of
-#: --randomize com: median 0.045 m at 10, 0.028 at 30, 0.037 at 100). The prior's worlds end a
-#: plan spread unevenly along the path (-0.04 to +0.12 m: docs/robustness/end_bias.json), so the
-#: last push puts their median on the goal, not their mean (seeds 0..9, medians, mean -> median:
-#: nominal 0.030 -> 0.015 m, com 0.031 -> 0.021, all 0.028 -> 0.035; 2026-12-21)
-ROBUST_SETTINGS = ParticleSettings(orientation_weight=30.0, end_statistic="median")
+#: robust: particles over the pose and the physics prior. Its orientations spread with the
+#: unknown CoM, so that spread is priced higher than issue 6's 10. The prior's worlds end a plan
+#: spread unevenly along the path (-0.04 to +0.12 m: docs/robustness/end_bias.json), so the last
+#: push puts their median on the goal, not their mean (2026-12-21). The weights and the end's
+#: acceptance bar are the pick of experiments.tune_robust (docs/robustness/tuning.json,
+#: 2026-12-21): 48 candidates on the tuning seeds 0-49 of every target of issue 12, the least
+#: worst ratio to its bounds (0.57, against 0.89 for orientation price 30, lateral weight 1 and
+#: a 1 cm bar before it).
+ROBUST_SETTINGS = ParticleSettings(
+    orientation_weight=80.0, lateral_weight=2.0, accept_error=0.015, end_statistic="median"
+)
 #: What robust is told of the physics it cannot measure: issue 12's ranges (a CoM within 3 cm,
 #: contact and floor coefficients in 0.35 +- 0.1), as 16 worlds.
 PRIOR = PhysicsPrior()

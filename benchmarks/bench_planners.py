@@ -14,6 +14,7 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -37,13 +38,8 @@ POLICIES = (
 TARGET_MS = 50.0
 
 
-def bench(name: str, episodes: int) -> dict[str, float]:
-    """Set-up time [s] and per-decision times [ms] of one policy."""
-    spec = registry.make(name)
-    t0 = time.perf_counter()
-    env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
-    policy = spec.build(env.unwrapped.task)
-    setup = time.perf_counter() - t0
+def decision_times(policy: Any, env: gym.Env, episodes: int) -> np.ndarray:
+    """[ms] every ``predict`` of ``policy`` over ``episodes`` episodes of ``env`` (seeds 0..)."""
     times = []
     for seed in range(episodes):
         obs, _ = env.reset(seed=seed)
@@ -56,8 +52,18 @@ def bench(name: str, episodes: int) -> dict[str, float]:
             obs, _, term, trunc, _ = env.step(action)
             if term or trunc:
                 break
+    return 1e3 * np.array(times)
+
+
+def bench(name: str, episodes: int) -> dict[str, float]:
+    """Set-up time [s] and per-decision times [ms] of one policy."""
+    spec = registry.make(name)
+    t0 = time.perf_counter()
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
+    policy = spec.build(env.unwrapped.task)
+    setup = time.perf_counter() - t0
+    ms = decision_times(policy, env, episodes)
     env.close()
-    ms = 1e3 * np.array(times)
     return {
         "setup_s": setup,
         "decisions": len(ms),

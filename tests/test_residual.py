@@ -184,11 +184,13 @@ def test_a_resumed_run_refuses_another_planner(tmp_path, monkeypatch, capsys):
     assert main(other) == 2
     err = capsys.readouterr().err
     assert "was trained on 'robust', not 'robust-nominal'" in err and err.count("\n") == 1
-    changed = replace(registry.ROBUST_SETTINGS, orientation_weight=31.0)
+    before = registry.ROBUST_SETTINGS.orientation_weight
+    changed = replace(registry.ROBUST_SETTINGS, orientation_weight=before + 1.0)
     monkeypatch.setattr(registry, "ROBUST_SETTINGS", changed)  # robust changes under the run
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert "settings.orientation_weight: 30.0 -> 31.0" in err and "start a new run" in err
+    assert f"settings.orientation_weight: {before} -> {before + 1.0}" in err
+    assert "start a new run" in err
     explicit = [a for a in argv if a != "--resume"] + ["--resume", str(tmp_path / "run")]
     assert main(explicit) == 2  # --resume DIR is checked too
     assert "will not continue on another planner" in capsys.readouterr().err

@@ -227,5 +227,5 @@ def test_the_end_study_measures_the_truth_the_belief_and_the_particles():
     assert np.hypot(*row["truth_m"]) == pytest.approx(row["final_error_m"], abs=1e-9)
     assert row["worlds_along_m"] == [row["particles_m"][0]]
     (prior,) = end_offsets(({}, {}), seeds=(0,))
-    assert len(prior["worlds_along_m"]) == 16  # the shipped prior's worlds
+    assert len(prior["worlds_along_m"]) == registry.PRIOR.n_variants  # the shipped prior's
     assert min(prior["worlds_along_m"]) < prior["particles_m"][0] < max(prior["worlds_along_m"])

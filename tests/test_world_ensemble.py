@@ -76,17 +76,21 @@ def test_committed_page_renders_from_its_json(stem):
     assert len([r for r in doc["worlds"] if r["shipped"]]) == 1
 
 
-def test_the_current_robust_ensemble_holds_the_committed_result():
-    """world_ensemble_median.json is of robust as it is now (its last push on the median;
-    world_ensemble.json is of the planner before, with the mean)."""
+def test_the_median_end_ensemble_is_of_robust_before_its_tuning():
+    """world_ensemble_median.json is of robust with its last push on the median and the
+    settings before experiments.tune_robust (world_ensemble.json is of the planner before that,
+    with the mean): its shipped world's tuning-seed row is the tuning's "shipped" candidate on
+    the same seeds, in the same world (its calibration identified again by the study: equal to
+    4.4e-13 m, measured, not bit for bit; another calibration seed moves episodes by
+    millimetres)."""
     doc = json.loads((ROOT / "docs/physics/world_ensemble_median.json").read_text())
     shipped = [r for r in doc["worlds"] if r["shipped"]]
-    # the shipped world's robust row is the committed evaluate result (same seeds, same world,
-    # its calibration identified again by the study: equal to 2.6e-13 m, measured, not bit for
-    # bit; another calibration seed moves episodes by millimetres)
-    committed = json.loads((ROOT / "docs/results/evaluate/robust_belief.json").read_text())
-    finals = [e["final_error_m"] for e in committed["output"]["episodes"]]
-    assert np.allclose(shipped[0]["policies"]["robust"]["0"], finals, rtol=0, atol=1e-9)
+    tuning = json.loads((ROOT / "docs/robustness/tuning.json").read_text())
+    before = next(r for r in tuning["candidates"] if r["name"] == "shipped")
+    assert tuning["seeds"][0] == 0  # the tuning's episodes start at seed 0, as the row's
+    row = shipped[0]["policies"]["robust"]["0"]
+    finals = before["cells"]["nominal"]["final_errors_m"][: len(row)]
+    assert np.allclose(row, finals, rtol=0, atol=1e-9)
 
 
 def test_each_world_is_evaluated_with_its_own_calibration(monkeypatch, tmp_path):

@@ -113,7 +113,8 @@ def _transfer(name: str, task: str, policies: Sequence[str], workers: int = 1) -
 
 
 #: Issue 12's other tasks (docs/robustness/README.md), under --randomize all on the reporting
-#: seeds: shapes and paths the tuning never saw (robust was tuned on the box and the S-curve)
+#: seeds. robust's tuning (experiments/tune_robust.py) ran the triangle and the Z on its tuning
+#: seeds; the L-shape, the pentagon, the straight path and the arc it never saw
 PRIOR_TASKS = {
     "triangle": ("--shape", "triangle"),
     "z_shape": ("--shape", "z_shape"),

@@ -3,6 +3,9 @@ planner of the registry on the default task, other tasks, the tail over 200 seed
 
 from __future__ import annotations
 
+from fractions import Fraction
+
+from baselines import registry
 from experiments.report.manifest import DEFAULT_PLANNERS, HELD_OUT_SEED, TAIL_EPISODES
 from experiments.report.tables import (
     SUCCESS_M,
@@ -28,7 +31,12 @@ DESIGN = {
     "particles": ("`particles`", "64 particles", "1 step", "calibrated"),
     "robust-point": ("`robust-point`", "point", "1/2 step", "calibrated"),
     "robust-nominal": ("`robust-nominal`", "64 particles", "1/2 step", "calibrated"),
-    "robust": ("`robust`", "64 particles x 16 worlds", "1/2 step", "calibrated + physics prior"),
+    "robust": (
+        "`robust`",
+        f"{registry.ROBUST_SETTINGS.n_particles} particles x {registry.PRIOR.n_variants} worlds",
+        f"{Fraction(registry.ROBUST_SETTINGS.lookahead_steps)} step",
+        "calibrated + physics prior",
+    ),
     "robust-parametric": ("`robust-parametric`", "64 particles", "1/2 step", "fitted, no residual"),
     "world-model": ("`world-model`", "8 particles", "1/2 step", "cloned pymunk worlds"),
 }

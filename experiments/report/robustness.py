@@ -293,6 +293,7 @@ def tasks_section(r: Results) -> str:
     """Issue 12's other tasks under ``all``: robust with and without the prior."""
     from experiments.report.manifest import PRIOR_POLICIES, PRIOR_PRESET, PRIOR_TASKS, prior_name
 
+    tuned = set(r.source(TUNING)["tasks"])  # the tasks robust's tuning ran (its tuning seeds)
     rows = []
     seeds = None
     for task, opts in PRIOR_TASKS.items():
@@ -306,9 +307,13 @@ def tasks_section(r: Results) -> str:
         met = "–" if bound is None else ("yes" if cells[0][0] <= bound else "**no**")
         custom = opts[1].startswith("[")  # a shape or path given as JSON: name it
         what = f"{opts[0]} {task}: {opts[1]}" if custom else " ".join(opts)
-        rows.append([f"`{what}`", *(f"{m(a)} / {m(b)}" for a, b in cells), _bound(bound), met])
+        seen = "yes" if task in tuned else "no"
+        rows.append(
+            [f"`{what}`", seen, *(f"{m(a)} / {m(b)}" for a, b in cells), _bound(bound), met]
+        )
     head = [
         "task",
+        "in robust's tuning",
         *(f"`{p}` median / p90 [m]" for p in PRIOR_POLICIES),
         "target median [m]",
         "met",
@@ -317,8 +322,8 @@ def tasks_section(r: Results) -> str:
     return (
         f"`sensorless-push evaluate --policy POLICY --randomize {PRIOR_PRESET} --seed {lo} "
         f"--episodes 20 ...` on {seeds_text(lo, hi)} (reporting seeds); every task but the "
-        "shape or path named is the default one. None of these shapes or paths was used for "
-        "tuning (the box and the S-curve were).\n\n" + table(head, rows)
+        "shape or path named is the default one. robust's tuning (below) ran the box and the "
+        "tasks marked, on tuning seeds only; the others it never saw.\n\n" + table(head, rows)
     )
 
 
@@ -434,5 +439,89 @@ def end_section(r: Results) -> str:
                 "the prior's worlds along",
             ],
             rows,
+        )
+    )
+
+
+TUNING = "docs/robustness/tuning.json"  # python -m experiments.tune_robust --out ...
+TUNING_SHOWN = 8  # the best candidates shown (the JSON has every one)
+
+
+def _changes(row: dict[str, Any], base: dict[str, Any]) -> str:
+    """What a tuning candidate changes from the settings before the tuning."""
+    parts = [f"{k} {v:g}" for k, v in row["settings"].items() if base["settings"][k] != v]
+    parts += [f"prior {k} {v:g}" for k, v in row["prior"].items() if base["prior"][k] != v]
+    return ", ".join(parts) or "none (the settings before)"
+
+
+def _box_only(tune_robust: Any, x: dict[str, Any]) -> tuple[float, float]:
+    """A tuning candidate's (worst, mean) ratio over the default task's targets alone."""
+    v = [q for k, q in tune_robust.ratios(x["cells"]).items() if "/" not in k]
+    return max(v), float(np.mean(v))
+
+
+def tuning_section(r: Results) -> str:
+    """robust's tuning sweep on the tuning seeds (experiments.tune_robust's committed JSON)."""
+    from experiments import tune_robust  # it reads this module's targets
+
+    doc = r.source(TUNING)
+    lo, hi = doc["seeds"]
+    rows = sorted(doc["candidates"], key=lambda x: (x["worst_ratio"], x["mean_ratio"]))
+    box = min(rows, key=lambda x: _box_only(tune_robust, x))
+    shown = rows[:TUNING_SHOWN] + [
+        x for x in rows[TUNING_SHOWN:] if x["name"] in ("shipped", box["name"])
+    ]
+    lines = []
+    for x in shown:
+        ratios = tune_robust.ratios(x["cells"])
+        worst = max(ratios, key=ratios.get)
+        p = x["cells"]
+        lines.append(
+            [
+                bold(f"`{x['name']}`", x["name"] == doc["picked"])
+                + (" (before the tuning)" if x["name"] == "shipped" else ""),
+                _changes(x, doc["shipped"]),
+                f"{rows.index(x) + 1}",
+                m(p["nominal"]["median_m"]),
+                m(p["com"]["median_m"]),
+                m(p["all"]["p90_m"]),
+                m(p["triangle/all"]["median_m"]),
+                m(p["z_shape/all"]["median_m"]),
+                f"{x['worst_ratio']:.2f} ({worst})",
+                f"{x['mean_ratio']:.2f}",
+                f"{x['decision_ms']:.0f}",
+            ]
+        )
+    plans = len({x["plans"]["default"] for x in doc["candidates"]})
+    replanned = sum(x["replanned"] for x in doc["candidates"])
+    return (
+        f"`{doc['command']}` ({doc['wall_s'] / 60:.0f} min): {len(doc['candidates'])} "
+        f"candidates ({plans} distinct plans of the default task), every target of issue 12 "
+        "(the default task in the nominal world and every preset; the triangle and the Z under "
+        f"`all`), {seeds_text(lo, hi)} each (tuning seeds; the reporting seeds 1000-1019 are "
+        "never run). Each candidate is planned once per task and its plan replayed in the other "
+        f"episodes, each observation checked against the plan's ({replanned} episodes "
+        "differed and were planned again). A candidate's score is its worst ratio of value to "
+        "bound over issue 12's targets; the least wins (bold). Median / p90 final error [m]; "
+        "decision time of the planned episode, one core with the other busy (noisy: the same "
+        "plan's times differ by several ms between candidates). Scored on the "
+        f"default task's targets alone, the pick would be `{box['name']}` (worst ratio "
+        f"{_box_only(tune_robust, box)[0]:.2f} there, {box['worst_ratio']:.2f} over every "
+        "target):\n\n"
+        + table(
+            [
+                "candidate",
+                "changes from robust's settings before",
+                "rank",
+                "nominal median",
+                "com median",
+                "all p90",
+                "triangle, all, median",
+                "Z, all, median",
+                "worst ratio (target)",
+                "mean ratio",
+                "decision [ms]",
+            ],
+            lines,
         )
     )
