@@ -21,11 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a check
 from bench_planners import decision_times  # noqa: E402  (this folder: the script's own)
 
 from baselines import registry  # noqa: E402
-from baselines.particles import ParticlePlanner  # noqa: E402
-from calibrate.task_models import TaskModels  # noqa: E402
-from calibrate.variants import variant_models  # noqa: E402
-from experiments.prior_study import _env  # noqa: E402
-from experiments.tune_robust import BASE_PRIOR, BASE_SETTINGS  # noqa: E402
+from experiments import tune_robust  # noqa: E402
 
 TARGET_MS = 50.0
 
@@ -37,13 +33,11 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     if args.episodes < 1:
         raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
-    env = _env(None)
+    env = tune_robust.env("default", "nominal")
     task = env.unwrapped.task
-    models = TaskModels.of_task(task)
+    before = tune_robust.candidates(1)[0]  # "shipped" then: the settings before the tuning
     planners = {
-        "before": ParticlePlanner.from_task(
-            task, variant_models(models, BASE_PRIOR), BASE_SETTINGS
-        ),
+        "before": tune_robust.build(task, before),
         "shipped": registry.make("robust").build(task),
     }
     stats = {}

@@ -66,10 +66,12 @@ WORLDS = (
 ACCURACY_PUSHES = 150
 
 
-def _env(preset: str | None) -> gym.Env:
-    """robust's env of the default task, in the world of ``preset`` (None: nominal)."""
+def _env(preset: str | None, **task: Any) -> gym.Env:
+    """robust's env of the task of keywords ``task`` (none: the default task), in the world of
+    ``preset`` (None: nominal)."""
     randomize = {} if preset is None else randomize_preset(preset)
-    return gym.make(push_env.ENV_ID, **registry.make("robust").env_kwargs(randomize=randomize))
+    kwargs = registry.make("robust").env_kwargs(**task, randomize=randomize)
+    return gym.make(push_env.ENV_ID, **kwargs)
 
 
 def _planner(task: Any, settings: dict[str, Any], prior: dict[str, Any]) -> ParticlePlanner:

@@ -36,15 +36,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-import push_env
-from baselines import registry
 from baselines.particles import ParticlePlanner, ParticleSettings
 from calibrate.task_models import TaskModels
 from calibrate.variants import PhysicsPrior, variant_models
-from experiments.prior_study import _digest, _Recorder
+from experiments.prior_study import _digest, _env, _Recorder
 from experiments.report.robustness import TARGETS, TASK_TARGETS
 from experiments.sweep import run_units
-from push_env.randomize import randomize_preset
 from push_env.rollout import run_episode
 
 __all__ = [
@@ -58,6 +55,7 @@ __all__ = [
     "ReplayMismatch",
     "build",
     "candidates",
+    "rank",
     "run_candidate",
     "score",
     "study",
@@ -89,6 +87,7 @@ GRID: dict[str, tuple[Any, ...]] = {
     "prior.n_variants": (16, 32),
     "prior.nominal_share": (0.0, 0.25),
 }
+PRIOR_KEY = "prior."  # GRID's prefix of PhysicsPrior fields
 N_CANDIDATES = 48  # the shipped settings and 47 drawn without replacement from GRID
 SAMPLE_SEED = 12
 
@@ -149,8 +148,10 @@ def candidates(n: int = N_CANDIDATES, seed: int = SAMPLE_SEED) -> list[Candidate
         if len(out) == n:
             break
         point = dict(zip(keys, grid[j], strict=True))
-        settings = tuple((k, v) for k, v in point.items() if not k.startswith("prior."))
-        prior = tuple((k[6:], v) for k, v in point.items() if k.startswith("prior."))
+        settings = tuple((k, v) for k, v in point.items() if not k.startswith(PRIOR_KEY))
+        prior = tuple(
+            (k.removeprefix(PRIOR_KEY), v) for k, v in point.items() if k.startswith(PRIOR_KEY)
+        )
         same = replace(shipped[0], **dict(settings)) == shipped[0] and (
             replace(shipped[1], **dict(prior)) == shipped[1]
         )
@@ -166,9 +167,7 @@ def cell_name(task: str, preset: str) -> str:
 
 def env(task: str, preset: str) -> gym.Env:
     """robust's env of ``task`` (a key of :data:`TASKS`) in the world of ``preset``."""
-    randomize = {} if preset == "nominal" else randomize_preset(preset)
-    kwargs = registry.make("robust").env_kwargs(**TASKS[task], randomize=randomize)
-    return gym.make(push_env.ENV_ID, **kwargs)
+    return _env(None if preset == "nominal" else preset, **TASKS[task])
 
 
 def build(task: Any, c: Candidate) -> ParticlePlanner:
@@ -181,10 +180,15 @@ def _stats(errors: np.ndarray) -> dict[str, float]:
     return {"median_m": float(np.median(errors)), "p90_m": float(np.percentile(errors, 90))}
 
 
-def ratios(cells: dict[str, dict[str, float]]) -> dict[str, float]:
-    """Each target's ratio, value / bound, by target (``cells``: :func:`cell_name` -> stats)."""
+def ratios(
+    cells: dict[str, dict[str, float]], tasks: tuple[str, ...] = tuple(TASKS)
+) -> dict[str, float]:
+    """Each target's ratio, value / bound, by target (``cells``: :func:`cell_name` -> stats),
+    over the targets of ``tasks``."""
     out = {}
     for (task, preset), (med_bound, p90_bound) in CELLS.items():
+        if task not in tasks:
+            continue
         name = cell_name(task, preset)
         out[f"{name} median"] = cells[name]["median_m"] / med_bound
         if p90_bound is not None:
@@ -192,10 +196,18 @@ def ratios(cells: dict[str, dict[str, float]]) -> dict[str, float]:
     return out
 
 
-def score(cells: dict[str, dict[str, float]]) -> tuple[float, float]:
-    """(worst, mean) target ratio over issue 12's targets (:func:`ratios`)."""
-    r = list(ratios(cells).values())
+def score(
+    cells: dict[str, dict[str, float]], tasks: tuple[str, ...] = tuple(TASKS)
+) -> tuple[float, float]:
+    """(worst, mean) target ratio over issue 12's targets of ``tasks`` (:func:`ratios`): the
+    pick is the candidate of least score."""
+    r = list(ratios(cells, tasks).values())
     return float(max(r)), float(np.mean(r))
+
+
+def rank(row: dict[str, Any]) -> tuple[float, float]:
+    """A candidate row's place in the ranking (least first): its recorded score."""
+    return row["worst_ratio"], row["mean_ratio"]
 
 
 def _plan(task: str, c: Candidate) -> tuple[ParticlePlanner, _Observing, Any, float]:
@@ -215,16 +227,13 @@ def run_candidate(c: Candidate) -> dict[str, Any]:
     cells: dict[str, Any] = {}
     plans: dict[str, str] = {}
     replanned = 0
-    first = None
     for task in TASKS:
         policy, recorder, planned, plan_s = _plan(task, c)
-        if first is None:
-            first = planned, plan_s
+        if task == "default":
+            default, default_s = planned, plan_s  # the decision time reported
         plans[task] = _digest(recorder.actions)
         replay = PlanReplay(recorder.observations, recorder.actions)
-        for t, preset in CELLS:
-            if t != task:
-                continue
+        for preset in (p for t, p in CELLS if t == task):
             world = env(task, preset)
             errors = []
             for seed in c.seeds:
@@ -236,15 +245,14 @@ def run_candidate(c: Candidate) -> dict[str, Any]:
                 errors.append(result.final_error_m)
             cells[cell_name(task, preset)] = {**_stats(np.array(errors)), "final_errors_m": errors}
     worst, mean = score(cells)
-    planned, plan_s = first
     return {
         "name": c.name,
         "settings": dict(c.settings),
         "prior": dict(c.prior),
         "plans": plans,
-        "pushes": planned.pushes,
-        "decision_ms": 1e3 * planned.decision_s / planned.pushes,
-        "plan_s": plan_s,
+        "pushes": default.pushes,
+        "decision_ms": 1e3 * default.decision_s / default.pushes,
+        "plan_s": default_s,
         "replanned": replanned,
         "cells": cells,
         "worst_ratio": worst,
@@ -262,7 +270,7 @@ def study(
     t0 = time.perf_counter()
     units = [replace(c, seeds=seeds) for c in candidates(n)]
     rows = run_units(run_candidate, units, workers=workers, progress=progress, desc="candidates")
-    best = min(rows, key=lambda r: (r["worst_ratio"], r["mean_ratio"]))
+    best = min(rows, key=rank)
     return {
         "command": f"python -m experiments.tune_robust --out docs/robustness/tuning.json "
         f"--candidates {n} --workers {workers}",

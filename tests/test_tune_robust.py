@@ -41,6 +41,7 @@ def test_score_is_the_worst_target_ratio() -> None:
     cells["z_shape/all"] = {"median_m": 0.12, "p90_m": 9.0}  # 1.5x; the Z has no p90 bound
     assert tune_robust.score(cells)[0] == pytest.approx(1.5)
     assert {"triangle/all median", "z_shape/all median"} <= set(tune_robust.ratios(cells))
+    assert tune_robust.score(cells, tasks=("default",))[0] == pytest.approx(1.2)  # no Z
 
 
 def test_replay_raises_on_an_observation_the_plan_did_not_see() -> None:
@@ -86,7 +87,7 @@ def test_robust_ships_the_tunings_pick() -> None:
             for p, v in row["cells"].items()
         }
         assert tune_robust.score(cells) == pytest.approx((row["worst_ratio"], row["mean_ratio"]))
-    best = min(rows.values(), key=lambda r: (r["worst_ratio"], r["mean_ratio"]))
+    best = min(rows.values(), key=tune_robust.rank)
     assert doc["picked"] == best["name"]
     settings = replace(tune_robust.BASE_SETTINGS, **best["settings"])
     prior = replace(tune_robust.BASE_PRIOR, **best["prior"])

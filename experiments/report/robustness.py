@@ -454,20 +454,18 @@ def _changes(row: dict[str, Any], base: dict[str, Any]) -> str:
     return ", ".join(parts) or "none (the settings before)"
 
 
-def _box_only(tune_robust: Any, x: dict[str, Any]) -> tuple[float, float]:
-    """A tuning candidate's (worst, mean) ratio over the default task's targets alone."""
-    v = [q for k, q in tune_robust.ratios(x["cells"]).items() if "/" not in k]
-    return max(v), float(np.mean(v))
-
-
 def tuning_section(r: Results) -> str:
     """robust's tuning sweep on the tuning seeds (experiments.tune_robust's committed JSON)."""
     from experiments import tune_robust  # it reads this module's targets
 
     doc = r.source(TUNING)
     lo, hi = doc["seeds"]
-    rows = sorted(doc["candidates"], key=lambda x: (x["worst_ratio"], x["mean_ratio"]))
-    box = min(rows, key=lambda x: _box_only(tune_robust, x))
+    rows = sorted(doc["candidates"], key=tune_robust.rank)
+
+    def box_only(x: dict[str, Any]) -> tuple[float, float]:  # the default task's targets alone
+        return tune_robust.score(x["cells"], tasks=("default",))
+
+    box = min(rows, key=box_only)
     shown = rows[:TUNING_SHOWN] + [
         x for x in rows[TUNING_SHOWN:] if x["name"] in ("shipped", box["name"])
     ]
@@ -506,7 +504,7 @@ def tuning_section(r: Results) -> str:
         "decision time of the planned episode, one core with the other busy (noisy: the same "
         "plan's times differ by several ms between candidates). Scored on the "
         f"default task's targets alone, the pick would be `{box['name']}` (worst ratio "
-        f"{_box_only(tune_robust, box)[0]:.2f} there, {box['worst_ratio']:.2f} over every "
+        f"{box_only(box)[0]:.2f} there, {box['worst_ratio']:.2f} over every "
         "target):\n\n"
         + table(
             [
