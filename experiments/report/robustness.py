@@ -342,8 +342,9 @@ def decisions_section(r: Results) -> str:
             ]
         )
     return (
-        f"`{doc['command']}` ({doc['cpus']} CPUs, 1-minute load {doc['load_1min']:.1f} when it "
-        "started: other jobs shared the machine):\n\n"
+        f"`{doc['command']}`: the default task, seeds 0-{doc['episodes'] - 1}, {doc['cpus']} "
+        f"CPUs, 1-minute load {doc['load_1min']:.1f} when it started (a load above 0 means "
+        "other work shared the machine, and timings are noisy):\n\n"
         + table(["policy", "set-up s", "decisions", "median ms", "p99 ms"], rows)
     )
 
