@@ -14,7 +14,8 @@ tell, ``--workers`` trials at a time as sweep units), with ``--backend ray`` thr
 ``OptunaSearch`` (the same define-by-run function and sampler, ``--workers`` trials at a time).
 A trial trains one ordinary run per seed (``OUT/trial<K>_seed<S>``, the config as
 ``-params key:value``); its objective is the mean over its seeds of the learned policy's final
-error at the run's last evaluation. Trials report once, at the end (the training runs in a
+error at the run's last evaluation (``--search-last K``: the mean over its last K evaluations,
+for agents whose evaluations swing). Trials report once, at the end (the training runs in a
 process of its own), so there is no intermediate result for an ASHA scheduler or a pruner to
 act on. The best config goes to ``OUT/best.yml`` as a hyperparameter YAML for ``train.py
 --hyperparams``.
@@ -188,19 +189,29 @@ def trial_units(
     return [tuple(trial_argv(argv, s, out, text, name=f"trial{number:03d}_seed{s}")) for s in seeds]
 
 
-def objective(runs: Sequence[dict[str, Any]]) -> float:
-    """A trial's objective: its runs' mean final error [m]; a run without evaluations is an
-    error (a search needs ``--eval-freq`` <= ``--timesteps``)."""
+def objective(runs: Sequence[dict[str, Any]], last: int = 1) -> float:
+    """A trial's objective: over its runs, the mean of each run's final error [m] at its last
+    ``last`` evaluations; a run with fewer evaluations is an error (a search needs
+    ``--eval-freq`` <= ``--timesteps``)."""
+    scores = []
     for r in runs:
-        if not math.isfinite(r["final_error_m"]):
-            raise RuntimeError(f"{r['run']} made no evaluation: use --eval-freq <= --timesteps")
-    return sum(r["final_error_m"] for r in runs) / len(runs)
+        errs = r["evaluation_errors_m"][-last:]
+        if len(errs) < last or not all(math.isfinite(e) for e in errs):
+            raise RuntimeError(
+                f"{r['run']} made {len(r['evaluation_errors_m'])} evaluations, the objective "
+                f"needs {last}: use --eval-freq <= --timesteps / {last}"
+            )
+        scores.append(sum(errs) / len(errs))
+    return sum(scores) / len(scores)
 
 
-def _rows(number: int, params: dict[str, Any], seeds: Sequence[int], runs: list[dict]) -> list:
-    """The table rows of one trial (a row per seed)."""
+def _rows(
+    number: int, params: dict[str, Any], seeds: Sequence[int], runs: list[dict], last: int
+) -> list:
+    """The table rows of one trial (a row per seed), each with the trial's objective."""
+    value = objective(runs, last)
     return [
-        {"trial": number, "seed": s, "params": params, **r}
+        {"trial": number, "seed": s, "params": params, **r, "objective_m": value, "last": last}
         for s, r in zip(seeds, runs, strict=True)
     ]
 
@@ -238,19 +249,21 @@ def run_search(
     out: Path,
     *,
     search_seed: int = 0,
+    last: int = 1,
     backend: str = "local",
     workers: int = 1,
     address: str | None = None,
     progress: bool = True,
 ) -> list[dict[str, Any]]:
     """Search ``n_trials`` configs, training each on ``seeds``; a row per run (trial, seed,
-    params, run, num_timesteps, final_error_m, wall_s), in trial order."""
+    params, run, num_timesteps, final_error_m, evaluation_errors_m, wall_s, and the trial's
+    objective_m over the last ``last`` evaluations), in trial order."""
     from experiments.trials import train_unit, write_table
 
     if n_trials < 1:
         raise ValueError(f"--trials must be at least 1, got {n_trials}")
     if backend != "local":
-        return _search_tune(argv, ranges, n_trials, seeds, out, search_seed, workers, address)
+        return _search_tune(argv, ranges, n_trials, seeds, out, search_seed, last, workers, address)
     from tqdm import tqdm
 
     rows: list[dict[str, Any]] = []
@@ -262,8 +275,9 @@ def run_search(
         values = []
         for k, config in points:
             runs = [next(done) for _ in seeds]
-            rows.extend(_rows(k, config, seeds, runs))
-            values.append(objective(runs))
+            trial = _rows(k, config, seeds, runs, last)
+            rows.extend(trial)
+            values.append(trial[0]["objective_m"])
         write_table(rows, out)  # the table so far, should a later trial fail
         bar.update(len(units))
         return values
@@ -283,8 +297,10 @@ def _search_trial(config: dict[str, Any]) -> None:
     params = decode(ranges, config)
     units = trial_units(config["argv"], number, params, seeds, Path(config["out"]))
     runs = [train_unit(u) for u in units]
-    rows = _rows(number, params, seeds, runs)
-    tune.report({"objective": objective(runs), "trial_number": number, "rows": json.dumps(rows)})
+    rows = _rows(number, params, seeds, runs, config["last"])
+    tune.report(
+        {"objective": rows[0]["objective_m"], "trial_number": number, "rows": json.dumps(rows)}
+    )
 
 
 def _search_tune(
@@ -294,6 +310,7 @@ def _search_tune(
     seeds: Sequence[int],
     out: Path,
     seed: int,
+    last: int,
     workers: int,
     address: str | None,
 ) -> list[dict[str, Any]]:
@@ -313,7 +330,13 @@ def _search_tune(
     )
     tuner = tune.Tuner(
         tune.with_resources(_search_trial, {"cpu": 1}),
-        param_space={"argv": list(argv), "out": str(out), "seeds": list(seeds), "ranges": ranges},
+        param_space={
+            "argv": list(argv),
+            "out": str(out),
+            "seeds": list(seeds),
+            "ranges": ranges,
+            "last": last,
+        },
         tune_config=tune.TuneConfig(
             search_alg=ConcurrencyLimiter(searcher, max_concurrent=max(1, workers)),
             num_samples=n_trials,
@@ -331,11 +354,11 @@ def _search_tune(
 
 # --------------------------------------------------------------------------------- the best
 def best_trial(rows: Sequence[dict[str, Any]]) -> tuple[int, float, list[dict[str, Any]]]:
-    """(number, objective, rows) of the trial of lowest mean final error (first on ties)."""
+    """(number, objective, rows) of the trial of lowest objective (first on ties)."""
     trials: dict[int, list[dict[str, Any]]] = {}
     for r in rows:
         trials.setdefault(r["trial"], []).append(r)
-    scores = {k: objective(v) for k, v in trials.items()}
+    scores = {k: v[0]["objective_m"] for k, v in trials.items()}
     best = min(scores, key=lambda k: (scores[k], k))
     return best, scores[best], trials[best]
 
@@ -351,8 +374,8 @@ def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     header = (
         f"# Best of {len({r['trial'] for r in rows})} search trials: trial {number}, mean final "
         f"error {score:.4f} m over training seeds {seeds}\n"
-        f"# after {runs[0]['num_timesteps']} steps (evaluation episodes: the training "
-        "callback's seeds, 10000 on).\n"
+        f"# at the last {_evaluations(runs[0]['last'])} of {runs[0]['num_timesteps']} steps "
+        "(evaluation episodes: the training callback's seeds, 10000 on).\n"
         f"# Searched: {', '.join(runs[0]['params'])}.\n"
         "# n_timesteps is the base YAML's. Train with\n"
         f"# python train.py --algo {config['algo']} --hyperparams {out / 'best.yml'}\n"
@@ -376,19 +399,21 @@ def plot(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     for r in rows:
         trials.setdefault(r["trial"], []).append(r)
     numbers = sorted(trials)
-    scores = [objective(trials[k]) for k in numbers]
+    scores = [trials[k][0]["objective_m"] for k in numbers]
     best = [min(scores[: i + 1]) for i in range(len(scores))]
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for r in rows:  # each run, when a trial has several seeds
-        ax.plot(r["trial"], r["final_error_m"], ".", color="0.7", zorder=1)
+        errs = r["evaluation_errors_m"][-r["last"] :]
+        ax.plot(r["trial"], sum(errs) / len(errs), ".", color="0.7", zorder=1)
     ax.plot(numbers, scores, "o", label="trial (mean over its seeds)", zorder=2)
     ax.step(numbers, best, where="post", color="C3", label="best so far")
-    errors = [r["final_error_m"] for r in rows]
+    errors = scores
     wide = min(errors) > 0 and max(errors) > 10 * min(errors)  # a log axis only when it helps
     ax.set(xlabel="trial", ylabel="final error [m]", yscale="log" if wide else "linear")
     ax.yaxis.set_major_formatter(ticker.ScalarFormatter())
     ax.xaxis.set_major_locator(ticker.MaxNLocator(integer=True))
-    ax.set_title("Hyperparameter search: final error at the last evaluation", fontsize=10)
+    title = f"final error at the {_evaluations(rows[0]['last'])}"
+    ax.set_title(f"Hyperparameter search: {title}", fontsize=10)
     ax.legend(fontsize=8)
     fig.tight_layout()
     path = out / "search.png"
@@ -401,4 +426,12 @@ def summary(rows: Sequence[dict[str, Any]], path: Path) -> str:
     """What the command prints at the end: the best trial and where its YAML is."""
     number, score, runs = best_trial(rows)
     params = ", ".join(f"{k}: {_code(v)}" for k, v in runs[0]["params"].items())
-    return f"best: trial {number}, final error {score:.3f} m ({params}); wrote {path}"
+    return (
+        f"best: trial {number}, final error {score:.3f} m at the "
+        f"{_evaluations(runs[0]['last'])} ({params}); wrote {path}"
+    )
+
+
+def _evaluations(last: int) -> str:
+    """'last evaluation' or 'last K evaluations (their mean)'."""
+    return "last evaluation" if last == 1 else f"last {last} evaluations (their mean)"

@@ -66,17 +66,23 @@ def seed_argv(argv: Sequence[str], seed: int, out: Path) -> list[str]:
     return trial_argv(argv, seed, out)
 
 
-def final_error(run: Path) -> float:
-    """The learned policy's mean final error [m] at the run's last evaluation (nan: none)."""
+def evaluation_errors(run: Path) -> list[float]:
+    """The learned policy's mean final error [m] at each of the run's evaluations, in the order
+    of its timesteps (empty: none)."""
     path = run / "evaluations.csv"
     if not path.exists():
-        return float("nan")
-    rows = [r for r in csv.DictReader(path.open()) if r["policy"] == "learned"]
-    if not rows:
-        return float("nan")
-    last = max(int(r["timesteps"]) for r in rows)
-    errs = [float(r["final_error_m"]) for r in rows if int(r["timesteps"]) == last]
-    return sum(errs) / len(errs)
+        return []
+    by_step: dict[int, list[float]] = {}
+    for r in csv.DictReader(path.open()):
+        if r["policy"] == "learned":
+            by_step.setdefault(int(r["timesteps"]), []).append(float(r["final_error_m"]))
+    return [sum(v) / len(v) for _, v in sorted(by_step.items())]
+
+
+def final_error(run: Path) -> float:
+    """The learned policy's mean final error [m] at the run's last evaluation (nan: none)."""
+    errs = evaluation_errors(run)
+    return errs[-1] if errs else float("nan")
 
 
 def train_unit(argv: tuple[str, ...]) -> dict[str, Any]:
@@ -94,10 +100,12 @@ def train_unit(argv: tuple[str, ...]) -> dict[str, Any]:
     run = Path(argv[argv.index("--out") + 1])
     cfg = yaml.safe_load((run / "config.yml").read_text())
     steps = int(cfg["training"]["num_timesteps"])
+    errs = evaluation_errors(run)
     return {
         "run": str(run),
         "num_timesteps": steps,
-        "final_error_m": final_error(run),
+        "final_error_m": errs[-1] if errs else float("nan"),
+        "evaluation_errors_m": errs,
         "wall_s": round(wall, 1),
     }
 
@@ -216,6 +224,14 @@ def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
     )
     p.add_argument("--trials", type=int, default=10, help="configs a search tries")
     p.add_argument("--search-seed", type=int, default=0, help="seed of the search's sampler")
+    p.add_argument(
+        "--search-last",
+        type=int,
+        default=1,
+        metavar="K",
+        help="a trial's objective: the mean final error over each run's last K evaluations "
+        "(default 1: the last; more steadies the score of an agent whose evaluations swing)",
+    )
     p.add_argument("--backend", choices=BACKENDS, default="local")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--address", default=None)
@@ -235,6 +251,8 @@ def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
             p.error("--search and --grid are alternatives")
         if args.trials < 1:
             p.error(f"--trials must be at least 1, got {args.trials}")
+        if args.search_last < 1:
+            p.error(f"--search-last must be at least 1, got {args.search_last}")
         args.seeds = args.seeds or "0"
     return args, ["--algo", args.algo, *rest]
 
@@ -257,6 +275,11 @@ def _load_search(args: argparse.Namespace, rest: list[str], out: Path) -> dict[s
         raise ValueError(
             "a search needs an evaluation: --eval-episodes > 0 and 0 < --eval-freq <= "
             f"--timesteps, got {train.eval_episodes}, {train.eval_freq} and {steps}"
+        )
+    if steps // train.eval_freq < args.search_last:
+        raise ValueError(
+            f"--search-last {args.search_last} needs as many evaluations, but --timesteps "
+            f"{steps} with --eval-freq {train.eval_freq} makes {steps // train.eval_freq}"
         )
     return ranges
 
@@ -309,6 +332,7 @@ def _main_search(args: argparse.Namespace, rest: list[str], seeds: list[int], ou
         seeds,
         out,
         search_seed=args.search_seed,
+        last=args.search_last,
         backend=args.backend,
         workers=args.workers,
         address=args.address,

@@ -109,7 +109,33 @@ def test_search_options_and_one_line_errors(tmp_path, capsys):
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and err.startswith("experiments.trials: error: a search ")
         assert err.endswith(f"got {got}\n")
+    with pytest.raises(SystemExit):
+        trials.split_argv(["--search", "--search-last", "0"])
+    assert "--search-last must be at least 1, got 0" in capsys.readouterr().err
+    # 200000 steps, an evaluation every 20000: 10 evaluations, not 11
+    assert trials.main(["--algo", "dqn", "--search", "--out", out, "--search-last", "11"]) == 2
+    assert capsys.readouterr().err == (
+        "experiments.trials: error: --search-last 11 needs as many evaluations, but "
+        "--timesteps 200000 with --eval-freq 20000 makes 10\n"
+    )
     assert not (tmp_path / "out").exists()
+
+
+def test_the_objective_is_the_mean_of_each_runs_last_evaluations():
+    runs = [
+        {"run": "a", "evaluation_errors_m": [0.9, 0.2, 0.4]},
+        {"run": "b", "evaluation_errors_m": [0.5, 0.1, 0.1]},
+    ]
+    assert search.objective(runs) == pytest.approx((0.4 + 0.1) / 2)
+    assert search.objective(runs, last=2) == pytest.approx((0.3 + 0.1) / 2)
+    with pytest.raises(RuntimeError, match="a made 3 evaluations, the objective needs 4"):
+        search.objective(runs, last=4)
+    rows = search._rows(7, {"gamma": 0.9}, [0, 1], runs, last=2)
+    assert [r["objective_m"] for r in rows] == [pytest.approx(0.2)] * 2
+    assert search.best_trial([*search._rows(3, {}, [0, 1], runs, 1), *rows])[:2] == (
+        7,
+        pytest.approx(0.2),
+    )
 
 
 # ------------------------------------------------------------------------- suggestions
