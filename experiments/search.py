@@ -367,6 +367,7 @@ def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     """``OUT/best.yml``: the best trial's hyperparameters (as its run trained with them), in
     the hyperparameter YAML's form."""
     from agents.models import dump_yaml
+    from push_env import ENV_ID
 
     number, score, runs = best_trial(rows)
     config = yaml.safe_load((Path(runs[0]["run"]) / "config.yml").read_text())
@@ -374,7 +375,7 @@ def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     header = (
         f"# Best of {len({r['trial'] for r in rows})} search trials: trial {number}, mean final "
         f"error {score:.4f} m over training seeds {seeds}\n"
-        f"# at the last {_evaluations(runs[0]['last'])} of {runs[0]['num_timesteps']} steps "
+        f"# at the {_evaluations(runs[0]['last'])} of {runs[0]['num_timesteps']} steps "
         "(evaluation episodes: the training callback's seeds, 10000 on).\n"
         f"# Searched: {', '.join(runs[0]['params'])}.\n"
         "# n_timesteps is the base YAML's. Train with\n"
@@ -383,7 +384,9 @@ def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     path = out / "best.yml"
     with open(path, "w") as f:
         f.write(header)
-        dump_yaml({config["env_id"]: config["hyperparams"]}, f)
+        # the table's key is the one train.py reads (SensorlessPush-v0), whatever env the run
+        # trained on (SensorlessPushPlanner-v0 for the planner's information)
+        dump_yaml({ENV_ID: config["hyperparams"]}, f)
     return path
 
 

@@ -138,6 +138,21 @@ def test_the_objective_is_the_mean_of_each_runs_last_evaluations():
     )
 
 
+def test_best_yml_is_read_by_train_py_whatever_env_the_run_trained_on(tmp_path):
+    # a run on the planner's information trains on SensorlessPushPlanner-v0, but train.py reads
+    # the hyperparameter table's SensorlessPush-v0 entry: best.yml must be under that key
+    from agents.models import load_hyperparams
+
+    run = tmp_path / "trial000_seed0"
+    run.mkdir()
+    hp = {"policy": "MlpPolicy", "n_envs": 2, "env_kwargs": {}, "gamma": 0.93}
+    config = {"algo": "dqn", "env_id": "SensorlessPushPlanner-v0", "hyperparams": hp}
+    (run / "config.yml").write_text(yaml.safe_dump(config))
+    r = {"run": str(run), "num_timesteps": 10, "evaluation_errors_m": [0.5, 0.2]}
+    rows = search._rows(0, {"gamma": 0.93}, [0], [r], last=2)
+    assert load_hyperparams("dqn", path=search.write_best(rows, tmp_path)) == hp
+
+
 # ------------------------------------------------------------------------- suggestions
 def test_same_seed_same_configs_inside_the_ranges():
     first, again, other = _configs(0), _configs(0), _configs(1)
