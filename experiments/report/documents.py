@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from experiments.report import arena, learned, physics, readme, robust, robustness
+from experiments.report import arena, learned, physics, readme, robust, robustness, search
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
 
@@ -50,6 +50,7 @@ SECTIONS: dict[str, Section] = {
     "learned-hybrid": Section(arena.hybrid_section),
     "learned-randomized": Section(arena.randomized_section),
     "learned-strokes": Section(arena.strokes_section),
+    "learned-search-dqn": Section(search.dqn_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -90,6 +91,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-arena",
         "learned-randomized",
         "learned-strokes",
+        "learned-search-dqn",
         "learned-hybrid",
     ),
     "docs/robustness/README.md": (
@@ -116,6 +118,7 @@ SOURCES = (
     arena.HYBRID,
     arena.RANDOMIZED,
     arena.STROKES,
+    search.DQN,
     robust.CALIBRATION,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.

@@ -1,0 +1,77 @@
+"""Issue 13's hyperparameter searches (``train.py --search``), rendered from the ``trials.json``
+each committed with its logs: a row per trial, its values, its validation errors and its
+objective, the chosen trial in bold."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from experiments.report.tables import Results, bold, minutes, table, wrap
+
+#: DQN on the calibrated belief under --randomize all: the search and its command
+DQN = "agents/logs/dqn_search_calibrated_all/trials.json"
+DQN_COMMAND = (
+    "python train.py --algo dqn --observation calibrated --randomize all --search --trials 24 "
+    "--seeds 100 --workers 2 --timesteps 80000 --eval-freq 20000 --eval-episodes 20 "
+    "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
+    "--out runs/dqn_search_calibrated_all"
+)
+#: short column names of the searched hyperparameters
+SHORT = {
+    "learning_rate": "lr",
+    "gamma": "gamma",
+    "batch_size": "batch",
+    "target_update_interval": "target every",
+    "exploration_fraction": "explore frac.",
+    "exploration_final_eps": "final eps",
+    "train_freq": "train every",
+    "policy_kwargs": "net",
+    "gae_lambda": "GAE lambda",
+    "n_steps": "n_steps",
+    "n_epochs": "epochs",
+    "clip_range": "clip",
+    "ent_coef": "entropy",
+    "tau": "tau",
+}
+
+
+def _value(key: str, v: Any) -> str:
+    """A searched value as the table shows it."""
+    if key == "policy_kwargs":
+        return "x".join(str(n) for n in v["net_arch"])
+    if isinstance(v, float):
+        return f"{v:.2e}" if key in ("learning_rate", "ent_coef") else f"{v:.3g}"
+    return str(v)
+
+
+def search_table(rows: list[dict[str, Any]], command: str) -> str:
+    """The trials of one search (one training seed each), the best in bold."""
+    seeds = sorted({r["seed"] for r in rows})
+    if len(seeds) != 1:
+        raise ValueError(f"a search table is of one training seed a trial, got {seeds}")
+    keys = list(rows[0]["params"])
+    best = min(rows, key=lambda r: (r["objective_m"], r["trial"]))["trial"]
+    steps, last = rows[0]["num_timesteps"], rows[0]["last"]
+    n_eval = len(rows[0]["evaluation_errors_m"])
+    body = []
+    for r in sorted(rows, key=lambda r: r["trial"]):
+        on = r["trial"] == best
+        errs = " / ".join(f"{e:.3f}" for e in r["evaluation_errors_m"])
+        cells = [r["trial"], *(_value(k, r["params"][k]) for k in keys), errs]
+        body.append([*cells, bold(f"{r['objective_m']:.3f}", on)])
+    wall = sum(r["wall_s"] for r in rows)
+    head = ["trial", *(SHORT.get(k, k) for k in keys), "validation error at each evaluation [m]"]
+    intro = wrap(
+        f"`{command}`: {len(rows)} trials, each one run of {steps:,} pushes (training seed "
+        f"{seeds[0]}), evaluated {n_eval} times on the validation seeds 10000-10019 (neither the "
+        "tuning seeds 0-19 nor the reporting seeds 1000-1019) in the training world; the "
+        f"objective is the mean of the last {last} evaluations. The first 10 trials are TPE's "
+        f"random start-up draws, the rest its suggestions. Compute: {minutes(wall)} of process "
+        "time over all trials, 2 at a time on 2 cores."
+    )
+    return intro + "\n\n" + table([*head, f"objective [m], mean of last {last}"], body)
+
+
+def dqn_section(r: Results) -> str:
+    """The DQN search on the calibrated belief under --randomize all."""
+    return search_table(r.source(DQN), DQN_COMMAND)
