@@ -189,6 +189,22 @@ STROKES_COMMAND = (
 )
 
 
+#: DQN with the searched hyperparameters (agents/logs/dqn_search_calibrated_all/best.yml) on the
+#: calibrated belief, trained under --randomize all (agents/logs/dqn_tuned_all): its held-out arena
+TUNED = "agents/logs/dqn_tuned_all/arena_heldout.json"
+TUNED_COMMAND = (
+    "sensorless-push compare --policies robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,"
+    "runs/dqn_tuned_all --tasks default --observations belief --randomize nominal,all "
+    "--episodes 20 --seed 1000 --workers 2 --no-plot --json"
+)
+
+
+def tuned_section(r: Results) -> str:
+    """The tuned DQN (three training seeds, trained under --randomize all) against robust and
+    learned-calibrated, held out."""
+    return compare_table(r.source(TUNED), TUNED_COMMAND)
+
+
 def strokes_section(r: Results) -> str:
     """DQN with the push-length action (three seeds, nominal- and randomized-trained) against
     robust, held out."""
