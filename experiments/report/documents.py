@@ -51,6 +51,7 @@ SECTIONS: dict[str, Section] = {
     "learned-randomized": Section(arena.randomized_section),
     "learned-strokes": Section(arena.strokes_section),
     "learned-search-dqn": Section(search.dqn_section),
+    "learned-tuned": Section(arena.tuned_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -92,6 +93,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-randomized",
         "learned-strokes",
         "learned-search-dqn",
+        "learned-tuned",
         "learned-hybrid",
     ),
     "docs/robustness/README.md": (
@@ -119,6 +121,7 @@ SOURCES = (
     arena.RANDOMIZED,
     arena.STROKES,
     search.DQN,
+    arena.TUNED,
     robust.CALIBRATION,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.

@@ -1,0 +1,2 @@
+final_error_m: 0.051052032304753595
+timesteps: 150000
