@@ -224,3 +224,35 @@ def test_without_torch_and_sb3_a_process_says_so_in_one_line(argv, line):
         [sys.executable, "-c", HIDE_RL, *argv], capture_output=True, text=True, cwd=ROOT
     )
     assert (proc.returncode, proc.stderr, proc.stdout) == (2, line + "\n", "")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["evaluate", "--policy", "analytic", "--episodes", "2"],
+        [
+            "compare",
+            "--policies",
+            "analytic",
+            "--tasks",
+            "default",
+            "--observations",
+            "true",
+            "--episodes",
+            "2",
+            "--no-plot",
+        ],
+    ],  # fmt: skip
+)
+def test_text_output_has_a_progress_bar_that_no_progress_turns_off(capsys, argv):
+    assert cli.main(argv) == 0
+    shown = capsys.readouterr()
+    assert "unit/s]" in shown.err  # the bar, on stderr
+    assert cli.main([*argv, "--no-progress"]) == 0
+    quiet = capsys.readouterr()
+    assert "unit/s]" not in quiet.err and "|" not in quiet.err
+    timeless = [
+        [x for x in o.splitlines() if " ms" not in x and " s " not in x]
+        for o in (shown.out, quiet.out)
+    ]
+    assert timeless[0] == timeless[1]  # the same table, timings aside

@@ -78,6 +78,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
     p.add_argument("--no-plot", action="store_true")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar (--json: none)")
     add_backend_options(p)
     p.set_defaults(func=run)
     return p
@@ -106,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             randomize=rand,
             physics=phys,
-            progress=not args.json,
+            progress=not (args.json or args.no_progress),
             **sweep,
         )
     except SweepFailed as exc:  # units that failed twice, by name
@@ -120,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     png = None if args.no_plot else plot(rows, args.out)
     slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
     doc = arena_stats.with_statistics(
-        slim, reps=args.reps, seed=args.bootstrap_seed, progress=not args.json
+        slim, reps=args.reps, seed=args.bootstrap_seed, progress=not (args.json or args.no_progress)
     )
     if args.json:
         doc["plot"] = str(png) if png else None

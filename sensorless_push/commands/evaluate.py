@@ -25,6 +25,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar (--json: none)")
     add_task_options(p)
     add_backend_options(p)
     p.set_defaults(func=run)
@@ -44,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
             task_kwargs(args),
             episodes=args.episodes,
             seed=args.seed,
-            progress=not args.json,
+            progress=not (args.json or args.no_progress),
             **sweep,
         )
     except SweepFailed as exc:  # units that failed twice, by name
