@@ -193,9 +193,9 @@ STROKES_COMMAND = (
 #: calibrated belief, trained under --randomize all (agents/logs/dqn_tuned_all): its held-out arena
 TUNED = "agents/logs/dqn_tuned_all/arena_heldout.json"
 TUNED_COMMAND = (
-    "sensorless-push compare --policies robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,"
-    "runs/dqn_tuned_all --tasks default --observations belief --randomize nominal,all "
-    "--episodes 20 --seed 1000 --workers 2 --no-plot --json"
+    "sensorless-push compare --policies robust,learned-calibrated,"
+    "runs/dqn_tuned_all/best_model.zip,runs/dqn_tuned_all --tasks default --observations belief "
+    "--randomize nominal,all --episodes 20 --seed 1000 --workers 2 --no-plot --json"
 )
 
 
