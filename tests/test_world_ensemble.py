@@ -68,7 +68,9 @@ def test_bad_input_is_a_value_error(kwargs, match, tmp_path):
         we.ensemble(**kwargs, cache=tmp_path, progress=False)
 
 
-@pytest.mark.parametrize("stem", ["world_ensemble", "world_ensemble_median"])
+@pytest.mark.parametrize(
+    "stem", ["world_ensemble", "world_ensemble_median", "world_ensemble_tuned"]
+)
 def test_committed_page_renders_from_its_json(stem):
     doc = json.loads((ROOT / f"docs/physics/{stem}.json").read_text())
     assert (ROOT / f"docs/physics/{stem}.md").read_text() == we.markdown(doc)
@@ -91,6 +93,21 @@ def test_the_median_end_ensemble_is_of_robust_before_its_tuning():
     row = shipped[0]["policies"]["robust"]["0"]
     finals = before["cells"]["nominal"]["final_errors_m"][: len(row)]
     assert np.allclose(row, finals, rtol=0, atol=1e-9)
+
+
+def test_the_tuned_ensemble_is_of_robust_as_shipped():
+    """world_ensemble_tuned.json is of robust with the settings experiments.tune_robust picked
+    (the registry's): its shipped world's tuning-seed row is the picked candidate's nominal
+    cell on the same seeds, in the same world."""
+    doc = json.loads((ROOT / "docs/physics/world_ensemble_tuned.json").read_text())
+    (shipped,) = [r for r in doc["worlds"] if r["shipped"]]
+    tuning = json.loads((ROOT / "docs/robustness/tuning.json").read_text())
+    picked = next(r for r in tuning["candidates"] if r["name"] == tuning["picked"])
+    row = shipped["policies"]["robust"]["0"]
+    finals = picked["cells"]["nominal"]["final_errors_m"][: len(row)]
+    assert np.allclose(row, finals, rtol=0, atol=1e-9)
+    before = next(r for r in tuning["candidates"] if r["name"] == "shipped")
+    assert not np.allclose(row, before["cells"]["nominal"]["final_errors_m"][: len(row)])
 
 
 def test_each_world_is_evaluated_with_its_own_calibration(monkeypatch, tmp_path):
