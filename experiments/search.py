@@ -405,12 +405,11 @@ def plot(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     scores = [trials[k][0]["objective_m"] for k in numbers]
     best = [min(scores[: i + 1]) for i in range(len(scores))]
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    for r in rows:  # each run, when a trial has several seeds
-        errs = r["evaluation_errors_m"][-r["last"] :]
-        ax.plot(r["trial"], sum(errs) / len(errs), ".", color="0.7", zorder=1)
+    errors = [objective([r], r["last"]) for r in rows]  # each run's own score
+    for r, e in zip(rows, errors, strict=True):  # each run, when a trial has several seeds
+        ax.plot(r["trial"], e, ".", color="0.7", zorder=1)
     ax.plot(numbers, scores, "o", label="trial (mean over its seeds)", zorder=2)
     ax.step(numbers, best, where="post", color="C3", label="best so far")
-    errors = scores
     wide = min(errors) > 0 and max(errors) > 10 * min(errors)  # a log axis only when it helps
     ax.set(xlabel="trial", ylabel="final error [m]", yscale="log" if wide else "linear")
     ax.yaxis.set_major_formatter(ticker.ScalarFormatter())

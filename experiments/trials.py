@@ -79,12 +79,6 @@ def evaluation_errors(run: Path) -> list[float]:
     return [sum(v) / len(v) for _, v in sorted(by_step.items())]
 
 
-def final_error(run: Path) -> float:
-    """The learned policy's mean final error [m] at the run's last evaluation (nan: none)."""
-    errs = evaluation_errors(run)
-    return errs[-1] if errs else float("nan")
-
-
 def train_unit(argv: tuple[str, ...]) -> dict[str, Any]:
     """One training run (a sweep unit) in a process of its own, as ``python train.py ARGV``
     (training owns its process's Ctrl-C handler, which a Tune trial's thread cannot set): its
@@ -276,10 +270,11 @@ def _load_search(args: argparse.Namespace, rest: list[str], out: Path) -> dict[s
             "a search needs an evaluation: --eval-episodes > 0 and 0 < --eval-freq <= "
             f"--timesteps, got {train.eval_episodes}, {train.eval_freq} and {steps}"
         )
-    if steps // train.eval_freq < args.search_last:
+    made = steps // train.eval_freq
+    if made < args.search_last:
         raise ValueError(
             f"--search-last {args.search_last} needs as many evaluations, but --timesteps "
-            f"{steps} with --eval-freq {train.eval_freq} makes {steps // train.eval_freq}"
+            f"{steps} with --eval-freq {train.eval_freq} makes {made}"
         )
     return ranges
 

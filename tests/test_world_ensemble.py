@@ -78,6 +78,21 @@ def test_committed_page_renders_from_its_json(stem):
     assert len([r for r in doc["worlds"] if r["shipped"]]) == 1
 
 
+def _shipped_row(stem: str) -> tuple[list[float], dict]:
+    """robust's tuning-seed final errors in the shipped world of docs/physics/STEM.json, and
+    docs/robustness/tuning.json."""
+    doc = json.loads((ROOT / f"docs/physics/{stem}.json").read_text())
+    (shipped,) = [r for r in doc["worlds"] if r["shipped"]]
+    tuning = json.loads((ROOT / "docs/robustness/tuning.json").read_text())
+    return shipped["policies"]["robust"]["0"], tuning
+
+
+def _nominal(tuning: dict, name: str, n: int) -> list[float]:
+    """The first ``n`` nominal-world final errors of tuning candidate ``name``."""
+    cand = next(r for r in tuning["candidates"] if r["name"] == name)
+    return cand["cells"]["nominal"]["final_errors_m"][:n]
+
+
 def test_the_median_end_ensemble_is_of_robust_before_its_tuning():
     """world_ensemble_median.json is of robust with its last push on the median and the
     settings before experiments.tune_robust (world_ensemble.json is of the planner before that,
@@ -85,29 +100,18 @@ def test_the_median_end_ensemble_is_of_robust_before_its_tuning():
     the same seeds, in the same world (its calibration identified again by the study: equal to
     4.4e-13 m, measured, not bit for bit; another calibration seed moves episodes by
     millimetres)."""
-    doc = json.loads((ROOT / "docs/physics/world_ensemble_median.json").read_text())
-    shipped = [r for r in doc["worlds"] if r["shipped"]]
-    tuning = json.loads((ROOT / "docs/robustness/tuning.json").read_text())
-    before = next(r for r in tuning["candidates"] if r["name"] == "shipped")
+    row, tuning = _shipped_row("world_ensemble_median")
     assert tuning["seeds"][0] == 0  # the tuning's episodes start at seed 0, as the row's
-    row = shipped[0]["policies"]["robust"]["0"]
-    finals = before["cells"]["nominal"]["final_errors_m"][: len(row)]
-    assert np.allclose(row, finals, rtol=0, atol=1e-9)
+    assert np.allclose(row, _nominal(tuning, "shipped", len(row)), rtol=0, atol=1e-9)
 
 
 def test_the_tuned_ensemble_is_of_robust_as_shipped():
     """world_ensemble_tuned.json is of robust with the settings experiments.tune_robust picked
     (the registry's): its shipped world's tuning-seed row is the picked candidate's nominal
     cell on the same seeds, in the same world."""
-    doc = json.loads((ROOT / "docs/physics/world_ensemble_tuned.json").read_text())
-    (shipped,) = [r for r in doc["worlds"] if r["shipped"]]
-    tuning = json.loads((ROOT / "docs/robustness/tuning.json").read_text())
-    picked = next(r for r in tuning["candidates"] if r["name"] == tuning["picked"])
-    row = shipped["policies"]["robust"]["0"]
-    finals = picked["cells"]["nominal"]["final_errors_m"][: len(row)]
-    assert np.allclose(row, finals, rtol=0, atol=1e-9)
-    before = next(r for r in tuning["candidates"] if r["name"] == "shipped")
-    assert not np.allclose(row, before["cells"]["nominal"]["final_errors_m"][: len(row)])
+    row, tuning = _shipped_row("world_ensemble_tuned")
+    assert np.allclose(row, _nominal(tuning, tuning["picked"], len(row)), rtol=0, atol=1e-9)
+    assert not np.allclose(row, _nominal(tuning, "shipped", len(row)))
 
 
 def test_each_world_is_evaluated_with_its_own_calibration(monkeypatch, tmp_path):

@@ -7,6 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from experiments.report.tables import Results, bold, minutes, table, wrap
+from experiments.search import best_trial
 
 #: DQN on the calibrated belief under --randomize all: the search and its command
 DQN = "agents/logs/dqn_search_calibrated_all/trials.json"
@@ -16,10 +17,9 @@ DQN_COMMAND = (
     "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
     "--out runs/dqn_search_calibrated_all"
 )
-#: short column names of the searched hyperparameters
+#: short column names of the searched hyperparameters (others keep their own)
 SHORT = {
     "learning_rate": "lr",
-    "gamma": "gamma",
     "batch_size": "batch",
     "target_update_interval": "target every",
     "exploration_fraction": "explore frac.",
@@ -27,11 +27,9 @@ SHORT = {
     "train_freq": "train every",
     "policy_kwargs": "net",
     "gae_lambda": "GAE lambda",
-    "n_steps": "n_steps",
     "n_epochs": "epochs",
     "clip_range": "clip",
     "ent_coef": "entropy",
-    "tau": "tau",
 }
 
 
@@ -50,7 +48,7 @@ def search_table(rows: list[dict[str, Any]], command: str) -> str:
     if len(seeds) != 1:
         raise ValueError(f"a search table is of one training seed a trial, got {seeds}")
     keys = list(rows[0]["params"])
-    best = min(rows, key=lambda r: (r["objective_m"], r["trial"]))["trial"]
+    best = best_trial(rows)[0]
     steps, last = rows[0]["num_timesteps"], rows[0]["last"]
     n_eval = len(rows[0]["evaluation_errors_m"])
     body = []

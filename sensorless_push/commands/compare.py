@@ -97,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     for extra in missing_extras(pols):
         raise MissingExtra("sensorless-push compare", extra)
     sweep = backend_kwargs(args, "compare")
+    progress = not (args.json or args.no_progress)
     code = 0
     try:
         rows = compare(
@@ -107,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             randomize=rand,
             physics=phys,
-            progress=not (args.json or args.no_progress),
+            progress=progress,
             **sweep,
         )
     except SweepFailed as exc:  # units that failed twice, by name
@@ -121,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     png = None if args.no_plot else plot(rows, args.out)
     slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
     doc = arena_stats.with_statistics(
-        slim, reps=args.reps, seed=args.bootstrap_seed, progress=not (args.json or args.no_progress)
+        slim, reps=args.reps, seed=args.bootstrap_seed, progress=progress
     )
     if args.json:
         doc["plot"] = str(png) if png else None
