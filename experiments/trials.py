@@ -202,12 +202,20 @@ def _tune(
     return rows
 
 
-def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
-    """The trial options (``--seeds --grid --search --trials --search-seed --backend --workers
-    --address --out``) and the rest (train.py's)."""
-    p = argparse.ArgumentParser(prog="experiments.trials", add_help=False, allow_abbrev=False)
-    p.add_argument("--seeds", default=None, help="comma list of training seeds, e.g. 0,1,2")
-    p.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2")
+def add_trial_options(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add the options that make several runs trials (``--seeds --grid --search --trials
+    --search-seed --search-last --backend --workers --address``) to ``p``: the parser of
+    :func:`split_argv`, or a group of train.py's ``--help``."""
+    p.add_argument(
+        "--seeds", default=None, help="comma list of training seeds, e.g. 0,1,2: one run each"
+    )
+    p.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        metavar="KEY=V1,V2",
+        help="a hyperparameter grid (repeatable): one run per grid point and seed",
+    )
     p.add_argument(
         "--search",
         nargs="?",
@@ -226,9 +234,21 @@ def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
         help="a trial's objective: the mean final error over each run's last K evaluations "
         "(default 1: the last; more steadies the score of an agent whose evaluations swing)",
     )
-    p.add_argument("--backend", choices=BACKENDS, default="local")
-    p.add_argument("--workers", type=int, default=1)
-    p.add_argument("--address", default=None)
+    p.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help="local: worker processes; ray: Ray Tune trials",
+    )
+    p.add_argument("--workers", type=int, default=1, help="trials at once (processes or CPUs)")
+    p.add_argument("--address", default=None, help="a Ray cluster (with --backend ray)")
+
+
+def split_argv(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
+    """The trial options (:func:`add_trial_options`, ``--out`` and ``--algo``) and the rest
+    (train.py's)."""
+    p = argparse.ArgumentParser(prog="experiments.trials", add_help=False, allow_abbrev=False)
+    add_trial_options(p)
     p.add_argument("--out", default=None)
     p.add_argument("--algo", default="ppo")  # fmt: skip
     args, rest = p.parse_known_args(list(argv))

@@ -306,3 +306,26 @@ def test_train_seeds_options(monkeypatch, capsys):
     monkeypatch.setattr(trials, "ray_installed", lambda: False)
     assert trials.main(["--seeds", "0", "--backend", "ray"]) == 2
     assert capsys.readouterr().err.endswith('needs the ray extra: pip install -e ".[ray]"\n')
+
+
+def test_train_py_help_lists_the_trial_options_it_accepts():
+    """Every option experiments.trials parses (but --out and --algo, which train.py's own help
+    lists) is in ``python train.py --help``, and the help exits 0 without training."""
+    import subprocess
+
+    from experiments import trials
+
+    done = subprocess.run(
+        [sys.executable, "train.py", "--help"],
+        cwd=Path(__file__).resolve().parents[1],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    parser = trials.argparse.ArgumentParser(add_help=False)
+    trials.add_trial_options(parser)
+    flags = [f for a in parser._actions for f in a.option_strings]
+    assert "--search-last" in flags and "--seeds" in flags
+    missing = [f for f in flags if f"  {f} " not in done.stdout and f"  {f}\n" not in done.stdout]
+    assert not missing, f"train.py --help lacks {missing}"
