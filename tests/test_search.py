@@ -247,19 +247,19 @@ def test_optuna_search_on_tune_suggests_the_local_configs(local_ray, tmp_path):
 
 
 # ------------------------------------------------------------------ the committed search
-def test_the_committed_dqn_search_recomputes_and_its_table_bolds_the_pick():
+@pytest.mark.parametrize("algo", ["dqn"])
+def test_a_committed_search_recomputes_and_its_table_bolds_the_pick(algo):
     from experiments.report import search as section
 
-    rows = json.loads((Path(__file__).parents[1] / section.DQN).read_text())
+    path = Path(__file__).parents[1] / section.SEARCHES[algo].trials
+    rows = json.loads(path.read_text())
     for r in rows:  # every objective is the mean of its run's last evaluations
         assert r["objective_m"] == pytest.approx(search.objective([r], r["last"]))
     best = search.best_trial(rows)[0]
     text = section.search_table(rows, "cmd")
     bold = [line for line in text.splitlines() if "**" in line]
     assert len(bold) == 1 and bold[0].startswith(f"| {best} |")
-    picked = yaml.safe_load(
-        (Path(__file__).parents[1] / section.DQN).with_name("best.yml").read_text()
-    )
+    picked = yaml.safe_load(path.with_name("best.yml").read_text())
     params = next(r["params"] for r in rows if r["trial"] == best)
     hp = picked["SensorlessPush-v0"]
     assert {k: hp[k] for k in params} == params  # best.yml holds the pick's values

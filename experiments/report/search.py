@@ -4,19 +4,34 @@ objective, the chosen trial in bold."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 from experiments.report.tables import Results, bold, minutes, table, wrap
 from experiments.search import best_trial
 
-#: DQN on the calibrated belief under --randomize all: the search and its command
-DQN = "agents/logs/dqn_search_calibrated_all/trials.json"
-DQN_COMMAND = (
-    "python train.py --algo dqn --observation calibrated --randomize all --search --trials 24 "
-    "--seeds 100 --workers 2 --timesteps 80000 --eval-freq 20000 --eval-episodes 20 "
-    "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
-    "--out runs/dqn_search_calibrated_all"
-)
+
+@dataclass(frozen=True)
+class Search:
+    """A committed search: its trial table (``trials.json``, beside its ``best.yml``) and the
+    command that made it."""
+
+    trials: str
+    command: str
+
+
+#: algorithm -> its search on the calibrated belief under --randomize all (section
+#: ``learned-search-<algo>``)
+SEARCHES: dict[str, Search] = {
+    "dqn": Search(
+        "agents/logs/dqn_search_calibrated_all/trials.json",
+        "python train.py --algo dqn --observation calibrated --randomize all --search --trials "
+        "24 --seeds 100 --workers 2 --timesteps 80000 --eval-freq 20000 --eval-episodes 20 "
+        "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
+        "--out runs/dqn_search_calibrated_all",
+    ),
+}
 #: short column names of the searched hyperparameters (others keep their own)
 SHORT = {
     "learning_rate": "lr",
@@ -70,6 +85,12 @@ def search_table(rows: list[dict[str, Any]], command: str) -> str:
     return intro + "\n\n" + table([*head, f"objective [m], mean of last {last}"], body)
 
 
-def dqn_section(r: Results) -> str:
-    """The DQN search on the calibrated belief under --randomize all."""
-    return search_table(r.source(DQN), DQN_COMMAND)
+def section(algo: str) -> Callable[[Results], str]:
+    """The renderer of ``algo``'s search table (:data:`SEARCHES`)."""
+    found = SEARCHES[algo]
+
+    def render(r: Results) -> str:
+        return search_table(r.source(found.trials), found.command)
+
+    render.__doc__ = f"The {algo.upper()} search on the calibrated belief under --randomize all."
+    return render
