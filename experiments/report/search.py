@@ -45,13 +45,16 @@ SHORT = {
     "n_epochs": "epochs",
     "clip_range": "clip",
     "ent_coef": "entropy",
+    "log_std_init": "log std",
 }
 
 
 def _value(key: str, v: Any) -> str:
     """A searched value as the table shows it."""
     if key == "policy_kwargs":
-        return "x".join(str(n) for n in v["net_arch"])
+        net = "x".join(str(n) for n in v["net_arch"])
+        rest = [f"{SHORT.get(k, k)} {x:g}" for k, x in v.items() if k != "net_arch"]
+        return ", ".join([net, *rest])
     if isinstance(v, float):
         return f"{v:.2e}" if key in ("learning_rate", "ent_coef") else f"{v:.3g}"
     return str(v)

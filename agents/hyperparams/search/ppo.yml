@@ -9,4 +9,18 @@ batch_size: {choice: [64, 128, 256]}
 n_epochs: {int: [3, 20]}
 clip_range: {uniform: [0.1, 0.4]}
 ent_coef: {loguniform: [1.0e-8, 1.0e-2]}
-policy_kwargs: {choice: [{net_arch: [64, 64]}, {net_arch: [128, 128]}, {net_arch: [256, 256]}]}
+# log_std_init: the exploration std starts at e^x of the action's half-range. ppo.yml's 0 (std 1,
+# the whole range) on the calibrated belief with the push-length action makes PPO learn to stand
+# still: its random pushes wander off the path, whose lateral term it pays every push, so it
+# shortens every push to the 1 mm minimum (3.5 m from the goal after 200,000 pushes in four
+# trials of the first search, stopped). Pilots of 75,000 pushes (training seed 100, ppo.yml
+# otherwise): log_std_init -1 reached 0.88 m on the validation seeds; with 0 and --reward-final
+# 10 or 30 (which charges standing still) PPO wandered 6-21 m away after 60,000.
+policy_kwargs:
+  choice:
+    - {net_arch: [64, 64], log_std_init: -0.5}
+    - {net_arch: [64, 64], log_std_init: -1.0}
+    - {net_arch: [64, 64], log_std_init: -2.0}
+    - {net_arch: [128, 128], log_std_init: -0.5}
+    - {net_arch: [128, 128], log_std_init: -1.0}
+    - {net_arch: [128, 128], log_std_init: -2.0}
