@@ -12,10 +12,11 @@ ent_coef: {loguniform: [1.0e-8, 1.0e-2]}
 # log_std_init: the exploration std starts at e^x of the action's half-range. ppo.yml's 0 (std 1,
 # the whole range) on the calibrated belief with the push-length action makes PPO learn to stand
 # still: its random pushes wander off the path, whose lateral term it pays every push, so it
-# shortens every push to the 1 mm minimum (3.5 m from the goal after 200,000 pushes in four
-# trials of the first search, stopped). Pilots of 75,000 pushes (training seed 100, ppo.yml
-# otherwise): log_std_init -1 reached 0.88 m on the validation seeds; with 0 and --reward-final
-# 10 or 30 (which charges standing still) PPO wandered 6-21 m away after 60,000.
+# shortens every push to the 1 mm minimum (3.2-3.5 m from the goal, of 3.6, after 150,000-200,000
+# pushes in the four trials of the first search, stopped). Pilots (training seed 100, ppo.yml
+# otherwise; agents/logs/ppo_pilots_calibrated_all): log_std_init -1 reached 0.88 m on the
+# validation seeds at 75,000 pushes (0.62 m at 100,000); with 0 and --reward-final 10 or 30
+# (which charges standing still) PPO wandered 6-21 m away at 20,000-60,000.
 policy_kwargs:
   choice:
     - {net_arch: [64, 64], log_std_init: -0.5}
