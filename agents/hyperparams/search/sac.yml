@@ -6,4 +6,9 @@ gamma: {uniform: [0.9, 0.999]}
 tau: {loguniform: [0.001, 0.05]}
 batch_size: {choice: [64, 128, 256, 512]}
 train_freq: {choice: [1, 2, 4]}
+# ent_coef: SAC's entropy weight, tuned online ("auto") from a start of 1 (SB3's default) or of
+# the given value. A start of 1 weighs entropy against per-push rewards of a few centimetres, the
+# regime in which PPO with a wide exploration std learned to stand still
+# (agents/logs/ppo_pilots_calibrated_all), so smaller starts are offered.
+ent_coef: {choice: [auto, auto_0.1, auto_0.01]}
 policy_kwargs: {choice: [{net_arch: [64, 64]}, {net_arch: [128, 128]}, {net_arch: [256, 256]}]}
