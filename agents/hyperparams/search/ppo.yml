@@ -25,3 +25,15 @@ policy_kwargs:
     - {net_arch: [128, 128], log_std_init: -0.5}
     - {net_arch: [128, 128], log_std_init: -1.0}
     - {net_arch: [128, 128], log_std_init: -2.0}
+# env_kwargs (the training env's keywords; ../ppo.yml's max_episode_steps kept): the env's
+# lateral_weight, the per-push charge for the CoM's distance from the path. In the first search
+# with log_std_init -1, trial 0 reached 0.55 m at 100,000 pushes and then stood still again
+# (3.48 m at 150,000 and 200,000): a small exploration std only delays standing still, because
+# every push pays the lateral term and a 1 mm push keeps it small. A smaller weight makes
+# progress worth more than the lateral risk. The evaluations score the final error, whatever the
+# training reward.
+env_kwargs:
+  choice:
+    - {max_episode_steps: 60, lateral_weight: 1.0}
+    - {max_episode_steps: 60, lateral_weight: 0.3}
+    - {max_episode_steps: 60, lateral_weight: 0.1}
