@@ -247,7 +247,7 @@ def test_optuna_search_on_tune_suggests_the_local_configs(local_ray, tmp_path):
 
 
 # ------------------------------------------------------------------ the committed search
-@pytest.mark.parametrize("algo", ["dqn"])
+@pytest.mark.parametrize("algo", ["dqn", "ppo"])
 def test_a_committed_search_recomputes_and_its_table_bolds_the_pick(algo):
     from experiments.report import search as section
 

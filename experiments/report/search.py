@@ -31,6 +31,13 @@ SEARCHES: dict[str, Search] = {
         "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
         "--out runs/dqn_search_calibrated_all",
     ),
+    "ppo": Search(
+        "agents/logs/ppo_search_calibrated_all/trials.json",
+        "python train.py --algo ppo --observation calibrated --randomize all --search --trials "
+        "10 --seeds 100 --workers 2 --timesteps 200000 --eval-freq 50000 --eval-episodes 20 "
+        "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
+        "--out runs/ppo_search_calibrated_all",
+    ),
 }
 #: short column names of the searched hyperparameters (others keep their own)
 SHORT = {
@@ -46,6 +53,8 @@ SHORT = {
     "clip_range": "clip",
     "ent_coef": "entropy",
     "log_std_init": "log std",
+    "env_kwargs": "training env",
+    "lateral_weight": "lateral weight",
 }
 
 
@@ -55,9 +64,29 @@ def _value(key: str, v: Any) -> str:
         net = "x".join(str(n) for n in v["net_arch"])
         rest = [f"{SHORT.get(k, k)} {x:g}" for k, x in v.items() if k != "net_arch"]
         return ", ".join([net, *rest])
+    if key == "env_kwargs":  # the searched env keywords (the base YAML's time limit aside)
+        return ", ".join(
+            f"{SHORT.get(k, k)} {x:g}" for k, x in v.items() if k != "max_episode_steps"
+        )
     if isinstance(v, float):
         return f"{v:.2e}" if key in ("learning_rate", "ent_coef") else f"{v:.3g}"
     return str(v)
+
+
+#: trials that Optuna's TPE sampler draws at random before it suggests (its default
+#: n_startup_trials, which experiments.search.sampler keeps)
+TPE_STARTUP = 10
+
+
+def _drawn(n: int) -> str:
+    """How the ``n`` trials of a search were chosen."""
+    if n <= TPE_STARTUP:
+        return (
+            f"All {n} trials are TPE's random start-up draws (it would suggest from the next one)."
+        )
+    return (
+        f"The first {TPE_STARTUP} trials are TPE's random start-up draws, the rest its suggestions."
+    )
 
 
 def search_table(rows: list[dict[str, Any]], command: str) -> str:
@@ -81,8 +110,8 @@ def search_table(rows: list[dict[str, Any]], command: str) -> str:
         f"`{command}`: {len(rows)} trials, each one run of {steps:,} pushes (training seed "
         f"{seeds[0]}), evaluated {n_eval} times on the validation seeds 10000-10019 (neither the "
         "tuning seeds 0-19 nor the reporting seeds 1000-1019) in the training world; the "
-        f"objective is the mean of the last {last} evaluations. The first 10 trials are TPE's "
-        f"random start-up draws, the rest its suggestions. Compute: {minutes(wall)} of process "
+        f"objective is the mean of the last {last} evaluations. {_drawn(len(rows))} Compute: "
+        f"{minutes(wall)} of process "
         "time over all trials, 2 at a time on 2 cores."
     )
     return intro + "\n\n" + table([*head, f"objective [m], mean of last {last}"], body)
