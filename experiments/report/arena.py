@@ -205,6 +205,24 @@ def tuned_section(r: Results) -> str:
     return compare_table(r.source(TUNED), TUNED_COMMAND)
 
 
+#: PPO with its searched hyperparameters (agents/logs/ppo_search_calibrated_all/best.yml) on the
+#: calibrated belief, trained under --randomize all (agents/logs/ppo_tuned_all), beside the tuned
+#: DQN's validation-picked models: its held-out arena
+TUNED_PPO = "agents/logs/ppo_tuned_all/arena_heldout.json"
+TUNED_PPO_COMMAND = (
+    "sensorless-push compare --policies robust,learned-calibrated,"
+    "runs/dqn_tuned_all/best_model.zip,runs/ppo_tuned_all/best_model.zip,runs/ppo_tuned_all "
+    "--tasks default --observations belief --randomize nominal,all --episodes 20 --seed 1000 "
+    "--workers 2 --no-plot --json"
+)
+
+
+def tuned_ppo_section(r: Results) -> str:
+    """The tuned PPO (three training seeds, trained under --randomize all) against robust,
+    learned-calibrated and the tuned DQN, held out."""
+    return compare_table(r.source(TUNED_PPO), TUNED_PPO_COMMAND)
+
+
 def strokes_section(r: Results) -> str:
     """DQN with the push-length action (three seeds, nominal- and randomized-trained) against
     robust, held out."""

@@ -52,6 +52,7 @@ SECTIONS: dict[str, Section] = {
     "learned-strokes": Section(arena.strokes_section),
     **{f"learned-search-{a}": Section(search.section(a)) for a in search.SEARCHES},
     "learned-tuned": Section(arena.tuned_section),
+    "learned-tuned-ppo": Section(arena.tuned_ppo_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -94,6 +95,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-strokes",
         *(f"learned-search-{a}" for a in search.SEARCHES),
         "learned-tuned",
+        "learned-tuned-ppo",
         "learned-hybrid",
     ),
     "docs/robustness/README.md": (
@@ -122,6 +124,7 @@ SOURCES = (
     arena.STROKES,
     *(s.trials for s in search.SEARCHES.values()),
     arena.TUNED,
+    arena.TUNED_PPO,
     robust.CALIBRATION,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
