@@ -171,11 +171,15 @@ def contains(spec: dict[str, Any], value: Any) -> bool:
     return bounds[0] <= value <= bounds[1]
 
 
+#: trials the TPE sampler draws at random before it suggests (Optuna's default n_startup_trials)
+TPE_STARTUP = 10
+
+
 def sampler(seed: int) -> Any:
     """The seeded TPE sampler of both backends."""
     import optuna
 
-    return optuna.samplers.TPESampler(seed=seed)
+    return optuna.samplers.TPESampler(seed=seed, n_startup_trials=TPE_STARTUP)
 
 
 # ----------------------------------------------------------------------------------- trials

@@ -15,6 +15,7 @@ import pytest
 import yaml
 
 from experiments import search, trials
+from experiments.report import search as report_search
 
 pytest.importorskip("optuna")
 
@@ -247,16 +248,14 @@ def test_optuna_search_on_tune_suggests_the_local_configs(local_ray, tmp_path):
 
 
 # ------------------------------------------------------------------ the committed search
-@pytest.mark.parametrize("algo", ["dqn", "ppo"])
+@pytest.mark.parametrize("algo", list(report_search.SEARCHES))
 def test_a_committed_search_recomputes_and_its_table_bolds_the_pick(algo):
-    from experiments.report import search as section
-
-    path = Path(__file__).parents[1] / section.SEARCHES[algo].trials
+    path = Path(__file__).parents[1] / report_search.SEARCHES[algo].trials
     rows = json.loads(path.read_text())
     for r in rows:  # every objective is the mean of its run's last evaluations
         assert r["objective_m"] == pytest.approx(search.objective([r], r["last"]))
     best = search.best_trial(rows)[0]
-    text = section.search_table(rows, "cmd")
+    text = report_search.search_table(rows, "cmd")
     bold = [line for line in text.splitlines() if "**" in line]
     assert len(bold) == 1 and bold[0].startswith(f"| {best} |")
     picked = yaml.safe_load(path.with_name("best.yml").read_text())

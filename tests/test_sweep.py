@@ -311,6 +311,7 @@ def test_train_seeds_options(monkeypatch, capsys):
 def test_train_py_help_lists_the_trial_options_it_accepts():
     """Every option experiments.trials parses (but --out and --algo, which train.py's own help
     lists) is in ``python train.py --help``, and the help exits 0 without training."""
+    import argparse
     import subprocess
 
     from experiments import trials
@@ -323,7 +324,7 @@ def test_train_py_help_lists_the_trial_options_it_accepts():
         timeout=120,
     )
     assert done.returncode == 0, done.stderr
-    parser = trials.argparse.ArgumentParser(add_help=False)
+    parser = argparse.ArgumentParser(add_help=False)
     trials.add_trial_options(parser)
     flags = [f for a in parser._actions for f in a.option_strings]
     assert "--search-last" in flags and "--seeds" in flags

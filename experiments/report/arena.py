@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from experiments.report.manifest import RESULTS_DIR
-from experiments.report.tables import Results, seeds_phrase, table
+from experiments.report.tables import Results, seeds_phrase, sourced, table
 
 ARENA = "compare_arena"
 FIGURE = f"{RESULTS_DIR}/{ARENA}.png"
@@ -159,85 +161,67 @@ def headline(r: Results) -> str:
     )
 
 
-#: issue 13's hybrid, retrained (agents/logs/residual_ppo_all_v2/README.md): not shipped, its
-#: held-out arena is committed with its logs
-HYBRID = "agents/logs/residual_ppo_all_v2/arena_heldout.json"
-HYBRID_COMMAND = (
-    "sensorless-push compare --policies robust,runs/residual_ppo_all_v2,"
-    "runs/residual_ppo_all_v2/best_model.zip --tasks default --observations belief "
-    "--randomize nominal,all --episodes 20 --seed 1000 --workers 1 --no-plot --json"
-)
+@dataclass(frozen=True)
+class HeldOut:
+    """A held-out arena committed with a run's logs: its ``compare --json`` document and the
+    command that made it (reporting seeds 1000-1019)."""
+
+    source: str
+    command: str
 
 
-#: learned-calibrated's recipe trained under --randomize all (agents/logs/dqn_calibrated_all): not
-#: shipped, its held-out arena is committed with its logs
-RANDOMIZED = "agents/logs/dqn_calibrated_all/arena_heldout.json"
-RANDOMIZED_COMMAND = (
-    "sensorless-push compare --policies robust,runs/dqn_calibrated_all/best_model.zip "
-    "--tasks default --observations belief --randomize nominal,all --episodes 20 --seed 1000 "
-    "--workers 2 --no-plot --json"
-)
+def _compare(policies: str, workers: int = 2) -> str:
+    """The held-out ``compare`` command of ``policies`` (default task, sensorless, nominal and
+    --randomize all, 20 episodes from seed 1000)."""
+    return (
+        f"sensorless-push compare --policies {policies} --tasks default --observations belief "
+        f"--randomize nominal,all --episodes 20 --seed 1000 --workers {workers} --no-plot --json"
+    )
 
 
-#: DQN in robust's action space (contact x stroke, agents/hyperparams/dqn_strokes.yml), trained in
-#: the nominal world and under --randomize all (agents/logs/dqn_strokes_*): one held-out arena
-STROKES = "agents/logs/dqn_strokes_nominal/arena_heldout.json"
-STROKES_COMMAND = (
-    "sensorless-push compare --policies robust,runs/dqn_strokes_nominal/best_model.zip,"
-    "runs/dqn_strokes_all/best_model.zip --tasks default --observations belief "
-    "--randomize nominal,all --episodes 20 --seed 1000 --workers 2 --no-plot --json"
-)
+#: section name -> its held-out arena, none of them shipped (docs/learned.md)
+HELD_OUT: dict[str, HeldOut] = {
+    # issue 13's hybrid, retrained (agents/logs/residual_ppo_all_v2/README.md)
+    "learned-hybrid": HeldOut(
+        "agents/logs/residual_ppo_all_v2/arena_heldout.json",
+        _compare("robust,runs/residual_ppo_all_v2,runs/residual_ppo_all_v2/best_model.zip", 1),
+    ),
+    # learned-calibrated's recipe trained under --randomize all (agents/logs/dqn_calibrated_all)
+    "learned-randomized": HeldOut(
+        "agents/logs/dqn_calibrated_all/arena_heldout.json",
+        _compare("robust,runs/dqn_calibrated_all/best_model.zip"),
+    ),
+    # DQN in robust's action space (contact x stroke, agents/hyperparams/dqn_strokes.yml), trained
+    # in the nominal world and under --randomize all (agents/logs/dqn_strokes_*): one arena
+    "learned-strokes": HeldOut(
+        "agents/logs/dqn_strokes_nominal/arena_heldout.json",
+        _compare(
+            "robust,runs/dqn_strokes_nominal/best_model.zip,runs/dqn_strokes_all/best_model.zip"
+        ),
+    ),
+    # DQN with the searched hyperparameters (agents/logs/dqn_search_calibrated_all/best.yml) on
+    # the calibrated belief, trained under --randomize all (agents/logs/dqn_tuned_all)
+    "learned-tuned": HeldOut(
+        "agents/logs/dqn_tuned_all/arena_heldout.json",
+        _compare("robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,runs/dqn_tuned_all"),
+    ),
+    # PPO with its searched hyperparameters (agents/logs/ppo_search_calibrated_all/best.yml),
+    # trained likewise (agents/logs/ppo_tuned_all), beside the tuned DQN's picked models
+    "learned-tuned-ppo": HeldOut(
+        "agents/logs/ppo_tuned_all/arena_heldout.json",
+        _compare(
+            "robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,"
+            "runs/ppo_tuned_all/best_model.zip,runs/ppo_tuned_all"
+        ),
+    ),
+}
 
 
-#: DQN with the searched hyperparameters (agents/logs/dqn_search_calibrated_all/best.yml) on the
-#: calibrated belief, trained under --randomize all (agents/logs/dqn_tuned_all): its held-out arena
-TUNED = "agents/logs/dqn_tuned_all/arena_heldout.json"
-TUNED_COMMAND = (
-    "sensorless-push compare --policies robust,learned-calibrated,"
-    "runs/dqn_tuned_all/best_model.zip,runs/dqn_tuned_all --tasks default --observations belief "
-    "--randomize nominal,all --episodes 20 --seed 1000 --workers 2 --no-plot --json"
-)
-
-
-def tuned_section(r: Results) -> str:
-    """The tuned DQN (three training seeds, trained under --randomize all) against robust and
-    learned-calibrated, held out."""
-    return compare_table(r.source(TUNED), TUNED_COMMAND)
-
-
-#: PPO with its searched hyperparameters (agents/logs/ppo_search_calibrated_all/best.yml) on the
-#: calibrated belief, trained under --randomize all (agents/logs/ppo_tuned_all), beside the tuned
-#: DQN's validation-picked models: its held-out arena
-TUNED_PPO = "agents/logs/ppo_tuned_all/arena_heldout.json"
-TUNED_PPO_COMMAND = (
-    "sensorless-push compare --policies robust,learned-calibrated,"
-    "runs/dqn_tuned_all/best_model.zip,runs/ppo_tuned_all/best_model.zip,runs/ppo_tuned_all "
-    "--tasks default --observations belief --randomize nominal,all --episodes 20 --seed 1000 "
-    "--workers 2 --no-plot --json"
-)
-
-
-def tuned_ppo_section(r: Results) -> str:
-    """The tuned PPO (three training seeds, trained under --randomize all) against robust,
-    learned-calibrated and the tuned DQN, held out."""
-    return compare_table(r.source(TUNED_PPO), TUNED_PPO_COMMAND)
-
-
-def strokes_section(r: Results) -> str:
-    """DQN with the push-length action (three seeds, nominal- and randomized-trained) against
-    robust, held out."""
-    return compare_table(r.source(STROKES), STROKES_COMMAND)
-
-
-def randomized_section(r: Results) -> str:
-    """learned-calibrated's recipe trained in the randomized world (three seeds) against
-    robust, held out."""
-    return compare_table(r.source(RANDOMIZED), RANDOMIZED_COMMAND)
-
-
-def hybrid_section(r: Results) -> str:
-    """The retrained robust+residual (three training seeds) against robust, held out."""
-    return compare_table(r.source(HYBRID), HYBRID_COMMAND)
+def held_out_section(name: str) -> Callable[[Results], str]:
+    """The renderer of the held-out arena ``name`` (:data:`HELD_OUT`)."""
+    found = HELD_OUT[name]
+    doc = f"The held-out arena of section {name} (docs/learned.md)."
+    return sourced(compare_table, found.source, found.command, doc)
 
 
 def compare_table(doc: dict[str, Any], command: str, observation: str = "belief") -> str:

@@ -8,8 +8,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from experiments.report.tables import Results, bold, minutes, table, wrap
-from experiments.search import best_trial
+from experiments.report.tables import Results, bold, minutes, sourced, table, wrap
+from experiments.search import TPE_STARTUP, best_trial
 
 
 @dataclass(frozen=True)
@@ -58,24 +58,19 @@ SHORT = {
 }
 
 
+#: keys of a searched dict not shown beside it (the net, shown first; the base YAML's time limit)
+UNSHOWN = ("net_arch", "max_episode_steps")
+
+
 def _value(key: str, v: Any) -> str:
     """A searched value as the table shows it."""
-    if key == "policy_kwargs":
-        net = "x".join(str(n) for n in v["net_arch"])
-        rest = [f"{SHORT.get(k, k)} {x:g}" for k, x in v.items() if k != "net_arch"]
-        return ", ".join([net, *rest])
-    if key == "env_kwargs":  # the searched env keywords (the base YAML's time limit aside)
-        return ", ".join(
-            f"{SHORT.get(k, k)} {x:g}" for k, x in v.items() if k != "max_episode_steps"
-        )
+    if isinstance(v, dict):  # policy or env keywords
+        net = ["x".join(str(n) for n in v["net_arch"])] if "net_arch" in v else []
+        rest = [f"{SHORT.get(k, k)} {x:g}" for k, x in v.items() if k not in UNSHOWN]
+        return ", ".join([*net, *rest])
     if isinstance(v, float):
         return f"{v:.2e}" if key in ("learning_rate", "ent_coef") else f"{v:.3g}"
     return str(v)
-
-
-#: trials that Optuna's TPE sampler draws at random before it suggests (its default
-#: n_startup_trials, which experiments.search.sampler keeps)
-TPE_STARTUP = 10
 
 
 def _drawn(n: int) -> str:
@@ -120,9 +115,5 @@ def search_table(rows: list[dict[str, Any]], command: str) -> str:
 def section(algo: str) -> Callable[[Results], str]:
     """The renderer of ``algo``'s search table (:data:`SEARCHES`)."""
     found = SEARCHES[algo]
-
-    def render(r: Results) -> str:
-        return search_table(r.source(found.trials), found.command)
-
-    render.__doc__ = f"The {algo.upper()} search on the calibrated belief under --randomize all."
-    return render
+    doc = f"The {algo.upper()} search on the calibrated belief under --randomize all."
+    return sourced(search_table, found.trials, found.command, doc)

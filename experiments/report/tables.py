@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -203,3 +203,16 @@ __all__ = [
     "table",
     "wrap",
 ]
+
+
+def sourced(
+    render: Callable[[Any, str], str], source: str, command: str, doc: str
+) -> Callable[[Results], str]:
+    """A section renderer: ``render`` of the committed result ``source`` (a path under the
+    project, read through :class:`Results`) and the ``command`` that made it."""
+
+    def section(r: Results) -> str:
+        return render(r.source(source), command)
+
+    section.__doc__ = doc
+    return section
