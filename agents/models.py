@@ -6,8 +6,9 @@ so ``python -m rl_zoo3.train -conf agents/hyperparams/ppo.yml`` reads the same n
 ``n_timesteps``, ``policy``, ``n_envs``, ``normalize`` (a dict of ``VecNormalize`` keywords),
 ``env_kwargs`` (``gym.make`` keywords: task fields and ``max_episode_steps``),
 ``zero_init_action`` (PPO, SAC: the last layer of the policy's mean starts at zero, so a
-residual policy starts as its planner, bit for bit). Schedules are written ``lin_<initial
-value>`` as in the zoo; nothing is ``eval``-ed.
+residual policy starts as its planner, bit for bit), ``reward_final`` (train.py's
+``--reward-final`` when that is not given, so a search can draw it). Schedules are written
+``lin_<initial value>`` as in the zoo; nothing is ``eval``-ed.
 """
 
 from __future__ import annotations
@@ -22,7 +23,15 @@ import yaml
 ALGOS = ("ppo", "sac", "dqn")
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 #: Keys of a hyperparameter entry that are not keyword arguments of the algorithm.
-SPECIAL_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "zero_init_action")
+SPECIAL_KEYS = (
+    "n_timesteps",
+    "policy",
+    "n_envs",
+    "normalize",
+    "env_kwargs",
+    "zero_init_action",
+    "reward_final",
+)
 _CLASSES = {
     "ppo": "stable_baselines3:PPO",
     "sac": "stable_baselines3:SAC",

@@ -34,10 +34,16 @@ def information_of(args: argparse.Namespace) -> str | None:
     return {SPREAD: "spread", CALIBRATED: "belief"}.get(args.observation)
 
 
+def reward_final(args: argparse.Namespace) -> float:
+    """``--reward-final`` (0 when not given; a hyperparameter entry's ``reward_final`` sets it
+    then, see :func:`agents.training.run`)."""
+    return float(getattr(args, "reward_final", None) or 0.0)
+
+
 def check_information(args: argparse.Namespace) -> None:
     """ValueError naming an option the planner's information cannot train with."""
     info = information_of(args)
-    if info is None and (args.reward_final != 0.0 or args.reward_env != 1.0):
+    if info is None and (reward_final(args) != 0.0 or args.reward_env != 1.0):
         raise ValueError(
             "--reward-final/--reward-env shape the planner's information runs only: give "
             f"--residual or --observation {SPREAD}"
@@ -73,7 +79,7 @@ def planner_kwargs(args: argparse.Namespace, time_limit: int | None = None) -> d
 
     info = information_of(args)
     out: dict[str, Any] = {"information": info, "planner": base_of(args).to_dict()}
-    final, env = float(getattr(args, "reward_final", 0.0)), float(getattr(args, "reward_env", 1.0))
+    final, env = reward_final(args), float(getattr(args, "reward_env", 1.0))
     if final != 0.0 or env != 1.0:
         weights = RewardWeights(env=env, final=final, time_limit=time_limit)
         out[REWARD_KEY] = {"env": weights.env, "final": weights.final, "time_limit": time_limit}
@@ -117,10 +123,11 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--reward-final",
         type=float,
-        default=0.0,
+        default=None,
         metavar="W",
         help="[1/m] with the planner's information: add -W times the true final error at the "
-        "end of every training episode (the arena's score; agents.wrappers.RewardWeights)",
+        "end of every training episode (the arena's score; agents.wrappers.RewardWeights); "
+        "default: the hyperparameters' reward_final, else 0",
     )
     p.add_argument(
         "--reward-env",

@@ -134,7 +134,7 @@ def check_args(args: argparse.Namespace) -> None:
     from agents.wrappers import ResidualBounds, RewardWeights
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
-    RewardWeights(env=args.reward_env, final=args.reward_final)
+    RewardWeights(env=args.reward_env, final=runs.reward_final(args))
     runs.auto_resume(args)
     if args.resume and args.resume != runs.AUTO:
         runs.check_resumed_planner(_run_dir(args.resume), args)
@@ -144,6 +144,25 @@ def check_args(args: argparse.Namespace) -> None:
     if randomize:
         for shape in args.shape:
             gym.make(push_env.ENV_ID, shape=shape, randomize=randomize).close()
+
+
+def _reward_from_hyperparams(args: argparse.Namespace, hp: dict[str, Any]) -> None:
+    """A hyperparameter entry's ``reward_final`` (so a search can draw it) as ``--reward-final``
+    when that is not given; ValueError if both are given and differ, or where the option would
+    be refused (:func:`agents.runs.check_information`)."""
+    if "reward_final" not in hp:
+        return
+    value = float(hp["reward_final"])
+    if args.reward_final is not None and float(args.reward_final) != value:
+        raise ValueError(
+            f"--reward-final {args.reward_final} disagrees with the hyperparameters' "
+            f"reward_final {value}"
+        )
+    args.reward_final = value
+    runs.check_information(args)
+    from agents.wrappers import RewardWeights
+
+    RewardWeights(env=args.reward_env, final=value)
 
 
 def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[str, Any]:
@@ -349,6 +368,7 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
         args.algo = check_algo(args.algo)
         hp = load_hyperparams(args.algo, push_env.ENV_ID, args.hyperparams)
         hp.update(parse_set(args.set))
+        _reward_from_hyperparams(args, hp)
         args.timesteps = int(args.timesteps or hp["n_timesteps"])
         args.n_envs = int(args.n_envs or hp["n_envs"])
         args.vec_env = args.vec_env or ("subproc" if args.n_envs > 1 else "dummy")

@@ -114,9 +114,9 @@ def check_keys(ranges: dict[str, Any], algo: str, hyperparams: str | None = None
     argument of its SB3 class (imports torch)."""
     import inspect
 
-    from agents.models import algo_class, load_hyperparams
+    from agents.models import SPECIAL_KEYS, algo_class, load_hyperparams
 
-    known = set(load_hyperparams(algo, path=hyperparams))
+    known = set(load_hyperparams(algo, path=hyperparams)) | set(SPECIAL_KEYS)
     known |= set(inspect.signature(algo_class(algo).__init__).parameters) - set(RESERVED)
     bad = sorted(set(ranges) - known)
     if bad:

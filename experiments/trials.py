@@ -283,6 +283,8 @@ def _load_search(args: argparse.Namespace, rest: list[str], out: Path) -> dict[s
     ranges = search.load_ranges(path)
     search.check_keys(ranges, args.algo, train.hyperparams)
     trial_argv(rest, 0, out, {k: "" for k in ranges})  # a key also in -params: an error now
+    if "reward_final" in ranges and train.reward_final is not None:
+        raise ValueError("--reward-final and the searched reward_final both set the reward")
     hp = {**load_hyperparams(args.algo, path=train.hyperparams), **parse_set(train.set)}
     steps = train.timesteps or int(hp["n_timesteps"])
     if train.eval_episodes <= 0 or not 0 < train.eval_freq <= steps:

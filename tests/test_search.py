@@ -119,6 +119,13 @@ def test_search_options_and_one_line_errors(tmp_path, capsys):
         "experiments.trials: error: --search-last 11 needs as many evaluations, but "
         "--timesteps 200000 with --eval-freq 20000 makes 10\n"
     )
+    rf = tmp_path / "rf.yml"
+    rf.write_text("reward_final: {choice: [0, 30]}\n")
+    argv = ["--algo", "sac", "--observation", "calibrated", "--search", str(rf), "--out", out]
+    assert trials.main([*argv, "--reward-final", "10"]) == 2  # searched and fixed at once
+    assert capsys.readouterr().err.endswith(
+        "--reward-final and the searched reward_final both set the reward\n"
+    )
     assert not (tmp_path / "out").exists()
 
 

@@ -12,3 +12,19 @@ train_freq: {choice: [1, 2, 4]}
 # (agents/logs/ppo_pilots_calibrated_all), so smaller starts are offered.
 ent_coef: {choice: [auto, auto_0.1, auto_0.01]}
 policy_kwargs: {choice: [{net_arch: [64, 64]}, {net_arch: [128, 128]}, {net_arch: [256, 256]}]}
+# env_kwargs (the training env's keywords; ../sac.yml's max_episode_steps kept): the env's
+# lateral_weight, the per-push charge for the CoM's distance from the path. PPO, with the same
+# action and reward, learned to stand still (1 mm pushes) to keep that charge small; a smaller
+# weight made it push (ppo.yml's ranges say more). The evaluations score the final error,
+# whatever the training reward.
+env_kwargs:
+  choice:
+    - {max_episode_steps: 60, lateral_weight: 1.0}
+    - {max_episode_steps: 60, lateral_weight: 0.3}
+    - {max_episode_steps: 60, lateral_weight: 0.1}
+# reward_final (train.py's --reward-final, agents.wrappers.RewardWeights): charge the true final
+# error [1/m] when a training episode ends. Every PPO trial that pushed ended on the calibrated
+# belief's early termination 0.55-1.5 m short of the goal (agents/logs/ppo_search_calibrated_all);
+# this term charges that miss. One PPO pilot with 30 did worse
+# (agents/logs/ppo_pilots_calibrated_all), so 0 stays a choice.
+reward_final: {choice: [0, 10, 30]}
