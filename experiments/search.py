@@ -367,6 +367,14 @@ def best_trial(rows: Sequence[dict[str, Any]]) -> tuple[int, float, list[dict[st
     return best, scores[best], trials[best]
 
 
+def _shown(path: Path) -> Path:
+    """``path`` relative to the working directory when it is under it (a command to copy)."""
+    try:
+        return Path(path).resolve().relative_to(Path.cwd().resolve())
+    except ValueError:
+        return Path(path)
+
+
 def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
     """``OUT/best.yml``: the best trial's hyperparameters (as its run trained with them), in
     the hyperparameter YAML's form."""
@@ -383,7 +391,7 @@ def write_best(rows: Sequence[dict[str, Any]], out: Path) -> Path:
         "(evaluation episodes: the training callback's seeds, 10000 on).\n"
         f"# Searched: {', '.join(runs[0]['params'])}.\n"
         "# n_timesteps is the base YAML's. Train with\n"
-        f"# python train.py --algo {config['algo']} --hyperparams {out / 'best.yml'}\n"
+        f"# python train.py --algo {config['algo']} --hyperparams {_shown(out / 'best.yml')}\n"
     )
     path = out / "best.yml"
     with open(path, "w") as f:

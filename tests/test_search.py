@@ -146,7 +146,7 @@ def test_the_objective_is_the_mean_of_each_runs_last_evaluations():
     )
 
 
-def test_best_yml_is_read_by_train_py_whatever_env_the_run_trained_on(tmp_path):
+def test_best_yml_is_read_by_train_py_whatever_env_the_run_trained_on(tmp_path, monkeypatch):
     # a run on the planner's information trains on SensorlessPushPlanner-v0, but train.py reads
     # the hyperparameter table's SensorlessPush-v0 entry: best.yml must be under that key
     from agents.models import load_hyperparams
@@ -159,6 +159,9 @@ def test_best_yml_is_read_by_train_py_whatever_env_the_run_trained_on(tmp_path):
     r = {"run": str(run), "num_timesteps": 10, "evaluation_errors_m": [0.5, 0.2]}
     rows = search._rows(0, {"gamma": 0.93}, [0], [r], last=2)
     assert load_hyperparams("dqn", path=search.write_best(rows, tmp_path)) == hp
+    monkeypatch.chdir(tmp_path)  # the command in its comment: relative under the working dir
+    text = search.write_best(rows, tmp_path.resolve()).read_text()
+    assert "--hyperparams best.yml\n" in text and str(tmp_path.resolve()) not in text
 
 
 # ------------------------------------------------------------------------- suggestions
