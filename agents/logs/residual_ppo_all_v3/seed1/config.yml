@@ -124,7 +124,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 1
-timesteps: 4096
+timesteps: 8192
 n_envs: 2
 vec_env: dummy
 versions:
@@ -134,10 +134,14 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 4096
-  wall_s: 124.1
+  num_timesteps: 8192
+  wall_s: 218.9
   sessions:
   - steps: 4096
     wall_s: 124.1
     steps_per_s: 33.0
+    interrupted: false
+  - steps: 4096
+    wall_s: 94.8
+    steps_per_s: 43.2
     interrupted: false
