@@ -1,2 +1,2 @@
-final_error_m: 0.03410344001680395
-timesteps: 0
+final_error_m: 0.032265612918842945
+timesteps: 12288
