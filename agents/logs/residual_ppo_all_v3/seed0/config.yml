@@ -124,7 +124,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 0
-timesteps: 12288
+timesteps: 16384
 n_envs: 2
 vec_env: dummy
 versions:
@@ -134,8 +134,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 12288
-  wall_s: 360.6
+  num_timesteps: 16384
+  wall_s: 463.4
   sessions:
   - steps: 4096
     wall_s: 131.0
@@ -148,4 +148,8 @@ training:
   - steps: 4096
     wall_s: 138.8
     steps_per_s: 29.5
+    interrupted: false
+  - steps: 4096
+    wall_s: 102.8
+    steps_per_s: 39.8
     interrupted: false
