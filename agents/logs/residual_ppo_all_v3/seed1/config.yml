@@ -124,7 +124,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 1
-timesteps: 20480
+timesteps: 24576
 n_envs: 2
 vec_env: dummy
 versions:
@@ -134,8 +134,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 20480
-  wall_s: 561.3
+  num_timesteps: 24576
+  wall_s: 704.2
   sessions:
   - steps: 4096
     wall_s: 124.1
@@ -156,4 +156,8 @@ training:
   - steps: 4096
     wall_s: 88.9
     steps_per_s: 46.1
+    interrupted: false
+  - steps: 4096
+    wall_s: 142.9
+    steps_per_s: 28.7
     interrupted: false
