@@ -124,7 +124,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 0
-timesteps: 24576
+timesteps: 28672
 n_envs: 2
 vec_env: dummy
 versions:
@@ -134,8 +134,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 24576
-  wall_s: 696.7
+  num_timesteps: 28672
+  wall_s: 845.3
   sessions:
   - steps: 4096
     wall_s: 131.0
@@ -160,4 +160,8 @@ training:
   - steps: 4096
     wall_s: 148.1
     steps_per_s: 27.7
+    interrupted: false
+  - steps: 4096
+    wall_s: 148.6
+    steps_per_s: 27.6
     interrupted: false

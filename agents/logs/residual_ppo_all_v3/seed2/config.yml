@@ -124,7 +124,7 @@ hyperparams:
     log_std_init: -2.0
 planner_probe: 1b375489d569935d
 seed: 2
-timesteps: 24576
+timesteps: 28672
 n_envs: 2
 vec_env: dummy
 versions:
@@ -134,8 +134,8 @@ versions:
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
 training:
-  num_timesteps: 24576
-  wall_s: 665.6
+  num_timesteps: 28672
+  wall_s: 848.3
   sessions:
   - steps: 4096
     wall_s: 122.8
@@ -160,4 +160,8 @@ training:
   - steps: 4096
     wall_s: 144.5
     steps_per_s: 28.3
+    interrupted: false
+  - steps: 4096
+    wall_s: 182.7
+    steps_per_s: 22.4
     interrupted: false
