@@ -181,10 +181,15 @@ def _compare(policies: str, workers: int = 2) -> str:
 
 #: section name -> its held-out arena, none of them shipped (docs/learned.md)
 HELD_OUT: dict[str, HeldOut] = {
-    # issue 13's hybrid, retrained (agents/logs/residual_ppo_all_v2/README.md)
+    # issue 13's hybrid, retrained on robust before its tuning (agents/logs/residual_ppo_all_v2)
     "learned-hybrid": HeldOut(
         "agents/logs/residual_ppo_all_v2/arena_heldout.json",
         _compare("robust,runs/residual_ppo_all_v2,runs/residual_ppo_all_v2/best_model.zip", 1),
+    ),
+    # the hybrid retrained on the tuned robust (agents/logs/residual_ppo_all_v3/README.md)
+    "learned-hybrid-v3": HeldOut(
+        "agents/logs/residual_ppo_all_v3/arena_heldout.json",
+        _compare("robust,runs/residual_ppo_all_v3,runs/residual_ppo_all_v3/best_model.zip", 1),
     ),
     # learned-calibrated's recipe trained under --randomize all (agents/logs/dqn_calibrated_all)
     "learned-randomized": HeldOut(

@@ -93,6 +93,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-tuned",
         "learned-tuned-ppo",
         "learned-hybrid",
+        "learned-hybrid-v3",
     ),
     "docs/robustness/README.md": (
         "robustness-summary",
