@@ -76,7 +76,9 @@ def load_hyperparams(
 
 def algo_kwargs(hyperparams: dict[str, Any]) -> dict[str, Any]:
     """The keyword arguments of the SB3 constructor in a hyperparameter entry."""
-    kwargs = {k: v for k, v in hyperparams.items() if k not in SPECIAL_KEYS}
+    # copies: SB3 writes into the dicts it is given (SAC adds use_sde to policy_kwargs), and
+    # these are the run's recorded hyperparameters
+    kwargs = {k: copy.deepcopy(v) for k, v in hyperparams.items() if k not in SPECIAL_KEYS}
     for key in ("learning_rate", "clip_range"):
         if key in kwargs:
             kwargs[key] = _schedule(key, kwargs[key])

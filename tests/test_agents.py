@@ -125,6 +125,9 @@ def test_each_algo_trains_saves_loads_and_predicts(tmp_path, algo):
         assert (run / name).exists(), name
     cfg = yaml.safe_load((run / "config.yml").read_text())
     assert cfg["algo"] == algo and cfg["training"]["num_timesteps"] >= 256
+    from agents.models import load_hyperparams  # recorded as given (SAC writes into its dicts)
+
+    assert cfg["hyperparams"].get("policy_kwargs") == load_hyperparams(algo).get("policy_kwargs")
     assert "train" in (run / "command.txt").read_text()
     curve = (run / "evaluations.csv").read_text().splitlines()
     assert any(",analytic," in row for row in curve) and any(",learned," in row for row in curve)
