@@ -272,3 +272,12 @@ def test_a_committed_search_recomputes_and_its_table_bolds_the_pick(algo):
     params = next(r["params"] for r in rows if r["trial"] == best)
     hp = picked["SensorlessPush-v0"]
     assert {k: hp[k] for k in params} == params  # best.yml holds the pick's values
+
+
+def test_a_search_table_says_when_the_search_stopped_before_its_trials():
+    rows = [{"trial": k, "seed": 0, "params": {"gamma": 0.9 + k / 100}, "num_timesteps": 10,
+             "last": 1, "evaluation_errors_m": [1.0 - k / 10], "objective_m": 1.0 - k / 10,
+             "wall_s": 60.0} for k in range(3)]  # fmt: skip
+    assert "`cmd --trials 3`: 3 trials, each" in report_search.search_table(rows, "cmd --trials 3")
+    stopped = report_search.search_table(rows, "cmd --trials 10")
+    assert "3 trials (of the 10 asked for: the search was stopped after them), each" in stopped

@@ -219,6 +219,16 @@ HELD_OUT: dict[str, HeldOut] = {
             "runs/ppo_tuned_all/best_model.zip,runs/ppo_tuned_all"
         ),
     ),
+    # SAC with its searched hyperparameters (agents/logs/sac_search_calibrated_all/best.yml),
+    # trained likewise (agents/logs/sac_tuned_all), beside the tuned DQN's and PPO's picks
+    "learned-tuned-sac": HeldOut(
+        "agents/logs/sac_tuned_all/arena_heldout.json",
+        _compare(
+            "robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,"
+            "runs/ppo_tuned_all/best_model.zip,runs/sac_tuned_all/best_model.zip,"
+            "runs/sac_tuned_all"
+        ),
+    ),
 }
 
 

@@ -92,6 +92,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         *(f"learned-search-{a}" for a in search.SEARCHES),
         "learned-tuned",
         "learned-tuned-ppo",
+        "learned-tuned-sac",
         "learned-hybrid",
         "learned-hybrid-v3",
     ),

@@ -4,6 +4,7 @@ objective, the chosen trial in bold."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -38,6 +39,13 @@ SEARCHES: dict[str, Search] = {
         "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
         "--out runs/ppo_search_calibrated_all",
     ),
+    "sac": Search(
+        "agents/logs/sac_search_calibrated_all/trials.json",
+        "python train.py --algo sac --observation calibrated --randomize all --search --trials "
+        "10 --seeds 100 --workers 2 --timesteps 100000 --eval-freq 25000 --eval-episodes 20 "
+        "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
+        "--out runs/sac_search_calibrated_all",
+    ),
 }
 #: short column names of the searched hyperparameters (others keep their own)
 SHORT = {
@@ -55,6 +63,7 @@ SHORT = {
     "log_std_init": "log std",
     "env_kwargs": "training env",
     "lateral_weight": "lateral weight",
+    "reward_final": "final-error weight",
 }
 
 
@@ -84,6 +93,14 @@ def _drawn(n: int) -> str:
     )
 
 
+def _ran(n: int, command: str) -> str:
+    """``n`` trials, and the ``--trials`` asked for if the search was stopped before them."""
+    asked = re.search(r"--trials (\d+)", command)
+    if asked is None or int(asked[1]) == n:
+        return f"{n} trials"
+    return f"{n} trials (of the {asked[1]} asked for: the search was stopped after them)"
+
+
 def search_table(rows: list[dict[str, Any]], command: str) -> str:
     """The trials of one search (one training seed each), the best in bold."""
     seeds = sorted({r["seed"] for r in rows})
@@ -102,7 +119,7 @@ def search_table(rows: list[dict[str, Any]], command: str) -> str:
     wall = sum(r["wall_s"] for r in rows)
     head = ["trial", *(SHORT.get(k, k) for k in keys), "validation error at each evaluation [m]"]
     intro = wrap(
-        f"`{command}`: {len(rows)} trials, each one run of {steps:,} pushes (training seed "
+        f"`{command}`: {_ran(len(rows), command)}, each one run of {steps:,} pushes (training seed "
         f"{seeds[0]}), evaluated {n_eval} times on the validation seeds 10000-10019 (neither the "
         "tuning seeds 0-19 nor the reporting seeds 1000-1019) in the training world; the "
         f"objective is the mean of the last {last} evaluations. {_drawn(len(rows))} Compute: "

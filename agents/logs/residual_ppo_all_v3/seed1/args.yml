@@ -14,7 +14,7 @@ residual_stroke: 0.25
 randomize: all
 start_xy: 0.0
 start_theta: 0.0
-out: /work/main/runs/residual_ppo_all_v3/seed1
+out: runs/residual_ppo_all_v3/seed1
 resume: null
 hyperparams: agents/hyperparams/ppo_residual.yml
 set: []
