@@ -147,3 +147,16 @@ def test_report_list_names_every_result() -> None:
     ).stdout
     assert len(out.splitlines()) == len(manifest.MANIFEST)
     assert "compare: sensorless-push compare --episodes 20 --json --no-plot" in out
+
+
+def test_an_observation_comparison_bolds_the_lower_mean_of_the_evaluations_both_made() -> None:
+    from experiments.report.observations import Arm, curve_table
+
+    arms = (Arm("calibrated", "a.json", "cmd a"), Arm("belief+spread", "b.json", "cmd b"))
+    a = [{"seed": s, "evaluation_errors_m": [1.0, 0.5, 0.2]} for s in (0, 1)]
+    b = [{"seed": s, "evaluation_errors_m": e} for s, e in ((0, [0.8, 0.7]), (1, [0.6, 0.9]))]
+    text = curve_table(arms, [a, b])
+    assert "| observation | training seed | 25,000 | 50,000 |" in text  # the first 2 of both
+    assert "| `calibrated` | mean | 1.000 | **0.500** |" in text
+    assert "| `belief+spread` | mean | **0.700** | 0.800 |" in text
+    assert "| `belief+spread` | 1 | 0.600 | 0.900 |" in text

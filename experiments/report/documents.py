@@ -16,7 +16,16 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from experiments.report import arena, learned, physics, readme, robust, robustness, search
+from experiments.report import (
+    arena,
+    learned,
+    observations,
+    physics,
+    readme,
+    robust,
+    robustness,
+    search,
+)
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
 
@@ -49,6 +58,7 @@ SECTIONS: dict[str, Section] = {
     "learned-headline": Section(arena.headline, inline=True),
     **{name: Section(arena.held_out_section(name)) for name in arena.HELD_OUT},
     **{f"learned-search-{a}": Section(search.section(a)) for a in search.SEARCHES},
+    "learned-spread": Section(observations.spread_section),
     "robustness-summary": Section(robustness.summary_section),
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
@@ -93,6 +103,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-tuned",
         "learned-tuned-ppo",
         "learned-tuned-sac",
+        "learned-spread",
         "learned-hybrid",
         "learned-hybrid-v3",
     ),
@@ -119,6 +130,7 @@ SOURCES = (
     robustness.TUNING,
     *(h.source for h in arena.HELD_OUT.values()),
     *(s.trials for s in search.SEARCHES.values()),
+    *(a.trials for a in observations.SPREAD),
     robust.CALIBRATION,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
