@@ -130,11 +130,10 @@ def check_args(args: argparse.Namespace) -> None:
     on every training shape as gym.make checks it (a CoM offset a shape's floor cannot carry);
     the planner's information (:func:`agents.runs.check_information`); ``--resume`` without a
     value against the run's config (:func:`agents.runs.auto_resume`)."""
-    runs.check_information(args)
-    from agents.wrappers import ResidualBounds, RewardWeights
+    _check_reward(args)
+    from agents.wrappers import ResidualBounds
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
-    RewardWeights(env=args.reward_env, final=runs.reward_final(args))
     runs.auto_resume(args)
     if args.resume and args.resume != runs.AUTO:
         runs.check_resumed_planner(_run_dir(args.resume), args)
@@ -146,10 +145,19 @@ def check_args(args: argparse.Namespace) -> None:
             gym.make(push_env.ENV_ID, shape=shape, randomize=randomize).close()
 
 
+def _check_reward(args: argparse.Namespace) -> None:
+    """ValueError naming an option the planner's information cannot train with
+    (:func:`agents.runs.check_information`) or a bad training-reward weight."""
+    runs.check_information(args)
+    from agents.wrappers import RewardWeights
+
+    RewardWeights(env=args.reward_env, final=runs.reward_final(args))
+
+
 def _reward_from_hyperparams(args: argparse.Namespace, hp: dict[str, Any]) -> None:
     """A hyperparameter entry's ``reward_final`` (so a search can draw it) as ``--reward-final``
     when that is not given; ValueError if both are given and differ, or where the option would
-    be refused (:func:`agents.runs.check_information`)."""
+    be refused (:func:`_check_reward`)."""
     if "reward_final" not in hp:
         return
     value = float(hp["reward_final"])
@@ -159,10 +167,7 @@ def _reward_from_hyperparams(args: argparse.Namespace, hp: dict[str, Any]) -> No
             f"reward_final {value}"
         )
     args.reward_final = value
-    runs.check_information(args)
-    from agents.wrappers import RewardWeights
-
-    RewardWeights(env=args.reward_env, final=value)
+    _check_reward(args)
 
 
 def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[str, Any]:

@@ -51,13 +51,13 @@ def curve_table(arms: tuple[Arm, ...], docs: list[list[dict[str, Any]]]) -> str:
     n = min(len(r["evaluation_errors_m"]) for runs in docs for r in runs)
     seeds = sorted({r["seed"] for runs in docs for r in runs})
     means = [[mean(r["evaluation_errors_m"][k] for r in runs) for k in range(n)] for runs in docs]
+    lowest = [min(column) for column in zip(*means, strict=True)]
     body = []
     for arm, runs, m in zip(arms, docs, means, strict=True):
         by_seed = {r["seed"]: r["evaluation_errors_m"] for r in runs}
         for s in seeds:
             body.append([f"`{arm.observation}`", s, *(f"{e:.3f}" for e in by_seed[s][:n])])
-        best = [m[k] == min(x[k] for x in means) for k in range(n)]
-        cells = [bold(f"{v:.3f}", on) for v, on in zip(m, best, strict=True)]
+        cells = [bold(f"{v:.3f}", v == low) for v, low in zip(m, lowest, strict=True)]
         body.append([f"`{arm.observation}`", "mean", *cells])
     head = ["observation", "training seed", *(f"{EVERY * (k + 1):,}" for k in range(n))]
     commands = "; ".join(f"`{a.command}`" for a in arms)
