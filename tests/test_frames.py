@@ -115,24 +115,47 @@ def test_compose_matches_to_world_and_wraps():
         compose([0.0, 0.0], [0.0, 0.0, 0.0])
 
 
-def test_floor_one_imports_neither_pymunk_nor_gymnasium_at_run_time():
-    """Import the mechanics floor in a fresh interpreter without running push_env/__init__
-    (which imports gymnasium to register the env): nothing above floor 1 may load."""
+# a real interpreter in which Gymnasium and pymunk cannot be imported: it imports every module of
+# push_env.mechanics (and the config), then prints what it imported and what loaded above floor 1
+_BLOCKED_IMPORT = """
+import importlib, importlib.abc, json, pkgutil, sys
+
+class Block(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in ("gymnasium", "pymunk"):
+            raise ImportError(f"{name} is blocked")
+        return None
+
+sys.meta_path.insert(0, Block())
+import push_env.mechanics as mechanics
+names = [m.name for m in pkgutil.walk_packages(mechanics.__path__, "push_env.mechanics.")]
+for name in names + ["push_env.config", "push_env.constants", "push_env.world_params"]:
+    importlib.import_module(name)
+above = ("pymunk", "gymnasium", "baselines", "calibrate", "agents", "experiments",
+         "sensorless_push", "push_env.env", "push_env.world", "push_env.tasks")
+print(json.dumps({"imported": names, "above": [m for m in above if m in sys.modules]}))
+"""
+
+
+def test_mechanics_import_with_gymnasium_and_pymunk_blocked():
+    """Every module of push_env.mechanics imports in a real interpreter whose import system
+    refuses Gymnasium and pymunk (push_env/__init__ registers the env only when Gymnasium
+    imports), and nothing above floor 1 loads."""
+    import json
     import subprocess
     import sys
     from pathlib import Path
 
-    root = Path(__file__).resolve().parents[1] / "push_env"
-    code = f"""
-import importlib, sys, types
-pkg = types.ModuleType("push_env"); pkg.__path__ = [{str(root)!r}]; sys.modules["push_env"] = pkg
-for name in ("mechanics", "mechanics.frames", "mechanics.geometry", "mechanics.paths",
-             "mechanics.transit", "mechanics.actions", "mechanics.models", "mechanics.quasistatic",
-             "config", "constants"):
-    importlib.import_module("push_env." + name)
-above = ("pymunk", "gymnasium", "baselines", "calibrate", "agents", "experiments",
-         "sensorless_push", "push_env.env", "push_env.world", "push_env.tasks")
-print([m for m in above if m in sys.modules])
-"""
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]", out.stdout + out.stderr
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run(
+        [sys.executable, "-c", _BLOCKED_IMPORT], capture_output=True, text=True, cwd=root
+    )
+    assert out.returncode == 0, out.stderr
+    seen = json.loads(out.stdout)
+    on_disk = {
+        ".".join(("push_env", *f.relative_to(root / "push_env").with_suffix("").parts))
+        for f in (root / "push_env" / "mechanics").rglob("*.py")
+        if f.name != "__init__.py"
+    }
+    assert on_disk <= set(seen["imported"]), on_disk - set(seen["imported"])
+    assert seen["above"] == []
