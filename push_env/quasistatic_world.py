@@ -163,10 +163,9 @@ class QuasiStaticWorld:
             reach = planned + length
         hit = self.sweep_distance(start, d, reach)
         if hit is None:
-            return PushResult(
-                pose0, pose0.copy(), start, start + d * reach, False, overlap, True,
-                reach, 0.0, 0, reach / p.push_speed,
-            )  # fmt: skip
+            return PushResult.missed_push(
+                pose0, start, start + d * reach, reach, reach / p.push_speed, overlap=overlap
+            )
         stroke = max(reach - hit, 0.0) if overlap else length
         res = quasistatic_push(
             self.polygon.vertices,

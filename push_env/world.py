@@ -1,24 +1,9 @@
-"""The pymunk push world: the only module that imports pymunk.
+"""The pymunk push world: with :mod:`push_env.floor`, the only modules that import pymunk.
 
 A top-down world with no gravity in the plane. The object is one rigid body built from the
-convex parts of its polygon; the pusher is a kinematic disc that stands still for
-``PUSHER_STOP_STEPS`` substeps at the end of a stroke before it backs off. The floor's Coulomb
-friction comes in two models (``WorldParams.floor_model``; :func:`floor_params` sets each one's
-cells and substep):
-
-- ``"coulomb"``, the default since issue 11, a faithful Coulomb floor: each friction cell is a
-  point-mass body, pinned to the object at its anchor and held by a floor joint at its own
-  centre (``max_bias = 0``, a pure velocity constraint; ``max_force`` its share of
-  ``mu m g``). The joint's clamped impulse is ``K^-1 (-v)`` with ``K = I / m_cell`` isotropic,
-  so it is along ``-v``: Coulomb's law. The composite keeps the true mass, centre of mass and
-  moment (the slide after the push is real), and the anchors are spread to the footprint's
-  mean distance (:func:`push_env.mechanics.floor_cells.spread_anchors`). At quasi-static speed
-  it is within 1.8 % in rotation, 3.2 % in lateral and 1.03 mm in forward motion of the exact
-  reference on benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.md).
-- ``"joints"``, the floor before issue 11: a grid of ``PivotJoint`` s from the static body to
-  points of the footprint. Their clamped impulse ``K^-1 (-v)``, with
-  ``K = I / m + r_perp r_perp^T / I_body`` anisotropic away from the centre of mass, leans off
-  ``-v``, and the object turns up to twice as far as Coulomb friction lets it.
+convex parts of its polygon, held by the floor's Coulomb friction (:mod:`push_env.floor`: its
+two models, ``WorldParams.floor_model``); the pusher is a kinematic disc that stands still for
+``PUSHER_STOP_STEPS`` substeps at the end of a stroke before it backs off.
 
 The world knows nothing of rewards, observations or beliefs: it executes pushes (and, for
 ``transit="unicycle"``, drives a unicycle robot) and reports what really happened.
@@ -33,8 +18,7 @@ import pymunk
 from pymunk._chipmunk import lib as _cp_lib
 
 from push_env import constants as C
-from push_env.mechanics.floor_cells import pressure_weights as _pressure_weights
-from push_env.mechanics.floor_cells import spread_anchors
+from push_env.floor import build_floor
 from push_env.mechanics.frames import to_local, wrap_angle_mod
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.transit import UnicycleParams, outer_loop_control
@@ -92,17 +76,11 @@ class PushWorld:
             shapes.append(shape)
         space.add(body, *shapes)
 
-        anchors, weights = polygon.friction_cells(p.min_friction_cells)
-        self.cells: list[pymunk.Body] = []  # the Coulomb floor's cell bodies
-        if p.floor_model == "coulomb":
-            anchors = spread_anchors(anchors, weights, polygon.friction_radius)
-            weights = _pressure_weights(anchors, weights, cog)
-            self.cells, self.joints = _coulomb_floor(space, body, anchors, weights, cog, p.mass)
-        else:
-            weights = _pressure_weights(anchors, weights, cog)
-            self.joints = _joint_floor(space, body, anchors)
-        self.cell_anchors = anchors
-        self.cell_weights = weights  # share of the object's weight each cell carries
+        floor = build_floor(space, body, polygon, p, cog)
+        self.cells: list[pymunk.Body] = floor.cells  # the Coulomb floor's cell bodies
+        self.joints = floor.joints
+        self.cell_anchors = floor.anchors
+        self.cell_weights = weights = floor.weights  # share of the weight each cell carries
         self.set_cell_friction(
             np.full(len(weights), p.floor_friction) if cell_friction is None else cell_friction
         )
@@ -231,19 +209,7 @@ class PushWorld:
             alpha = self._sweep(start, start + d * reach)
             if alpha is None:
                 sim_time = planned / p.push_speed
-                return PushResult(
-                    pose0,
-                    pose0.copy(),
-                    start,
-                    start + d * planned,
-                    False,
-                    False,
-                    True,
-                    planned,
-                    0.0,
-                    0,
-                    sim_time,
-                )
+                return PushResult.missed_push(pose0, start, start + d * planned, planned, sim_time)
             contact_travel = alpha * reach
             travel = contact_travel + length
         n = max(1, math.ceil(travel / (p.push_speed * p.dt)))
@@ -371,54 +337,6 @@ class PushWorld:
     def step_idle(self, seconds: float) -> None:
         """Simulate ``seconds`` with nothing touching the object (for tests of drift)."""
         _run_steps(self.space, self.params.dt, math.ceil(seconds / self.params.dt))
-
-
-def _joint_floor(
-    space: pymunk.Space, body: pymunk.Body, anchors: np.ndarray
-) -> list[pymunk.PivotJoint]:
-    """The joints floor: one velocity-only PivotJoint from the static body per anchor."""
-    joints = []
-    for anchor in anchors:
-        a = (float(anchor[0]), float(anchor[1]))
-        joint = pymunk.PivotJoint(space.static_body, body, a, a)
-        joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
-        joint.collide_bodies = False
-        joints.append(joint)
-    space.add(*joints)
-    return joints
-
-
-def _coulomb_floor(
-    space: pymunk.Space,
-    body: pymunk.Body,
-    anchors: np.ndarray,
-    weights: np.ndarray,
-    cog: np.ndarray,
-    mass: float,
-) -> tuple[list[pymunk.Body], list[pymunk.PivotJoint]]:
-    """The Coulomb floor (module docstring): a point-mass body per cell, carrying its share of
-    ``COULOMB_CELL_MASS_SHARE`` of the mass (pressure-weighted, so the cells' centre of mass is
-    the body's), pinned to ``body`` at its anchor and held by a floor joint at its centre.
-    ``body`` keeps the rest of the mass and moment. Returns the cells and their floor joints."""
-    share = C.COULOMB_CELL_MASS_SHARE
-    spread = float(weights @ ((anchors - cog) ** 2).sum(1))  # [m^2] cells' moment per mass
-    moment = body.moment - mass * share * spread
-    if moment <= 0:
-        raise ValueError(f"cell mass share {share} leaves the object's body no moment")
-    body.mass, body.moment = mass * (1.0 - share), moment
-    cells, pins, floor = [], [], []
-    for (ax, ay), w in zip(anchors.tolist(), weights.tolist(), strict=True):
-        cell = pymunk.Body(mass * share * w, math.inf)
-        pin = pymunk.PivotJoint(body, cell, (ax, ay), (0.0, 0.0))
-        pin.error_bias = C.COULOMB_PIN_ERROR_BIAS
-        joint = pymunk.PivotJoint(space.static_body, cell, (0.0, 0.0), (0.0, 0.0))
-        joint.max_bias = 0.0  # velocity constraint only: Coulomb friction, no spring back
-        pin.collide_bodies = joint.collide_bodies = False
-        cells.append(cell)
-        pins.append(pin)
-        floor.append(joint)
-    space.add(*cells, *pins, *floor)
-    return cells, floor
 
 
 def _run_steps(space: pymunk.Space, dt: float, n: int) -> None:

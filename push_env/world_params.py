@@ -60,9 +60,9 @@ def floor_params(params: WorldParams, floor_model: str) -> WorldParams:
     return replace(params, floor_model=floor_model, **FLOOR_SETTINGS[floor_model])
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class PushResult:
-    """What one push really did (world frame, SI units)."""
+    """What one push really did (world frame, SI units), built by keyword."""
 
     pose_before: np.ndarray
     pose_after: np.ndarray
@@ -79,3 +79,30 @@ class PushResult:
     transit_contact: bool = False  # the robot touched the object outside the push (unicycle)
     transit_escape: bool = False  # transit began or ended inside the believed safety margin
     penetration: float = 0.0  # [m] how deep the pusher sat in the object when it stopped
+
+    @classmethod
+    def missed_push(
+        cls,
+        pose: np.ndarray,
+        start: np.ndarray,
+        end: np.ndarray,
+        travel: float,
+        sim_time: float,
+        *,
+        overlap: bool = False,
+    ) -> PushResult:
+        """A push whose pusher swept from ``start`` to ``end`` without touching the object
+        (at rest at ``pose``, which it keeps), in ``sim_time`` and no substeps."""
+        return cls(
+            pose_before=pose,
+            pose_after=pose.copy(),
+            pusher_start=start,
+            pusher_end=end,
+            touched=False,
+            overlap=overlap,
+            missed=True,
+            travel=travel,
+            pushed=0.0,
+            substeps=0,
+            sim_time=sim_time,
+        )

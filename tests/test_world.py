@@ -1,5 +1,6 @@
 """Physics of the pymunk world against quasi-static theory (mechanics.md), on the 0.7 m box."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -7,7 +8,7 @@ import pytest
 
 from push_env.mechanics.geometry import make_shape
 from push_env.world import PushWorld
-from push_env.world_params import WorldParams
+from push_env.world_params import PushResult, WorldParams
 
 BOX = make_shape("box")
 R = WorldParams().pusher_radius
@@ -96,8 +97,20 @@ def test_missed_push_leaves_the_object():
     world.set_pose(np.zeros(3))
     start = np.array([-0.35 - R - GAP, 0.35 + R + 0.05])  # passes above the box
     res = world.push(start, np.array([1.0, 0.0]), 0.18)
-    assert res.missed and not res.touched
+    assert res.missed and not res.touched and not res.overlap
+    assert res.pushed == 0.0 and res.substeps == 0 and res.penetration == 0.0
     np.testing.assert_array_equal(res.pose_after, np.zeros(3))
+    assert res.pose_after is not res.pose_before
+
+
+def test_a_push_result_is_built_by_keyword_and_frozen():
+    res = PushWorld(BOX).push(np.array([-0.5, 0.0]), np.array([1.0, 0.0]), 0.05)
+    kwargs = {f.name: getattr(res, f.name) for f in dataclasses.fields(res)}
+    with pytest.raises(TypeError, match="positional"):
+        PushResult(*list(kwargs.values())[:11])
+    assert PushResult(**kwargs).touched
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.touched = False
 
 
 def test_overlapping_start_is_backed_off_and_keeps_the_end_point():
