@@ -9,6 +9,7 @@ import pytest
 import shapely
 from scipy.optimize import minimize, minimize_scalar
 
+from push_env.mechanics.floor_cells import pressure_weights as _pressure_weights
 from push_env.mechanics.geometry import make_shape
 from push_env.mechanics.quasistatic import (
     FrictionGrid,
@@ -16,7 +17,6 @@ from push_env.mechanics.quasistatic import (
     quasistatic_push,
     solve_contact,
 )
-from push_env.world import _pressure_weights
 from push_env.world_params import WorldParams
 
 P = WorldParams()

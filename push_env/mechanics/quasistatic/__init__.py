@@ -5,8 +5,8 @@ The model (Mason 1986, "Mechanics and planning of manipulator pushing operations
 & Papadopoulos 1991; Lynch & Mason 1996):
 
 - the floor presses on the footprint with a pressure that is uniform, or linear with its centre
-  under a moved centre of mass (the definition of ``push_env.world._pressure_weights``),
-  sampled on a square grid of cells;
+  under a moved centre of mass (the definition of
+  ``push_env.mechanics.floor_cells.pressure_weights``), sampled on a square grid of cells;
 - a cell moving with velocity ``v_i`` feels the Coulomb force ``-mu p_i v_i / |v_i|``;
 - there is no inertia: at every instant the pusher's contact force balances the floor's
   friction wrench. The friction wrench of a twist ``V`` is ``-grad D(V)`` with the dissipation

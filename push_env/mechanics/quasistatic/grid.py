@@ -69,7 +69,7 @@ def pressure_grid(
     centroid (both from ``supersample``^2 samples per cell, so boundary cells count their
     inside fraction). With ``com_offset`` the pressure is linear, ``w_i (1 + g . a_i)`` with
     ``a_i`` from the area centroid and ``g`` putting the centre of pressure at ``com_offset``,
-    the continuous form of ``push_env.world._pressure_weights``.
+    the continuous form of ``push_env.mechanics.floor_cells.pressure_weights``.
     """
     if int(grid) != grid or grid < 1 or int(supersample) != supersample or supersample < 1:
         raise ValueError(
