@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import gymnasium as gym
 import numpy as np
@@ -75,14 +75,20 @@ class ParticleSettings:
             )
 
 
-def _stack(models: list[Any]) -> TabulatedModel | None:
-    """The models as one layered table when they are tables of one grid (else None)."""
-    if len(models) < 2 or not all(isinstance(m, TabulatedModel) for m in models):
-        return None
-    try:
-        return TabulatedModel.stack(models)
-    except ValueError:
-        return None
+class _Candidates(NamedTuple):
+    """Candidate pushes and what the particles do under each (C candidates, P particles)."""
+
+    index: np.ndarray  # (C,) contact index into the planner's ``s``
+    length: np.ndarray  # (C,) [m] stroke past first contact
+    outcome: np.ndarray  # (P, C, 3) particle poses after the push
+    cost: np.ndarray  # (C,) path-following cost (``ParticlePlanner._candidates``)
+    terminates: np.ndarray  # (C,) whether the env's belief may end the episode after it
+
+    @classmethod
+    def concatenate(cls, parts: list[_Candidates]) -> _Candidates:
+        """All ``parts`` as one set, in order (the outcomes along the candidates' axis)."""
+        fields = zip(*parts, strict=True)
+        return cls(*(np.concatenate(f, axis=1 if k == 2 else 0) for k, f in enumerate(fields)))
 
 
 class ParticlePlanner:
@@ -134,7 +140,7 @@ class ParticlePlanner:
         self.model = model
         self.models = models
         self._groups = [np.arange(k, st.n_particles, len(models)) for k in range(len(models))]
-        self._stacked = _stack(models)
+        self._stacked = TabulatedModel.stack_tables(models)
         self._layer = np.arange(st.n_particles) % len(models)  # each particle's world
         self.belief_model = models[0] if belief_model is None else belief_model
         self.step_size = float(step_size)
@@ -261,16 +267,6 @@ class ParticlePlanner:
         out[..., 2] = parts[:, 2, None] + rel[..., 2]
         return out
 
-    def _follow_cost(self, out: np.ndarray, target: np.ndarray, tangent: np.ndarray) -> np.ndarray:
-        ex, ey = out[..., 0] - target[0], out[..., 1] - target[1]
-        along = ex * tangent[0] + ey * tangent[1]
-        across = ey * tangent[0] - ex * tangent[1]
-        d2 = along * along + self.settings.lateral_weight * across * across
-        th = out[..., 2]
-        dth = wrap_angle_mod(th - th[:1])
-        var = dth.var(axis=0)
-        return d2.mean(axis=0) + self.settings.orientation_weight * self.gyration2 * var
-
     def _terminates(self, belief: np.ndarray, idx: np.ndarray, lengths: np.ndarray) -> np.ndarray:
         """Whether the env's belief after each candidate may end the episode: the env's test,
         with ``end_margin`` to spare (in closed loop the observed pose is not the prediction)."""
@@ -282,6 +278,26 @@ class ParticlePlanner:
         near = np.hypot(pred[:, 0] - end[0], pred[:, 1] - end[1]) <= self.tolerance + margin
         progress = np.asarray(self.path.project(pred[:, :2])[0])
         return near | (progress >= self.path.length - margin - 1e-9)
+
+    def _candidates(
+        self,
+        belief: np.ndarray,
+        idx: np.ndarray,
+        lengths: np.ndarray,
+        target: np.ndarray,
+        tangent: np.ndarray,
+    ) -> _Candidates:
+        """Pushes ``idx`` with strokes ``lengths`` from ``belief``: the particles' outcomes, the
+        cost (mean squared error to ``target``, the part across ``tangent`` weighted, plus the
+        price of the orientations' variance) and whether the env may end the episode."""
+        out = self._outcomes(belief, idx, lengths)
+        ex, ey = out[..., 0] - target[0], out[..., 1] - target[1]
+        along = ex * tangent[0] + ey * tangent[1]
+        across = ey * tangent[0] - ex * tangent[1]
+        d2 = along * along + self.settings.lateral_weight * across * across
+        var = wrap_angle_mod(out[..., 2] - out[:1, :, 2]).var(axis=0)
+        cost = d2.mean(axis=0) + self.settings.orientation_weight * self.gyration2 * var
+        return _Candidates(idx, lengths, out, cost, self._terminates(belief, idx, lengths))
 
     def plan(self, belief: np.ndarray) -> tuple[int, float]:
         """Candidate index (into ``self.s``) and stroke of the next push."""
@@ -296,12 +312,11 @@ class ParticlePlanner:
         ahead = min(progress + self.lookahead, self.path.length)
         target = self.path.point_at(ahead)
         tangent = self.path.tangent_at(min(ahead, self.path.length - 1e-6))
-        out = self._outcomes(belief, all_idx, step)
-        cost = self._follow_cost(out, target, tangent)
-        term = self._terminates(belief, all_idx, step)
+        first = self._candidates(belief, all_idx, step, target, tangent)
+        out = first.outcome
         end = self.path.end
         to_end = float(np.hypot(*(mean - end)))
-        cand = [(all_idx, step, out, cost, term)]
+        cand = [first]
         if self.push_length_action and to_end < 2.0 * self.step_size:
             # the final approach: the contacts best for the end, with every stroke
             e2 = ((out[..., 0] - end[0]) ** 2 + (out[..., 1] - end[1]) ** 2).mean(axis=0)
@@ -310,23 +325,9 @@ class ParticlePlanner:
                 ls = self.codec.lengths()
             else:
                 ls = self.step_size * np.arange(1, st.n_end_lengths + 1) / st.n_end_lengths
-            idx = np.repeat(best, len(ls))
-            lens = np.tile(ls, len(best))
-            o2 = self._outcomes(belief, idx, lens)
-            cand.append(
-                (
-                    idx,
-                    lens,
-                    o2,
-                    self._follow_cost(o2, target, tangent),
-                    self._terminates(belief, idx, lens),
-                )
-            )
-        idx = np.concatenate([c[0] for c in cand])
-        lens = np.concatenate([c[1] for c in cand])
-        outs = np.concatenate([c[2] for c in cand], axis=1)
-        costs = np.concatenate([c[3] for c in cand])
-        terms = np.concatenate([c[4] for c in cand])
+            idx, lens = np.repeat(best, len(ls)), np.tile(ls, len(best))
+            cand.append(self._candidates(belief, idx, lens, target, tangent))
+        idx, lens, outs, costs, terms = _Candidates.concatenate(cand)
         choice = int(np.argmin(costs + np.where(terms, np.inf, 0.0))) if (~terms).any() else -1
         if terms.any():  # pushes after which the env stops: end with the best, if close
             ex, ey = outs[..., 0] - end[0], outs[..., 1] - end[1]
@@ -356,15 +357,13 @@ class ParticlePlanner:
     ) -> tuple[np.ndarray, Any]:
         """SB3's ``predict`` for one env (a stateful belief cannot serve a batch)."""
         obs = np.asarray(observation, dtype=float)
-        if obs.ndim == 2:
+        single = obs.ndim != 2
+        if not single:
             if obs.shape[0] != 1:
                 raise ValueError(
                     f"ParticlePlanner serves one env at a time, got a batch of {obs.shape[0]}"
                 )
             obs = obs[0]
-            single = False
-        else:
-            single = True
         belief = decode_pose(obs)
         start = self.particles is None or (
             episode_start is not None and bool(np.asarray(episode_start).reshape(-1)[0])

@@ -107,6 +107,16 @@ class TabulatedModel(_LineModel):
         return replace(first, layers=np.stack([t.table for t in tables]))
 
     @classmethod
+    def stack_tables(cls, models: list[Any]) -> TabulatedModel | None:
+        """:meth:`stack` of ``models`` when they are two or more tables of one grid, else None."""
+        if len(models) < 2 or not all(isinstance(m, TabulatedModel) for m in models):
+            return None
+        try:
+            return cls.stack(models)
+        except ValueError:
+            return None
+
+    @classmethod
     def build(
         cls,
         polygon: Polygon,
