@@ -1,7 +1,9 @@
 """Robust sensorless planners (baselines/particles.py, world_model.py): particles, calibrated
 model, world model."""
 
+import json
 from dataclasses import replace
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -12,7 +14,8 @@ from baselines import registry
 from baselines.particles import ParticlePlanner, ParticleSettings
 from baselines.world_model import WorldCloneModel
 from calibrate.task_models import TaskModels
-from experiments.evaluation import run_episode
+from experiments.evaluation import evaluate_spec, run_episode
+from experiments.seeds import check_not_reporting
 from push_env.mechanics.geometry import make_shape
 from push_env.tasks import Task
 from push_env.world import PushWorld
@@ -43,14 +46,48 @@ def test_the_registry_names_the_planners_with_the_calibrated_belief(box_model):
     assert set(registry.names()) >= {"robust", "calibrated", "particles", "world-model"}
 
 
-def test_robust_reaches_the_end_of_the_s_curve(box_model):
-    """A regression floor: the default task, seed 0, sensorless, within 5 cm."""
-    env = _env(box_model)
-    res = run_episode(env, _robust(env, box_model), seed=0)
-    assert res.terminated
-    assert res.final_error_m < 0.05, res.final_error_m
-    assert res.mean_lateral_error_m < 0.05
-    assert res.decision_s / res.pushes < 0.2  # generous: the target is 50 ms on a quiet core
+# robust's committed 20-episode record on the default task (seeds from its command, the CLI's
+# default first seed 0: the tuning block, not the reporting one)
+RECORD = (
+    Path(__file__).resolve().parents[1] / "docs" / "results" / "evaluate" / "robust_belief.json"
+)
+PINNED_WITHIN = 0.25  # the median may move this much (relative) before the test calls it a change
+
+
+def _record_seeds(command: str) -> range:
+    """The episode seeds of an evaluate command: ``--episodes`` from ``--seed`` (default 0)."""
+    words = command.split()
+    value = {
+        w: int(words[k + 1]) for k, w in enumerate(words[:-1]) if w in ("--episodes", "--seed")
+    }
+    first = value.get("--seed", 0)
+    return range(first, first + value["--episodes"])
+
+
+def test_robust_median_final_error_on_20_episodes_is_the_committed_one():
+    """A regression pin: robust's median final error on the record's 20 episodes lies within 25 %
+    of the committed record's (1.29 cm), every episode ends, and a decision stays cheap."""
+    record = json.loads(RECORD.read_text())
+    seeds = _record_seeds(record["command"])
+    assert len(seeds) == 20 and record["output"]["policy"] == "robust"
+    check_not_reporting(seeds, "robust's regression pin")
+    committed = record["output"]["summary"]
+    doc = evaluate_spec(
+        "robust",
+        registry.make("robust"),
+        record["output"]["task"],
+        episodes=len(seeds),
+        seed=seeds.start,
+        progress=False,
+    )
+    got = doc["summary"]
+    median = got["final_error_median_m"]
+    assert median == pytest.approx(committed["final_error_median_m"], rel=PINNED_WITHIN), median
+    lateral = got["mean_lateral_error_m"]
+    assert lateral == pytest.approx(committed["mean_lateral_error_m"], rel=PINNED_WITHIN), lateral
+    assert got["terminated"] == committed["terminated"] == 1.0
+    assert got["success_rate"] == committed["success_rate"]
+    assert got["decision_ms"] < 200  # generous: the target is 50 ms on a quiet core
 
 
 def test_robust_on_discrete_contacts_and_strokes_ends_with_a_short_stroke(box_model):
