@@ -37,6 +37,7 @@ __all__ = [
     "VALIDATION",
     "block_of",
     "check_not_reporting",
+    "command_seeds",
     "describe",
     "resumed_seeds",
 ]
@@ -82,6 +83,17 @@ def check_not_reporting(seeds: Iterable[int], where: str) -> None:
             f"{where}: seeds {describe(bad)} are reporting seeds ({REPORTING.start}-"
             f"{REPORTING.stop - 1}), kept for the final numbers; use seeds outside that block"
         )
+
+
+def command_seeds(command: str) -> range:
+    """The episode seeds a recorded command ran (``sensorless-push evaluate ... --episodes N
+    [--seed S]``): N seeds from S, the CLI's default first seed 0 when it has no ``--seed``."""
+    words = command.split()
+    given = {w: words[k + 1] for k, w in enumerate(words[:-1]) if w in ("--episodes", "--seed")}
+    if "--episodes" not in given:
+        raise ValueError(f"the command names no --episodes: {command!r}")
+    first = int(given.get("--seed", 0))
+    return range(first, first + int(given["--episodes"]))
 
 
 def resumed_seeds(seed: int, session: int, n_envs: int = 1) -> list[int]:

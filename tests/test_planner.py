@@ -1,5 +1,8 @@
 """The paper's sampling planner: SB3 predict interface, sensorlessness, and regression numbers."""
 
+import json
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -7,6 +10,7 @@ import pytest
 import push_env
 from baselines import RandomPolicy, SamplingPlanner
 from experiments.evaluation import evaluate, run_episode, summarize
+from experiments.seeds import check_not_reporting, command_seeds
 
 ENV_ID = push_env.ENV_ID
 
@@ -22,20 +26,40 @@ def test_predict_follows_sb3_signature_single_and_batched():
     np.testing.assert_array_equal(batch[0], a)
 
 
+def _episode_returns(env: gym.Env, policy, episodes: int) -> list[float]:
+    """Each episode's summed reward, resetting ``env`` without a seed as SB3's evaluate_policy
+    does after the test's seeded reset."""
+    returns = []
+    for _ in range(episodes):
+        obs, _ = env.reset()
+        total, done, first = 0.0, False, True
+        while not done:
+            action, _ = policy.predict(obs, episode_start=np.array([first]))  # one, unbatched
+            obs, reward, terminated, truncated, _ = env.step(action)
+            reward = float(np.float32(reward))  # a VecEnv keeps rewards as float32
+            total, done, first = total + reward, terminated or truncated, False
+        returns.append(total)
+    return returns
+
+
 def test_evaluate_policy_runs_the_planner_unchanged():
+    """SB3's evaluate_policy drives the planner through predict and gets the returns of our own
+    loop over the same episodes (measured: 2.83 and -2.07, random contacts about -40)."""
     evaluation = pytest.importorskip("stable_baselines3.common.evaluation")
     env = gym.make(ENV_ID)
     env.reset(seed=0)  # evaluate_policy resets without a seed: fix the start poses it draws
     planner = SamplingPlanner.from_env(env)
-    mean, _ = evaluation.evaluate_policy(planner, env, n_eval_episodes=2)
+    mean, std = evaluation.evaluate_policy(planner, env, n_eval_episodes=2)
+    own = gym.make(ENV_ID)
+    own.reset(seed=0)
+    returns = _episode_returns(own, SamplingPlanner.from_env(own), 2)
+    assert mean == pytest.approx(np.mean(returns), rel=1e-12, abs=1e-12), (mean, returns)
+    assert std == pytest.approx(np.std(returns), rel=1e-9, abs=1e-12)
     random_env = gym.make(ENV_ID, max_pushes=50)
     random_env.reset(seed=0)
     random_mean, _ = evaluation.evaluate_policy(
         RandomPolicy.from_env(env, seed=0), random_env, n_eval_episodes=2
     )
-    # measured: planner about -0.2 (4 m of progress, ~0.16 m lateral error on 23 pushes),
-    # random contacts about -40 in 50 pushes (little progress, drifting off the path)
-    assert mean > -1.5
     assert mean > random_mean + 5
 
 
@@ -130,29 +154,39 @@ def test_random_policy_is_seeded_and_batched():
     np.testing.assert_array_equal(a, b)
 
 
-# Regression numbers, default task, 20 seeds (0..19), measured with
-# `sensorless-push evaluate --policy {analytic,analytic-ls} [--observation true] --episodes 20`:
-#   analytic    sensorless: final error mean 0.638 m (95% CI 0.40-0.88), 23 pushes every seed
-#   analytic-ls sensorless: mean 0.741 m (CI 0.51-0.97), 24 pushes
-#   analytic    true pose:  mean 0.017 m (max 0.036), analytic-ls true pose: mean 0.041 (max 0.055)
-# Bounds sit at the upper end of each 95% interval (sensorless) or ~1.5x the mean (closed loop).
+# The paper's planner on the default task, against its committed records (the same episodes,
+# read from each record's command: seeds 0-19, the tuning block): the mean final error within
+# PINNED_WITHIN of the record's, and the push count within one. An error bound at the top of the
+# 95 % interval (0.90 m against 0.667) let a third more error pass; within a tenth, a lookahead
+# of 1.5 steps instead of 1 (0.761 m and 0.742 m sensorless, +14 % and +17 %) fails.
+RECORDS = Path(__file__).resolve().parents[1] / "docs" / "results" / "evaluate"
+PINNED_WITHIN = 0.10  # relative: the episodes are deterministic, the same seeds as the record's
+
+
 @pytest.mark.parametrize(
-    "model, observation, bound",
+    "model, record",
     [
-        ("paper", "belief", 0.90),
-        ("limit_surface", "belief", 1.00),
-        ("paper", "true", 0.03),
-        ("limit_surface", "true", 0.06),
+        ("paper", "analytic_belief"),
+        ("limit_surface", "analytic-ls_belief"),
+        ("paper", "analytic_true"),
+        ("limit_surface", "analytic-ls_true"),
     ],
 )
-def test_default_task_regression(model, observation, bound):
+def test_default_task_regression(model, record):
+    doc = json.loads((RECORDS / f"{record}.json").read_text())
+    seeds = command_seeds(doc["command"])
+    check_not_reporting(seeds, f"{record}'s regression pin")
+    task, committed = doc["output"]["task"], doc["output"]["summary"]
+    assert task["belief_model"] == model
     results = evaluate(
         lambda env: SamplingPlanner.from_env(env, model=model),
-        {"belief_model": model, "observation": observation},
-        episodes=20,
+        task,
+        episodes=len(seeds),
+        seed=seeds.start,
         progress=False,
     )
     s = summarize(results)
-    assert s["terminated"] == 1.0
-    assert 21 <= s["pushes"] <= 26  # about path length / step size = 22.2
-    assert s["final_error_m"] <= bound, s
+    assert s["terminated"] == committed["terminated"] == 1.0
+    assert abs(s["pushes"] - committed["pushes"]) <= 1, s["pushes"]
+    error = s["final_error_m"]
+    assert error == pytest.approx(committed["final_error_m"], rel=PINNED_WITHIN), error

@@ -15,7 +15,7 @@ from baselines.particles import ParticlePlanner, ParticleSettings
 from baselines.world_model import WorldCloneModel
 from calibrate.task_models import TaskModels
 from experiments.evaluation import evaluate_spec, run_episode
-from experiments.seeds import check_not_reporting
+from experiments.seeds import check_not_reporting, command_seeds
 from push_env.mechanics.geometry import make_shape
 from push_env.tasks import Task
 from push_env.world import PushWorld
@@ -54,21 +54,11 @@ RECORD = (
 PINNED_WITHIN = 0.25  # the median may move this much (relative) before the test calls it a change
 
 
-def _record_seeds(command: str) -> range:
-    """The episode seeds of an evaluate command: ``--episodes`` from ``--seed`` (default 0)."""
-    words = command.split()
-    value = {
-        w: int(words[k + 1]) for k, w in enumerate(words[:-1]) if w in ("--episodes", "--seed")
-    }
-    first = value.get("--seed", 0)
-    return range(first, first + value["--episodes"])
-
-
 def test_robust_median_final_error_on_20_episodes_is_the_committed_one():
     """A regression pin: robust's median final error on the record's 20 episodes lies within 25 %
     of the committed record's (1.29 cm), every episode ends, and a decision stays cheap."""
     record = json.loads(RECORD.read_text())
-    seeds = _record_seeds(record["command"])
+    seeds = command_seeds(record["command"])
     assert len(seeds) == 20 and record["output"]["policy"] == "robust"
     check_not_reporting(seeds, "robust's regression pin")
     committed = record["output"]["summary"]

@@ -57,6 +57,15 @@ def test_reporting_seeds_are_refused_in_one_line_naming_them_and_the_entry_point
         S.check_not_reporting(np.array([1999]), "tune")
 
 
+def test_command_seeds():
+    assert S.command_seeds(
+        "sensorless-push evaluate --policy robust --episodes 20 --json"
+    ) == range(20)
+    assert S.command_seeds("x --seed 1000 --episodes 5") == range(1000, 1005)
+    with pytest.raises(ValueError, match="no --episodes"):
+        S.command_seeds("sensorless-push evaluate --policy robust")
+
+
 def test_describe_compresses_runs():
     assert S.describe([5, 1, 2, 3, 3, 9]) == "1-3, 5, 9"
     assert S.describe([]) == ""
