@@ -1,7 +1,10 @@
 """baselines.registry: every policy named once, built from the env's task, on the env it needs."""
 
+import dataclasses
+import pickle
 import subprocess
 import sys
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -109,14 +112,36 @@ def test_env_kwargs_carry_the_policy_model_and_needs():
     assert planner.model is kw["belief_model"] is planner.belief_model  # one world, shared
 
 
-def test_building_a_policy_never_changes_the_env():
-    spec = registry.make("calibrated")
+def _state(obj: Any) -> Any:
+    """A value snapshot of ``obj``: dataclasses by their fields (not the properties they cache),
+    arrays by their bytes, anything else by its pickle; equal exactly when nothing changed."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        fields = dataclasses.fields(obj)
+        return type(obj).__qualname__, tuple((f.name, _state(getattr(obj, f.name))) for f in fields)
+    if isinstance(obj, np.ndarray):
+        return obj.dtype.str, obj.shape, obj.tobytes()
+    if isinstance(obj, dict):
+        return tuple((repr(k), _state(v)) for k, v in obj.items())
+    if isinstance(obj, list | tuple):
+        return tuple(_state(v) for v in obj)
+    return pickle.dumps(obj)
+
+
+@pytest.mark.parametrize("name", ["analytic", "calibrated", "robust", "world-model", "random"])
+def test_building_a_policy_never_changes_the_env(name):
+    """Building a policy from the env's task leaves the task, the env's model and its config as
+    they were, by value (comparing the objects with themselves could not fail)."""
+    spec = registry.make(name)
     env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
     base = env.unwrapped
-    before = (base.task, base.model, base.config)
+    objects = (base.task, base.model, base.config)
+    before = _state(objects)
     spec.build(base.task)
-    assert (base.task, base.model, base.config) == before
-    assert base.model is base.task.belief_model
+    after = (base.task, base.model, base.config)
+    assert all(a is b for a, b in zip(after, objects, strict=True))  # the same objects ...
+    assert _state(objects) == before  # ... with the same values
+    if not isinstance(base.task.belief_model, str):  # a model object, not a model's name
+        assert base.model is base.task.belief_model
 
 
 def test_installed_names_need_no_torch_import():
