@@ -86,6 +86,9 @@ def test_a_nominal_share_puts_that_many_worlds_at_the_centre():
     assert PhysicsPrior(nominal_share=0.0).variants() == PhysicsPrior().variants()
 
 
+DOCUMENTED_GAIN = 8  # docs/robustness/README.md: 0.75 mm / 0.12 deg against 6 mm / 1 deg
+
+
 def _world_pushes(task, variant: Variant, n: int) -> tuple[np.ndarray, ...]:
     c, d, length = random_lines(task.polygon, task.pusher_radius, n, seed=3, step_size=0.18)
     return c, d, length, world_pushes(task.polygon, task.world_params, variant, c, d, length)
@@ -98,7 +101,10 @@ def _world_pushes(task, variant: Variant, n: int) -> tuple[np.ndarray, ...]:
 )
 def test_a_variant_predicts_its_own_world(box, variant):
     """Held out: pushes in a pymunk world with the variant's physics (never used to build the
-    model) are predicted several times better by the variant's model than by the nominal one."""
+    model) are predicted eight times better by the variant's model than by the nominal one, as
+    docs/robustness/README.md says (measured on these 30 pushes: 7.5 mm / 1.19 deg against
+    0.62 mm / 0.099 deg for the CoM world, 12x; 7.2 mm / 0.97 deg against 0.76 mm / 0.112 deg
+    with the frictions too, 9.5x and 8.7x), the variant's model within a millimetre."""
     task, models = box
     c, d, length, truth = _world_pushes(task, variant, 30)
     errors = {}
@@ -107,8 +113,9 @@ def test_a_variant_predicts_its_own_world(box, variant):
         e = model.predict(np.zeros(3), c, d, length) - truth
         errors[name] = (np.hypot(e[:, 0], e[:, 1]).mean(), np.abs(e[:, 2]).mean())
     assert errors["nominal"][0] > 3e-3  # the physics matters: millimetres per push
-    assert errors["variant"][0] < errors["nominal"][0] / 3
-    assert errors["variant"][1] < errors["nominal"][1] / 3
+    assert errors["variant"][0] < errors["nominal"][0] / DOCUMENTED_GAIN
+    assert errors["variant"][1] < errors["nominal"][1] / DOCUMENTED_GAIN
+    assert errors["variant"][0] < 1e-3
 
 
 def test_stacked_tables_read_each_layer_exactly(box):
