@@ -10,8 +10,8 @@ The floor's friction comes in two models (``WorldParams.floor_model``;
   ``-v``: Coulomb's law. The composite keeps the true mass, centre of mass and moment (the
   slide after the push is real), and the anchors are spread to the footprint's mean distance
   (:func:`push_env.mechanics.floor_cells.spread_anchors`). At quasi-static speed it is within
-  1.8 % in rotation, 3.2 % in lateral and 1.03 mm in forward motion of the exact reference on
-  benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.md).
+  1.75 % in rotation, 3.24 % in lateral and 1.05 mm in forward motion of the exact reference on
+  benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.json).
 - ``"joints"``, the earlier floor: a grid of ``PivotJoint`` s from the static body to points
   of the footprint. Their clamped impulse ``K^-1 (-v)``, with
   ``K = I / m + r_perp r_perp^T / I_body`` anisotropic away from the centre of mass, leans off

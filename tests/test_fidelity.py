@@ -6,10 +6,10 @@ quasi-static speed. The reference is computed here, on a coarser grid than the b
 60 cells across and 5 mm substeps move the triangle's 0.4 m push (46 deg) by 0.01 deg and
 0.03 mm from 200 cells and 2 mm substeps (measured for issue 11), far below the bounds.
 
-The bounds of the Coulomb floor are what it reaches, not issue 11's targets (3 %, 3 %, 1 mm):
-rotation is within them, lateral motion misses by 0.2 points on one sliding push of the
-triangle's corner, and forward motion by 0.03 mm on 0.4 m strokes that turn the triangle
-~45 deg (docs/physics/fidelity.md has the whole table).
+The bounds of the Coulomb floor are what it reaches (plus a small margin), not the targets it
+was built for (3 %, 3 %, 1 mm): rotation is within them, lateral motion misses by 0.2 points on
+one sliding push of the triangle's corner, and forward motion by 0.05 mm on 0.4 m strokes that
+turn the triangle ~45 deg (docs/physics/fidelity.md has the whole table).
 """
 
 from __future__ import annotations
@@ -34,10 +34,15 @@ CASES = [  # (shape, offsets [m]): across each face, up to near its corner
 CONTACT_FRICTIONS = (0.2, 0.35, 0.8)  # [-] issue 11's range
 STROKES = (0.1, 0.25, 0.4)  # [m] past first contact
 ROT_FLOOR, LAT_FLOOR = 1.0, 5e-3  # [deg], [m] relative errors only above these (fidelity.py)
-# What the Coulomb floor reaches on benchmarks/fidelity.py's 252 pushes (docs/physics/fidelity.md):
-# 1.8 % rotation, 3.2 % lateral, 1.03 mm forward (worst), against issue 11's 3 %, 3 %, 1 mm; the
-# bounds leave a little room for platform rounding
-COULOMB_BOUNDS = {"rotation": 0.03, "lateral": 0.035, "forward": 1.5e-3}
+# The Coulomb floor's worst errors, as measured, each bound 5 % above its measurement (room for
+# rounding across platforms, far less than a change of the floor moves them): on this module's 72
+# pushes 1.735 % rotation, 3.224 % lateral, 0.961 mm forward; on benchmarks/fidelity.py's 252
+# (docs/physics/fidelity.json) 1.748 %, 3.238 %, 1.045 mm. The targets were 3 %, 3 %, 1 mm.
+MARGIN = 1.05
+MEASURED = {"rotation": 0.01735, "lateral": 0.03224, "forward": 0.961e-3}  # these 72 pushes
+BENCHMARK = {"rotation": 0.01748, "lateral": 0.03238, "forward": 1.045e-3}  # fidelity.json
+COULOMB_BOUNDS = {k: MARGIN * v for k, v in MEASURED.items()}
+BENCHMARK_BOUNDS = {k: MARGIN * v for k, v in BENCHMARK.items()}
 JOINTS_OFF = 0.1  # [-] the joints floor's worst rotation error is far above this (121 %)
 
 
@@ -123,9 +128,9 @@ def test_the_committed_fidelity_page_is_rendered_from_its_json():
     payload = json.loads((root / "docs/physics/fidelity.json").read_text())
     assert (root / "docs/physics/fidelity.md").read_text() == fidelity.render(payload)
     summary = payload["summary"]["pymunk@0.02"]  # the shipped world, as the bounds above
-    assert summary["rotation_rel_max"] <= COULOMB_BOUNDS["rotation"]
-    assert summary["lateral_rel_max"] <= COULOMB_BOUNDS["lateral"]
-    assert summary["forward_abs_max"] <= COULOMB_BOUNDS["forward"]
+    assert summary["rotation_rel_max"] <= BENCHMARK_BOUNDS["rotation"]
+    assert summary["lateral_rel_max"] <= BENCHMARK_BOUNDS["lateral"]
+    assert summary["forward_abs_max"] <= BENCHMARK_BOUNDS["forward"]
 
 
 def _benchmark(name: str):
