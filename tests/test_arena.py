@@ -26,7 +26,15 @@ def test_iqm_is_the_interquartile_mean_computed_by_hand() -> None:
     errors = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 100.0]
     out = A.iqm(errors, reps=200)
     assert out["point"] == pytest.approx((2 + 3 + 4 + 5) / 4)  # the middle half; mean is 15.1
-    assert out["lo"] <= out["point"] <= out["hi"]
+    # the interval against an independent percentile bootstrap of the 25 % trimmed mean (10^5
+    # resamples): within a tenth of its width (rliable's 2000 differ by ~2 %)
+    from scipy.stats import trim_mean
+
+    resampled = ERRORS[np.random.default_rng(0).integers(0, len(ERRORS), (100_000, len(ERRORS)))]
+    ref = np.percentile(trim_mean(resampled, 0.25, axis=1), [2.5, 97.5])
+    got = A.iqm(ERRORS)
+    assert got["point"] == pytest.approx(trim_mean(ERRORS, 0.25))
+    assert np.abs([got["lo"], got["hi"]] - ref).max() <= 0.1 * (ref[1] - ref[0]), (got, ref)
 
 
 def test_bootstraps_are_deterministic_and_leave_the_global_generator_alone() -> None:
@@ -44,11 +52,16 @@ def test_the_profile_is_the_share_within_tau_and_monotone() -> None:
     errors = [0.004, 0.01, 0.1, 2.0]
     out = A.profile(errors, (0.005, 0.05, 1.0, 3.0), reps=200)
     assert out["share"] == [0.25, 0.5, 0.75, 1.0]
+    from scipy.stats import binom
+
     full = A.profile(ERRORS)
     share, lo, hi = (np.asarray(full[k]) for k in ("share", "lo", "hi"))
     assert len(share) == len(A.TAUS) and A.TAUS[0] == 0.005 and A.TAUS[-1] == 1.0
     assert np.all(np.diff(share) >= 0) and np.all(np.diff(lo) >= 0) and np.all(np.diff(hi) >= 0)
-    assert np.all(lo <= share) and np.all(share <= hi)
+    # a bootstrap share of n runs is Binomial(n, share) / n: its percentiles, to one run
+    n = len(ERRORS)
+    assert np.abs(lo - binom.ppf(0.025, n, share) / n).max() <= 1 / n
+    assert np.abs(hi - binom.ppf(0.975, n, share) / n).max() <= 1 / n
 
 
 def test_probability_of_improvement_means_a_smaller_error() -> None:

@@ -38,12 +38,17 @@ def test_robust_and_learned_rows_have_iqm_profiles_and_improvement(capsys) -> No
     for row in doc["rows"]:
         errors = row["per_episode"]["final_error_m"]
         q = row["iqm"]["final_error_m"]
-        assert len(errors) == 2 and min(errors) <= q["lo"] <= q["point"] <= q["hi"] <= max(errors)
+        # IQM of two runs trims nothing: their mean; the bootstrap's resamples are {a, a}, {a, b},
+        # {b, b}, so its 2.5 and 97.5 percentiles over 50 resamples are the two errors
+        assert len(errors) == 2 and q["point"] == pytest.approx(sum(errors) / 2)
+        assert (q["lo"], q["hi"]) == pytest.approx((min(errors), max(errors)))
         assert len(row["profile"]["share"]) == len(doc["statistics"]["taus_m"])
         assert (row["randomize"], row["physics"]) == ("nominal", "pymunk")
     (imp,) = doc["improvement"]
     assert (imp["agent"], imp["best_planner"], imp["training_seeds"]) == ("learned", "robust", 1)
-    assert 0.0 <= imp["probability"]["point"] <= 1.0
+    xs, ys = learned["per_episode"]["final_error_m"], robust["per_episode"]["final_error_m"]
+    by_hand = sum((x < y) + 0.5 * (x == y) for x in xs for y in ys) / (len(xs) * len(ys))
+    assert imp["probability"]["point"] == pytest.approx(by_hand)  # P(learned ends closer)
     assert doc["statistics"]["reps"] == 50
 
 

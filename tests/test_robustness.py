@@ -62,10 +62,20 @@ def test_the_document_keeps_every_episode_and_its_statistics(capsys):
         assert s["final_error_median_m"] == pytest.approx(np.median(final))
         assert s["final_error_p90_m"] == pytest.approx(np.percentile(final, 90))
         assert s["final_error_mean_m"] == pytest.approx(final.mean())
-        lo, hi = s["final_error_ci95_m"]
-        assert lo <= s["final_error_mean_m"] <= hi
-        assert s["success_rate"] == np.mean(final <= SUCCESS_M)
-        assert s["success_ci95"][0] <= s["success_rate"] <= s["success_ci95"][1]
+        # the intervals, computed here by their formulas: Student t of the mean (a zero-width
+        # interval when the errors are equal) and Wilson's score interval of the success rate
+        from scipy.stats import norm, t
+
+        n = len(final)
+        half = t.ppf(0.975, n - 1) * final.std(ddof=1) / np.sqrt(n)
+        ci = (final.mean() - half, final.mean() + half) if half > 0 else (final.mean(),) * 2
+        assert s["final_error_ci95_m"] == pytest.approx(ci, rel=1e-9, abs=1e-12)
+        rate, z = np.mean(final <= SUCCESS_M), norm.ppf(0.975)
+        centre = rate + z * z / (2 * n)
+        spread = z * np.sqrt(rate * (1 - rate) / n + z * z / (4 * n * n))
+        wilson = ((centre - spread) / (1 + z * z / n), (centre + spread) / (1 + z * z / n))
+        assert s["success_rate"] == rate
+        assert s["success_ci95"] == pytest.approx(wilson, rel=1e-9, abs=1e-12)
     assert set(doc["run"]) >= {"backend", "workers", "wall_s", "episode_wall_s"}
     assert doc["command"].startswith("sensorless-push robustness --policies analytic,random")
     assert doc["training"] == {}  # planners: no training seeds
