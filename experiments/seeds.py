@@ -10,7 +10,8 @@ block         seeds               use
 tuning        0 - 999             developing and tuning policies (the CLI's default
                                   ``--seed 0``; the tuning studies use 0-19, 0-49)
 reporting     1000 - 1999         the final numbers, read once after tuning ends
-                                  (1000-1019 in the reports); never tuned on
+                                  (1000-1019 in the reports); refused by tuning,
+                                  search and training (:func:`check_not_reporting`)
 validation    10000 - 10999       the training callback's evaluations and model
                                   selection (10000-10019)
 resumed       2**20 - 2**31 - 1   the env seeds of a resumed training session
