@@ -1,7 +1,7 @@
 """The particle planner chooses the same pushes, bit for bit: one short episode of ``robust``
 (continuous contacts and strokes) and one on discrete contacts and strokes, each pinned in
 tests/data/particles_actions.json. Regenerate it only for a deliberate change of the planner:
-``python tests/test_particles.py``."""
+``PYTHONPATH=. python tests/test_particles.py`` (from the repository root)."""
 
 from __future__ import annotations
 
