@@ -36,6 +36,19 @@ class WorldCloneModel:
         self.world = PushWorld(polygon, params)
         self.pushes = 0
 
+    def __eq__(self, other: object) -> bool:
+        """Equal when built from the same polygon and world parameters (the world is derived)."""
+        if not isinstance(other, WorldCloneModel):
+            return NotImplemented
+        return (
+            self.params == other.params
+            and np.array_equal(self.polygon.vertices, other.polygon.vertices)
+            and np.array_equal(self.polygon.offset, other.polygon.offset)
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.params, self.polygon.vertices.tobytes()))
+
     def displacement(self, cx: Any, cy: Any, dx: Any, dy: Any, length: Any) -> np.ndarray:
         """Pose after each push in the object's frame before it, (N, 3)."""
         cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
