@@ -77,27 +77,55 @@ def _check(reps: int) -> None:
         raise ValueError(f"reps must be at least 1, got {reps}")
 
 
+def _draws(sizes: Sequence[int], reps: int, seed: int) -> list[np.ndarray]:
+    """The bootstrap indices rliable draws for samples of ``sizes`` (one ``(reps, n)`` array
+    each): every replication draws ``np.random.choice(n, (n, 1))`` for each sample in turn from
+    the global generator seeded with ``seed``, exactly as ``rliable.library``'s stratified
+    bootstraps do, so the intervals below are rliable's bit for bit."""
+    with seeded(seed):
+        if len(set(sizes)) == 1:  # the same draws, all in one call
+            n = sizes[0]
+            both = np.random.choice(n, (reps, len(sizes), n), replace=True)  # noqa: NPY002
+            return [both[:, i] for i in range(len(sizes))]
+        out = [np.empty((reps, n), dtype=np.int64) for n in sizes]
+        for r in range(reps):
+            for a, n in zip(out, sizes, strict=True):
+                a[r] = np.random.choice(n, (n, 1), replace=True)[:, 0]  # noqa: NPY002
+    return out
+
+
+def _interval(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The :data:`CONFIDENCE` percentile interval of the replications ``values`` (reps, k), as
+    ``arch``'s ``conf_int(method="percentile")`` takes it (column by column)."""
+    alpha = 100 * (1.0 - CONFIDENCE) / 2
+    bounds = [np.percentile(values[:, i], [alpha, 100 - alpha]) for i in range(values.shape[1])]
+    lo, hi = np.array(bounds).T
+    return lo, hi
+
+
+def _trimmed_mean(samples: np.ndarray) -> np.ndarray:
+    """rliable's IQM (``scipy.stats.trim_mean``, 25 %) of each row of ``samples``."""
+    from scipy.stats import trim_mean
+
+    return trim_mean(samples, 0.25, axis=1)
+
+
 def iqm(
     errors: Sequence[float] | np.ndarray, *, reps: int = REPS, seed: int = SEED
 ) -> dict[str, float]:
-    """IQM of ``errors`` and its stratified-bootstrap interval: ``point``, ``lo``, ``hi``."""
-    from rliable import library, metrics
-
+    """IQM of ``errors`` and its stratified-bootstrap interval: ``point``, ``lo``, ``hi``
+    (``rliable.library.get_interval_estimates`` with ``rliable.metrics.aggregate_iqm``,
+    computed on all replications at once)."""
     _check(reps)
-    x = score_matrix(errors)
-    with seeded(seed):
-        point, ci = library.get_interval_estimates(
-            {"x": x},
-            lambda s: np.array([metrics.aggregate_iqm(s)]),
-            method=METHOD,
-            reps=reps,
-            confidence_interval_size=CONFIDENCE,
-        )
-    return {"point": float(point["x"][0]), "lo": float(ci["x"][0, 0]), "hi": float(ci["x"][1, 0])}
+    x = score_matrix(errors)[:, 0]
+    (idx,) = _draws([len(x)], reps, seed)
+    lo, hi = _interval(_trimmed_mean(x[idx])[:, None])
+    return {"point": float(_trimmed_mean(x[None])[0]), "lo": float(lo[0]), "hi": float(hi[0])}
 
 
 def _share_within(scores: np.ndarray, taus: Sequence[float]) -> np.ndarray:
-    return np.array([np.mean(scores <= t) for t in taus])
+    """The share of each row of ``scores`` (reps, n) that is <= each tau: (reps, len(taus))."""
+    return (scores[:, :, None] <= np.asarray(taus, dtype=float)).mean(axis=1)
 
 
 def profile(
@@ -108,25 +136,26 @@ def profile(
     seed: int = SEED,
 ) -> dict[str, list[float]]:
     """The share of runs with final error <= tau for every tau, and its bootstrap interval:
-    ``share``, ``lo``, ``hi`` (one value per tau)."""
-    from rliable import library
-
+    ``share``, ``lo``, ``hi`` (one value per tau; ``rliable.library.create_performance_profile``
+    with this profile function, computed on all replications at once)."""
     _check(reps)
-    x = score_matrix(errors)
-    with seeded(seed):
-        share, ci = library.create_performance_profile(
-            {"x": x},
-            np.asarray(taus, dtype=float),
-            custom_profile_func=_share_within,
-            method=METHOD,
-            reps=reps,
-            confidence_interval_size=CONFIDENCE,
-        )
+    x = score_matrix(errors)[:, 0]
+    (idx,) = _draws([len(x)], reps, seed)
+    lo, hi = _interval(_share_within(x[idx], taus))
+    share = _share_within(x[None], taus)[0]
     return {
-        "share": [float(v) for v in share["x"]],
-        "lo": [float(v) for v in ci["x"][0]],
-        "hi": [float(v) for v in ci["x"][1]],
+        "share": [float(v) for v in share],
+        "lo": [float(v) for v in lo],
+        "hi": [float(v) for v in hi],
     }
+
+
+def _p_closer(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """P(X > Y) of each row pair of scores x (reps, nx), y (reps, ny), ties 1/2: the
+    Mann-Whitney U over nx * ny that ``rliable.metrics.probability_of_improvement`` takes."""
+    above = (x[:, :, None] > y[:, None, :]).sum(axis=(1, 2))
+    ties = (x[:, :, None] == y[:, None, :]).sum(axis=(1, 2))
+    return (above + 0.5 * ties) / (x.shape[1] * y.shape[1])
 
 
 def improvement(
@@ -137,24 +166,14 @@ def improvement(
     seed: int = SEED,
 ) -> dict[str, float]:
     """Probability that X ends closer than Y (:data:`IMPROVEMENT`) and its interval (X and Y
-    resampled independently, stratified): ``point``, ``lo``, ``hi``."""
-    from rliable import library, metrics
-
+    resampled independently, stratified): ``point``, ``lo``, ``hi`` (rliable's, computed on
+    all replications at once)."""
     _check(reps)
-    x, y = -score_matrix(errors_x), -score_matrix(errors_y)
-    with seeded(seed):
-        point, ci = library.get_interval_estimates(
-            {"xy": [x, y]},
-            lambda a, b: np.array([metrics.probability_of_improvement(a, b)]),
-            method=METHOD,
-            reps=reps,
-            confidence_interval_size=CONFIDENCE,
-        )
-    return {
-        "point": float(point["xy"][0]),
-        "lo": float(ci["xy"][0, 0]),
-        "hi": float(ci["xy"][1, 0]),
-    }
+    x, y = -score_matrix(errors_x)[:, 0], -score_matrix(errors_y)[:, 0]
+    ix, iy = _draws([len(x), len(y)], reps, seed)
+    lo, hi = _interval(_p_closer(x[ix], y[iy])[:, None])
+    point = 0.5 if np.array_equal(x, y) else float(_p_closer(x[None], y[None])[0])
+    return {"point": point, "lo": float(lo[0]), "hi": float(hi[0])}
 
 
 def settings(reps: int = REPS, seed: int = SEED) -> dict[str, Any]:

@@ -40,6 +40,42 @@ def test_bootstraps_are_deterministic_and_leave_the_global_generator_alone() -> 
     assert A.iqm(ERRORS, seed=1) != first[0]  # the seed is what fixes the interval
 
 
+def _rliable(score_dict: dict, func, reps: int, seed: int) -> tuple:
+    """rliable's own stratified bootstrap (``get_interval_estimates``), seeded as A's are."""
+    from rliable import library
+
+    with A.seeded(seed):
+        return library.get_interval_estimates(
+            score_dict, func, method=A.METHOD, reps=reps, confidence_interval_size=A.CONFIDENCE
+        )
+
+
+@pytest.mark.parametrize(("n", "m"), [(20, 20), (7, 13), (60, 20), (1, 3)])
+def test_the_vectorized_statistics_are_rliables_bit_for_bit(n: int, m: int) -> None:
+    """IQM, profile and probability of improvement computed on every replication at once equal
+    rliable's loop over replications exactly, so ``compare``'s intervals are unchanged."""
+    from rliable import metrics
+
+    rng = np.random.default_rng(n * m)
+    x, y = rng.lognormal(-2.0, 1.0, n).round(3), rng.lognormal(-2.0, 1.0, m).round(3)
+    reps, seed = 300, 5
+    point, ci = _rliable({"x": x[:, None]}, lambda s: np.array([metrics.aggregate_iqm(s)]),
+                         reps, seed)  # fmt: skip
+    assert A.iqm(x, reps=reps, seed=seed) == {
+        "point": float(point["x"][0]), "lo": float(ci["x"][0, 0]), "hi": float(ci["x"][1, 0])
+    }  # fmt: skip
+    share = lambda s: np.array([np.mean(s <= t) for t in A.TAUS])  # noqa: E731
+    point, ci = _rliable({"x": x[:, None]}, share, reps, seed)
+    assert A.profile(x, reps=reps, seed=seed) == {
+        "share": point["x"].tolist(), "lo": ci["x"][0].tolist(), "hi": ci["x"][1].tolist()
+    }  # fmt: skip
+    closer = lambda a, b: np.array([metrics.probability_of_improvement(a, b)])  # noqa: E731
+    point, ci = _rliable({"xy": [-x[:, None], -y[:, None]]}, closer, reps, seed)
+    assert A.improvement(x, y, reps=reps, seed=seed) == {
+        "point": float(point["xy"][0]), "lo": float(ci["xy"][0, 0]), "hi": float(ci["xy"][1, 0])
+    }  # fmt: skip
+
+
 def test_the_profile_is_the_share_within_tau_and_monotone() -> None:
     errors = [0.004, 0.01, 0.1, 2.0]
     out = A.profile(errors, (0.005, 0.05, 1.0, 3.0), reps=200)
