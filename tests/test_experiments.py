@@ -6,16 +6,31 @@ import math
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from experiments import compare, evaluation
 from experiments.stats import mean_ci, proportion_ci
 
 
-def test_mean_interval_is_student_t():
-    mean, lo, hi = mean_ci([1.0, 2.0, 3.0, 6.0])
-    half = 3.182446305284263 * np.std([1.0, 2.0, 3.0, 6.0], ddof=1) / 2.0  # t(0.975, 3)
-    assert mean == 3.0
-    assert lo == pytest.approx(3.0 - half, rel=1e-12) and hi == pytest.approx(3.0 + half, rel=1e-12)
+def test_mean_interval_is_scipys_seeded_bootstrap():
+    values = [1.0, 2.0, 3.0, 6.0]
+    ci = stats.bootstrap(
+        (np.array(values),), np.mean, method="BCa", rng=np.random.default_rng(0)
+    ).confidence_interval
+    assert mean_ci(values) == (3.0, ci.low, ci.high)
+    assert mean_ci(values) == mean_ci(values)  # seeded: the same interval every time
+
+
+# Final errors [m] as a sensorless planner leaves them: most episodes end near the goal, one
+# far off; a Student-t interval of their mean reaches below 0 m (lo = -0.21 m).
+SKEWED = [0.01] * 19 + [4.0]
+
+
+@pytest.mark.parametrize("values", [SKEWED, [0.0, 0.0, 0.0, 2.5], [0.02, 3.9]])
+def test_the_interval_of_a_distance_never_goes_below_zero(values):
+    mean, lo, hi = mean_ci(values)
+    assert min(values) <= lo <= mean <= hi <= max(values)
+    assert lo >= 0.0
 
 
 def test_mean_interval_of_constant_or_single_values_is_the_mean():

@@ -118,9 +118,9 @@ def test_the_nominal_point_of_each_sweep_is_the_default_task(a):
 def test_stat_and_cell_format():
     st = report.stat([1.0, 2.0, 3.0])
     assert st["mean"] == 2.0 and st["n"] == 3
-    half = 4.302652729749462 * 1.0 / math.sqrt(3)  # Student t, 2 degrees of freedom, 97.5 %
-    np.testing.assert_allclose(st["ci95"], [2 - half, 2 + half], rtol=1e-12)
-    assert report.fmt(st, 2) == f"2.00 [{2 - half:.2f}, {2 + half:.2f}]"
+    lo, hi = st["ci95"]
+    assert 1.0 <= lo < 2.0 < hi <= 3.0  # a bootstrap of the mean: within the values
+    assert report.fmt(st, 2) == f"2.00 [{lo:.2f}, {hi:.2f}]"
     assert report.stat([0.5])["ci95"] == [0.5, 0.5]
     table = report.markdown_table(["a", "b"], [[1, 2], [3, 4]])
     assert table.splitlines() == ["| a | b |", "|---|---|", "| 1 | 2 |", "| 3 | 4 |"]
