@@ -132,6 +132,7 @@ class PlannerEvalCallback(BaseCallback):
         self.best = np.inf
         self._envs: list[gym.Env] = []
         self._next = 0
+        self._evaluations = 0  # of the model in training, during this session
         self._t0 = time.perf_counter()
         self._reference: dict[str, dict[str, float]] = {}
 
@@ -143,6 +144,7 @@ class PlannerEvalCallback(BaseCallback):
         self._envs = [t.make_env() for t in self.tasks]
         self._t0 = time.perf_counter()
         self._next = (self.model.num_timesteps // self.eval_freq + 1) * self.eval_freq
+        self._evaluations = 0
         meta = self.out / BEST_META
         if meta.exists() and (self.out / "best_model.zip").exists():  # resumed: the best so far
             self.best = float(yaml.safe_load(meta.read_text())["final_error_m"])
@@ -157,6 +159,7 @@ class PlannerEvalCallback(BaseCallback):
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:
             self._next += self.eval_freq
+            self._evaluations += 1
             self.evaluate()
         return True
 
@@ -213,6 +216,9 @@ class PlannerEvalCallback(BaseCallback):
             )
 
     def _on_training_end(self) -> None:
+        if self._evaluations == 0:  # a run shorter than eval_freq: evaluated once, at its end
+            self._evaluations += 1
+            self.evaluate()
         for env in self._envs:
             env.close()
 

@@ -45,7 +45,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--algo", choices=ALGOS, default="ppo")
     p.add_argument(
-        "--timesteps", type=int, default=None, help="total pushes (default: n_timesteps)"
+        "--timesteps",
+        type=int,
+        default=None,
+        help="total pushes, rounded up to whole rollouts (default: n_timesteps)",
     )
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: yml)")
     p.add_argument("--seed", type=int, default=0)
@@ -77,7 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
         const=runs.AUTO,
         default=None,
         help="run folder or checkpoint zip to continue; without a value: --out, if it has a "
-        "checkpoint (else a fresh start), so --seeds 0,1,2 --resume continues every seed",
+        "checkpoint (else a fresh start), so --seeds 0,1,2 --resume continues every seed. "
+        "Loading a model file or replay buffer runs code (pickle): load only files you trust",
     )
     p.add_argument("--hyperparams", default=None, help="rl-zoo style YAML (default: ours)")
     p.add_argument(
@@ -299,6 +303,17 @@ def eval_tasks(config: dict[str, Any]) -> list[Any]:
     ]
 
 
+def rollout_steps(algo: str, hyperparams: dict[str, Any], n_envs: int) -> int:
+    """The env steps SB3 collects between two training phases: PPO's ``n_steps`` (SB3's default
+    2048) per env; an off-policy algorithm's ``train_freq`` in steps (else one) per env."""
+    if algo == "ppo":
+        return int(hyperparams.get("n_steps", 2048)) * n_envs
+    freq = hyperparams.get("train_freq", 1)
+    if isinstance(freq, list | tuple):  # [n, "step"] or [n, "episode"]
+        freq = freq[0] if str(freq[1]).startswith("step") else 1
+    return int(freq) * n_envs
+
+
 def _latest_checkpoint(run: Path) -> Path:
     candidates = list((run / "checkpoints").glob("model_*_steps.zip"))
     if (run / "model.zip").exists():
@@ -438,7 +453,12 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
             )
         )
     start_steps = model.num_timesteps
-    remaining = max(int(config["timesteps"]) - start_steps, 0)
+    asked = int(config["timesteps"])
+    rollout = rollout_steps(algo, hp, int(config["n_envs"]))
+    total = -(-asked // rollout) * rollout  # SB3 collects whole rollouts: N rounded up to one
+    if total != asked:
+        print(f"--timesteps {asked}: training {total}, whole rollouts of {rollout} steps")
+    remaining = max(total - start_steps, 0)
     t0 = time.perf_counter()
     interrupted = False
     try:
