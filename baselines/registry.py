@@ -83,7 +83,8 @@ class PolicySpec:
     ``build(task)`` makes the policy from the env's :class:`Task`; ``env`` are the
     ``gym.make`` keywords the policy needs; ``belief`` the env's belief model (a model name,
     or a function of the nominal task returning the model object; None: the task's own);
-    ``extra`` the pip extra it needs (None: the core install).
+    ``extra`` the pip extra it needs (None: the core install); ``shapes`` the shapes a
+    learned policy was trained on (None: any shape).
     """
 
     name: str
@@ -92,6 +93,24 @@ class PolicySpec:
     env: Mapping[str, Any] = field(default_factory=dict)
     belief: str | Callable[[Task], Any] | None = None
     extra: str | None = None
+    shapes: tuple[str, ...] | None = None
+
+    def check(self, task: Mapping[str, Any]) -> None:
+        """ValueError naming both when a keyword the user gave in ``task`` conflicts with what
+        the policy needs (an observation it was not trained with, a shape it was not trained
+        on), which :meth:`env_kwargs` would otherwise override."""
+        for key, need in self.env.items():
+            if key in task and task[key] != need:
+                raise ValueError(
+                    f"policy {self.name!r} needs {key} {need!r}, but {key} {task[key]!r} was "
+                    "asked (refused, not overridden)"
+                )
+        shape = task.get("shape")
+        if self.shapes is not None and shape is not None and shape not in self.shapes:
+            raise ValueError(
+                f"policy {self.name!r} was trained on shapes {list(self.shapes)}, but shape "
+                f"{shape!r} was asked"
+            )
 
     def env_kwargs(self, **task: Any) -> dict[str, Any]:
         """``gym.make`` keywords for this policy on the task given by ``task`` (its keywords,

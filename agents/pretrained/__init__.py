@@ -131,6 +131,7 @@ def spec_of(name: str) -> registry.PolicySpec:
         env=env,
         belief=belief,
         extra="rl",
+        shapes=trained_for(name)[0],
     )
 
 
@@ -162,7 +163,21 @@ def resolve_seed(name: str) -> registry.PolicySpec | None:
         env=env,
         belief=belief,
         extra="rl",
+        shapes=trained_for(agent)[0],
     )
+
+
+def check_model_file(name: str) -> None:
+    """ValueError, before any episode runs, when policy ``name`` is a model path (a ``.zip`` or a
+    run folder) with no model file there; a registered name passes."""
+    if name in registry.names() or resolve_seed(name) is not None:
+        return
+    p = Path(name)
+    if p.is_dir():
+        if not (p / "model.zip").exists():
+            raise ValueError(f"no model.zip in the folder {name!r}")
+    elif name.endswith(".zip") and not p.exists():
+        raise ValueError(f"no model file {name!r}")
 
 
 def resolve_path(name: str) -> registry.PolicySpec | None:
