@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from collections import OrderedDict
 from collections.abc import Callable, Sequence
@@ -22,8 +23,10 @@ __all__ = [
     "SUCCESS_M",
     "EpisodeResult",
     "EpisodeUnit",
+    "EvaluateRequest",
     "episode_units",
     "evaluate",
+    "evaluate_request",
     "evaluate_spec",
     "run_episode",
     "run_episode_unit",
@@ -35,6 +38,7 @@ __all__ = [
 #: their episodes run in order on one policy, as one unit, so that the numbers stay those of
 #: one sequential run whichever backend runs them.
 CHAINED = ("random",)
+VIDEO_MODULE = "moviepy"  # what Gymnasium's RecordVideo writes its files with
 
 
 @dataclass(frozen=True)
@@ -163,7 +167,8 @@ def evaluate(
 
 
 def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
-    """:func:`push_env.rollout.summarize` with the 95 % Student-t interval of the final error."""
+    """:func:`push_env.rollout.summarize` with the 95 % bootstrap interval of the mean final
+    error (:func:`experiments.stats.mean_ci`: it never leaves the range of the errors)."""
     return rollout_summary(results, interval=lambda v: mean_ci(v)[1:])
 
 
@@ -205,3 +210,108 @@ def episodes_document(
         "episodes": [{k: r.metrics()[k] for k in ("seed", *METRICS)} for r in results],
         "summary": summarize(results),
     }
+
+
+@dataclass(frozen=True)
+class EvaluateRequest:
+    """One evaluation, as ``sensorless-push evaluate`` asks for it: a policy (registry name or
+    model path) on a task (``gym.make`` keywords the user gave, as JSON: the world included)
+    for the episode ``seeds``, on ``backend`` with ``workers``; ``video`` (a folder: Gymnasium's
+    ``RecordVideo`` of every episode) or ``render`` (a window) watch the episodes in this
+    process. ValueError naming a bad field."""
+
+    policy: str
+    task_json: str = "{}"
+    seeds: tuple[int, ...] = tuple(range(20))
+    backend: str = "local"
+    workers: int = 1
+    address: str | None = None
+    video: str | None = None
+    render: bool = False
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        if not self.seeds:
+            raise ValueError("an evaluation needs at least 1 episode, got 0")
+        if self.workers < 1:
+            raise ValueError(f"workers must be at least 1, got {self.workers}")
+        if self.video is not None and self.render:
+            raise ValueError("--video records frames off screen: it cannot go with --render")
+
+    @classmethod
+    def of(
+        cls, policy: str, task: dict[str, Any], *, episodes: int, seed: int = 0, **rest: Any
+    ) -> EvaluateRequest:
+        """The request of ``episodes`` episodes from ``seed`` on ``task`` (ValueError below 1)."""
+        if episodes < 1:
+            raise ValueError(f"episodes must be at least 1, got {episodes}")
+        return cls(policy, json.dumps(task, sort_keys=True), tuple(range(seed, seed + episodes)),
+                   **rest)  # fmt: skip
+
+    @property
+    def task(self) -> dict[str, Any]:
+        """The task's ``gym.make`` keywords, as the user gave them."""
+        return json.loads(self.task_json)
+
+    @property
+    def watched(self) -> bool:
+        """Whether the episodes are recorded or shown (then they run here, in order)."""
+        return self.video is not None or self.render
+
+
+def evaluate_request(request: EvaluateRequest) -> dict[str, Any]:
+    """``sensorless-push evaluate``'s document (:func:`episodes_document`) of ``request``: the
+    policy's needs checked against the options given (:meth:`PolicySpec.check`, a ValueError
+    naming both), then every episode. On Ctrl-C, the document of the episodes that finished
+    (no summary if none did), with ``"interrupted": true``; a unit that failed twice raises
+    :class:`experiments.sweep.SweepFailed`."""
+    import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+    from baselines import registry
+    from experiments.sweep import SweepInterrupted
+
+    if request.video is not None and importlib.util.find_spec(VIDEO_MODULE) is None:
+        raise ValueError(
+            f"--video needs {VIDEO_MODULE} (Gymnasium's RecordVideo writes with it): "
+            f"pip install {VIDEO_MODULE}"
+        )
+    spec = registry.make(request.policy)
+    agents.pretrained.check_model_file(request.policy)
+    task = request.task
+    spec.check(task)
+    env_kwargs = spec.env_kwargs(**task)
+    if request.watched:
+        return episodes_document(request.policy, env_kwargs, _watched(request, spec))
+    units = episode_units(request.policy, task, request.seeds)
+    try:
+        results = run_episodes(
+            units,
+            backend=request.backend,
+            workers=request.workers,
+            address=request.address,
+            progress=request.progress,
+            desc=request.policy,
+        )
+    except SweepInterrupted as exc:  # Ctrl-C: the episodes that finished
+        done = [r for i in sorted(exc.done) for r in exc.results[i]]
+        if not done:
+            return {"policy": request.policy, "episodes": [], "interrupted": True}
+        return {**episodes_document(request.policy, env_kwargs, done), "interrupted": True}
+    return episodes_document(request.policy, env_kwargs, results)
+
+
+def _watched(request: EvaluateRequest, spec: Any) -> list[EpisodeResult]:
+    """The episodes of ``request`` on one env and policy in this process, each recorded into
+    ``request.video`` (``RecordVideo``) or shown in a window (render mode ``human``). A reused
+    env and policy give the same episodes as fresh ones, so the numbers are the sweep's."""
+    from gymnasium.wrappers import RecordVideo
+
+    mode = "human" if request.render else "rgb_array"
+    env = gym.make(push_env.ENV_ID, render_mode=mode, **spec.env_kwargs(**request.task))
+    policy = spec.build(env.unwrapped.task)
+    if request.video is not None:
+        prefix = request.policy.replace("/", "_")
+        env = RecordVideo(env, request.video, episode_trigger=lambda _: True, name_prefix=prefix)
+    try:
+        return [run_episode(env, policy, seed) for seed in request.seeds]
+    finally:
+        env.close()

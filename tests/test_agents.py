@@ -250,9 +250,11 @@ def test_compare_table_json_and_plot(tmp_path):
     for r in rows:
         s = r["summary"]["final_error_m"]
         assert s["lo"] <= s["mean"] <= s["hi"] and r["per_episode"]["pushes"][0] > 0
-    table = C.format_table(rows)
+    from experiments.compare_view import format_table, plot
+
+    table = format_table(rows)
     assert table.count("\n") == 3 and "| default | belief | learned |" in table
-    png = C.plot(rows, tmp_path / "c.png")
+    png = plot(rows, tmp_path / "c.png")
     assert png.stat().st_size > 10_000
 
 

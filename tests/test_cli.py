@@ -122,10 +122,9 @@ def test_compare_custom_shape_and_path_as_json(capsys, tmp_path):
 
 
 def test_malformed_json_is_an_argument_error(capsys):
-    with pytest.raises(SystemExit) as exc:
-        cli.main(["evaluate", "--policy", "analytic", "--path", "[[0, 0], [2"])
-    assert exc.value.code == 2
-    assert "argument --path: not a JSON list of points" in capsys.readouterr().err
+    assert cli.main(["evaluate", "--policy", "analytic", "--path", "[[0, 0], [2"]) == 2
+    err = capsys.readouterr().err
+    assert "argument --path: not a JSON list of points" in err and err.count("\n") == 1
 
 
 def _without_rl(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -166,12 +165,12 @@ def test_compare_without_learned_needs_no_extra(monkeypatch, capsys):
 
 
 def test_an_extra_module_missing_deeper_down_is_reported_too(monkeypatch, capsys):
-    from sensorless_push.commands import evaluate
+    from experiments import evaluation
 
     def needs_torch(*args, **kwargs):
         raise ModuleNotFoundError("No module named 'torch'", name="torch")
 
-    monkeypatch.setattr(evaluate, "evaluate_spec", needs_torch)
+    monkeypatch.setattr(evaluation, "evaluate_request", needs_torch)
     assert cli.main(["evaluate", "--policy", "analytic", "--episodes", "1"]) == 2
     assert capsys.readouterr().err == f"sensorless-push evaluate {RL_LINE}\n"
 

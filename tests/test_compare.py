@@ -82,11 +82,11 @@ def test_a_bad_policy_or_world_is_one_line_and_exit_2(capsys) -> None:
         (["--policies", "robust,nope"], "unknown policy 'nope'"),
         (["--randomize", "nominal,everything"], "randomize must be among"),
         (["--physics", "bullet"], "physics must be among"),
-        (["--reps", "0"], "--reps must be at least 1, got 0"),
+        (["--reps", "0"], "--reps: must be at least 1, got 0"),
     ):
         assert cli.main(["compare", "--episodes", "1", "--no-plot", *bad]) == 2
         err = capsys.readouterr().err
-        assert err.startswith("sensorless-push: error: ") and named in err
+        assert err.startswith("sensorless-push") and named in err
         assert err.count("\n") == 1
 
 
@@ -183,3 +183,32 @@ def test_installed_planner_information_agents_are_default_and_not_learned(
         assert label == "robust+residual" and len(units) == 2  # one episode per seed
     finally:
         pretrained.config_of.cache_clear()
+
+
+def _shown_row(policy: str, observation: str, episodes: int) -> dict:
+    cell = {"mean": 0.1, "lo": 0.05, "hi": 0.2}
+    path = [[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]]
+    return {
+        "task": "default", "observation": observation, "randomize": "nominal",
+        "physics": "pymunk", "policy": policy, "agent": policy, "episodes": episodes,
+        "seeds": list(range(episodes)),
+        "summary": {"final_error_m": cell, "mean_lateral_error_m": cell},
+        "example": {"path_xy": path, "true_xy": path, "final_error_m": 0.1},
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize("episodes", [1, 20])
+def test_the_figure_keeps_its_legend_inside_and_counts_episodes_in_words(episodes) -> None:
+    from experiments.compare_view import figure
+
+    policies = [f"policy-with-a-long-name-{k}" for k in range(13)]
+    rows = [_shown_row(p, o, episodes) for o in ("belief", "true") for p in policies]
+    fig = figure(rows)
+    fig.canvas.draw()
+    box = fig.legends[0].get_window_extent()
+    page = fig.bbox
+    assert page.x0 <= box.x0 and box.x1 <= page.x1 and page.y0 <= box.y0 and box.y1 <= page.y1
+    for ax in fig.axes[:2]:  # the bars stay below the legend
+        assert ax.get_tightbbox().y1 <= box.y0 + 1
+    word = "1 episode" if episodes == 1 else "20 episodes"
+    assert fig.axes[0].get_title().endswith(word)

@@ -132,7 +132,7 @@ def test_quick_and_the_defaults_say_what_runs():
     [
         (("--presets", "nominal,windy"), "unknown preset 'windy'"),
         (("--policies", "analytic,nope"), "unknown policy 'nope'"),
-        (("--episodes", "0"), "episodes must be at least 1"),
+        (("--episodes", "0"), "--episodes: must be at least 1"),
         (("--shape", "[[0,0],[1,0]]"), "shape"),
     ],
 )

@@ -8,25 +8,20 @@ import json
 import sys
 from typing import Any
 
-from experiments import arena_stats
-from experiments.compare import (
-    NOMINAL,
-    OBSERVATIONS,
-    RANDOMIZE,
-    SLOW,
-    TASKS,
-    CompareInterrupted,
-    Task,
-    check_names,
-    compare,
-    default_policies,
-    format_table,
-    missing_extras,
-    plot,
-)
-from experiments.sweep import SweepFailed
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
-from sensorless_push.commands._common import MissingExtra, name_or_json
+from sensorless_push.commands._common import (
+    UNTRUSTED,
+    MissingExtra,
+    name_or_json,
+    new_parser,
+    positive_int,
+)
+
+NAME = "compare"
+HELP = (
+    "the arena: every planner and learned agent on the same tasks, with rliable's IQM, "
+    "performance profiles and probability of improvement"
+)
 
 
 def _list(value: str) -> list[str]:
@@ -35,12 +30,11 @@ def _list(value: str) -> list[str]:
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``compare``."""
-    p = subparsers.add_parser(
-        "compare",
-        help="the arena: every planner and learned agent on the same tasks, with rliable's IQM, "
-        "performance profiles and probability of improvement",
-    )
-    p.add_argument("--episodes", type=int, default=20, help="episodes per task and policy")
+    from experiments import arena_stats
+    from experiments.compare import NOMINAL, OBSERVATIONS, RANDOMIZE, SLOW, TASKS
+
+    p = new_parser(subparsers, NAME, HELP)
+    p.add_argument("--episodes", type=positive_int, default=20, help="episodes per task and policy")
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--tasks", default=",".join(TASKS), help=f"comma list of {list(TASKS)}")
     for option, what in (("shape", "vertices"), ("path", "waypoints")):
@@ -48,26 +42,27 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
             f"--{option}",
             type=name_or_json,
             default=None,
-            help=f"a custom task instead of --tasks: {option} name or {what} as JSON",
+            help=f"a custom task instead of --tasks: {option} name or {what} as JSON "
+            "(default: none, --tasks)",
         )
-    p.add_argument("--observations", default=",".join(OBSERVATIONS), help="belief,true")
+    p.add_argument(
+        "--observations", default=",".join(OBSERVATIONS), help="comma list of observations"
+    )
     p.add_argument(
         "--policies",
         default=None,
-        help="comma list of registry names (learned: the shipped agent for each task); default "
-        f"every planner but {', '.join(SLOW)}, and learned",
+        help="comma list of registry names or model paths (learned: the shipped agent for "
+        f"each task; {UNTRUSTED}) (default: every planner but {', '.join(SLOW)}, and learned)",
     )
     p.add_argument(
-        "--randomize",
-        default=NOMINAL,
-        help=f"comma list of worlds: {', '.join(RANDOMIZE)} (default {NOMINAL})",
+        "--randomize", default=NOMINAL, help=f"comma list of worlds: {', '.join(RANDOMIZE)}"
     )
     p.add_argument("--physics", default="pymunk", help="comma list of worlds: pymunk, quasistatic")
     p.add_argument(
         "--reps",
-        type=int,
+        type=positive_int,
         default=arena_stats.REPS,
-        help=f"bootstrap replications of every interval (default {arena_stats.REPS})",
+        help="bootstrap replications of every interval",
     )
     p.add_argument(
         "--bootstrap-seed",
@@ -75,8 +70,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         default=arena_stats.SEED,
         help="seed of the bootstraps (the intervals are reproducible bit for bit)",
     )
-    p.add_argument("--out", default="out/compare.png", help="PNG path (default out/compare.png)")
-    p.add_argument("--no-plot", action="store_true")
+    p.add_argument("--out", default="out/compare.png", help="PNG path")
+    p.add_argument("--no-plot", action="store_true", help="no PNG")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (--json: none)")
     add_backend_options(p)
@@ -86,14 +81,24 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Run the comparison; print the table (or JSON) and write the plot."""
+    from experiments import arena_stats
+    from experiments.compare import (
+        CompareInterrupted,
+        Task,
+        check_names,
+        compare,
+        default_policies,
+        missing_extras,
+    )
+    from experiments.compare_view import episodes_label, format_table, plot
+    from experiments.sweep import SweepFailed
+
     tasks: list[str | Task] = _list(args.tasks)
     if args.shape is not None or args.path is not None:
         tasks = [Task.custom(args.shape, args.path)]
     obs, rand, phys = _list(args.observations), _list(args.randomize), _list(args.physics)
     pols = default_policies() if args.policies is None else _list(args.policies)
     check_names(obs, pols, rand, phys)
-    if args.reps < 1:
-        raise ValueError(f"--reps must be at least 1, got {args.reps}")
     for extra in missing_extras(pols):
         raise MissingExtra("sensorless-push compare", extra)
     sweep = backend_kwargs(args, "compare")
@@ -131,10 +136,10 @@ def run(args: argparse.Namespace) -> int:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
         return code
-    print(
-        f"{args.episodes} episodes per row, seeds {args.seed}..{args.seed + args.episodes - 1}; "
-        "mean [95% interval]"
-    )
+    episodes = f"{episodes_label(args.episodes)} per row"
+    last = args.seed + args.episodes - 1
+    seeds = f"seed {args.seed}" if args.episodes == 1 else f"seeds {args.seed}..{last}"
+    print(f"{episodes}, {seeds}; mean [95% interval]")
     print(format_table(rows))
     print()
     print(arena_stats.format_iqm(doc))

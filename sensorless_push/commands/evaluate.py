@@ -7,60 +7,89 @@ import json
 import sys
 from typing import Any
 
-import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
-from baselines import registry
-from experiments.evaluation import SUCCESS_M, episodes_document, evaluate_spec
-from experiments.sweep import SweepFailed, SweepInterrupted
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
-from sensorless_push.commands._common import MissingExtra, add_task_options, task_kwargs
+from sensorless_push.commands._common import (
+    UNTRUSTED,
+    MissingExtra,
+    add_task_options,
+    new_parser,
+    positive_int,
+    task_kwargs,
+)
+
+NAME = "evaluate"
+HELP = "run a policy for several seeded episodes"
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``evaluate``."""
-    p = subparsers.add_parser("evaluate", help="run a policy for several seeded episodes")
+    import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+    from baselines import registry
+
+    p = new_parser(subparsers, NAME, HELP)
     p.add_argument(
         "--policy",
         required=True,
-        help=f"one of {', '.join(registry.names())}, or a model.zip path",
+        help=f"one of {', '.join(registry.names())}, or a model.zip path ({UNTRUSTED}; the "
+        "shipped agents are checked against their SHA-256 manifest) (default: none, required)",
     )
-    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--episodes", type=positive_int, default=20, help="episodes (seeds) to run")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (--json: none)")
+    p.add_argument(
+        "--video",
+        metavar="DIR",
+        default=None,
+        help="record every episode into DIR (Gymnasium's RecordVideo; needs moviepy); the "
+        "episodes then run in this process (default: no video)",
+    )
+    p.add_argument(
+        "--render", action="store_true", help="watch the episodes in a window (render mode human)"
+    )
     add_task_options(p)
     add_backend_options(p)
     p.set_defaults(func=run)
     return p
 
 
+def request_of(args: argparse.Namespace) -> Any:
+    """The :class:`experiments.evaluation.EvaluateRequest` of the parsed options."""
+    from experiments.evaluation import EvaluateRequest
+
+    return EvaluateRequest.of(
+        args.policy,
+        task_kwargs(args),
+        episodes=args.episodes,
+        seed=args.seed,
+        video=args.video,
+        render=args.render,
+        progress=not (args.json or args.no_progress),
+        **backend_kwargs(args, NAME),
+    )
+
+
 def run(args: argparse.Namespace) -> int:
     """Evaluate ``args.policy`` and print a table, or the JSON document with ``--json``."""
+    import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+    from baselines import registry
+    from experiments.evaluation import SUCCESS_M, evaluate_request
+    from experiments.sweep import SweepFailed
+
     spec = registry.make(args.policy)
     if not spec.installed:
-        raise MissingExtra(f"sensorless-push evaluate --policy {args.policy}", spec.extra)
-    sweep = backend_kwargs(args, "evaluate")
+        raise MissingExtra(f"sensorless-push {NAME} --policy {args.policy}", spec.extra)
+    request = request_of(args)
     try:
-        doc = evaluate_spec(
-            args.policy,
-            spec,
-            task_kwargs(args),
-            episodes=args.episodes,
-            seed=args.seed,
-            progress=not (args.json or args.no_progress),
-            **sweep,
-        )
+        doc = evaluate_request(request)
     except SweepFailed as exc:  # units that failed twice, by name
-        print(f"sensorless-push evaluate: {exc}", file=sys.stderr)
+        print(f"sensorless-push {NAME}: {exc}", file=sys.stderr)
         return 1
-    except SweepInterrupted as exc:  # Ctrl-C: the document of the episodes that finished
-        done = [r for i in sorted(exc.done) for r in exc.results[i]]
-        print(f"interrupted: {len(done)} of {args.episodes} episodes", file=sys.stderr)
-        if not done:
-            return 130
-        doc = episodes_document(args.policy, spec.env_kwargs(**task_kwargs(args)), done)
-        doc["interrupted"] = True
+    code = 0
+    if doc.get("interrupted"):
+        print(f"interrupted: {len(doc['episodes'])} of {args.episodes} episodes", file=sys.stderr)
         code = 130
-    else:
-        code = 0
+        if not doc["episodes"]:
+            return code
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
@@ -83,4 +112,6 @@ def run(args: argparse.Namespace) -> int:
         f" success (<= {SUCCESS_M:g} m) {s['success_rate']:.0%}, "
         f"{s['decision_ms']:.2f} ms per decision"
     )
+    if args.video is not None:
+        print(f"videos: {args.video}")
     return code

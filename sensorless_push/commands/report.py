@@ -9,13 +9,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from sensorless_push.commands._common import new_parser, positive_int
+
+NAME = "report"
+HELP = "render the documents' result tables from docs/results (--run, --check)"
+
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``report``."""
-    p = subparsers.add_parser(
-        "report",
-        help="render the documents' result tables from docs/results (--run, --check)",
-    )
+    p = new_parser(subparsers, NAME, HELP)
     mode = p.add_mutually_exclusive_group()
     mode.add_argument(
         "--run",
@@ -23,7 +25,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         metavar="NAME",
         default=None,
         help="rerun the commands of these results (names or globs, e.g. 'evaluate/robust*'; "
-        "none: all) and write their JSON",
+        "none: all) and write their JSON (default: render only)",
     )
     mode.add_argument(
         "--check",
@@ -32,7 +34,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     mode.add_argument("--list", action="store_true", help="every result and its command")
     p.add_argument(
-        "--workers", type=int, default=min(2, os.cpu_count() or 1), help="processes for --run"
+        "--workers",
+        type=positive_int,
+        default=min(2, os.cpu_count() or 1),
+        help="processes for --run",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(

@@ -9,24 +9,17 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
-from baselines import registry
-from experiments.compare import TASKS
-from experiments.report.robustness import figure, markdown, median_table
-from experiments.robustness import (
-    DEFAULT_EPISODES,
-    QUICK,
-    RobustnessInterrupted,
-    Setup,
-    all_presets,
-    default_policies,
-    robustness,
-)
-from experiments.sweep import SweepFailed
-from push_env.config import OBSERVATIONS
 from sensorless_push.commands._backend import add_backend_options, backend_kwargs
-from sensorless_push.commands._common import MissingExtra, name_or_json
+from sensorless_push.commands._common import (
+    UNTRUSTED,
+    MissingExtra,
+    name_or_json,
+    new_parser,
+    positive_int,
+)
 
+NAME = "robustness"
+HELP = "every policy in the nominal world and every randomize preset: JSON, table, figure"
 DEFAULT_OUT = "out/robustness"
 FILES = ("robustness.json", "robustness.md", "robustness.png")
 
@@ -37,40 +30,64 @@ def _list(value: str) -> list[str]:
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``robustness``."""
-    p = subparsers.add_parser(
-        "robustness",
-        help="every policy in the nominal world and every randomize preset: JSON, table, figure",
-    )
+    from experiments.compare import TASKS
+    from experiments.robustness import DEFAULT_EPISODES, QUICK, all_presets
+    from push_env import constants as C
+    from push_env.config import OBSERVATIONS
+
+    p = new_parser(subparsers, NAME, HELP)
     p.add_argument(
         "--policies",
         default=None,
-        help="comma list of registered policies (default: every installed one that fits the "
-        f"task and observation; --quick: {','.join(QUICK.policies)})",
+        help=f"comma list of registered policies or model paths ({UNTRUSTED}) (default: every "
+        f"installed one that fits the task and observation; --quick: {','.join(QUICK.policies)})",
     )
     p.add_argument(
         "--presets",
         default=",".join(all_presets()),
-        help=f"comma list of {all_presets()} (default all)",
+        help=f"comma list of {all_presets()} (default: all)",
     )
     p.add_argument(
         "--episodes",
-        type=int,
+        type=positive_int,
         default=None,
         help=f"seeds per policy and world (default {DEFAULT_EPISODES}, {QUICK.episodes} with "
         "--quick)",
     )
-    p.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument(
         "--quick",
         action="store_true",
         help=f"policies {', '.join(QUICK.policies)}, {QUICK.episodes} seeds, every world "
         "(under a minute on 2 free cores)",
     )
-    p.add_argument("--task", default=None, choices=list(TASKS), help="a comparison task")
-    p.add_argument("--shape", type=name_or_json, default=None, help="shape name or JSON vertices")
-    p.add_argument("--path", type=name_or_json, default=None, help="path name or JSON waypoints")
-    p.add_argument("--step-size", type=float, default=None, help="push length [m] (0.18)")
-    p.add_argument("--observation", default="belief", choices=list(OBSERVATIONS))
+    p.add_argument(
+        "--task", default=None, choices=list(TASKS), help="a comparison task (default: default)"
+    )
+    p.add_argument(
+        "--shape",
+        type=name_or_json,
+        default=None,
+        help="shape name or JSON vertices (default: box)",
+    )
+    p.add_argument(
+        "--path",
+        type=name_or_json,
+        default=None,
+        help="path name or JSON waypoints (default: s_curve)",
+    )
+    p.add_argument(
+        "--step-size",
+        type=float,
+        default=None,
+        help=f"push length [m] (default: {C.STEP_SIZE})",
+    )
+    p.add_argument(
+        "--observation",
+        default="belief",
+        choices=list(OBSERVATIONS),
+        help="what the policies observe: belief (sensorless) or true (closed loop)",
+    )
     p.add_argument(
         "--out",
         default=DEFAULT_OUT,
@@ -85,8 +102,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def setup_of(args: argparse.Namespace) -> Setup:
-    """The :class:`Setup` of the parsed options (ValueError naming a bad one)."""
+def setup_of(args: argparse.Namespace) -> Any:
+    """The :class:`experiments.robustness.Setup` of the parsed options (ValueError naming a
+    bad one)."""
+    import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
+    from baselines import registry
+    from experiments.compare import TASKS
+    from experiments.robustness import DEFAULT_EPISODES, QUICK, Setup, default_policies
+
     task: dict[str, Any] = {}
     start = None
     if args.task is not None:
@@ -126,8 +149,12 @@ def setup_of(args: argparse.Namespace) -> Setup:
 
 def run(args: argparse.Namespace) -> int:
     """Run the grid; write the JSON, the Markdown table and the figure (or JSON on stdout)."""
+    from experiments.report.robustness import figure, markdown, median_table
+    from experiments.robustness import RobustnessInterrupted, robustness
+    from experiments.sweep import SweepFailed
+
     setup = setup_of(args)
-    sweep = backend_kwargs(args, "robustness")
+    sweep = backend_kwargs(args, NAME)
     out = Path(args.out)
     if not args.no_progress and not args.json:
         cells = len(setup.policies) * len(setup.presets)
