@@ -17,6 +17,7 @@ training seeds (``python -m agents.ship RUN_DIR --seeds``) is the median seed's 
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -27,6 +28,8 @@ import yaml
 from baselines import registry
 
 PRETRAINED_DIR = Path(__file__).parent
+#: SHA-256 of every shipped model file (``sha256sum *.zip``), checked before one is loaded.
+MANIFEST = PRETRAINED_DIR / "SHA256SUMS"
 
 #: CLI name -> (file stem, env keywords the agent needs).
 AGENTS: dict[str, tuple[str, dict[str, Any]]] = {
@@ -84,12 +87,49 @@ def trained_for(name: str) -> tuple[tuple[str, ...], str]:
     return tuple(cfg["tasks"]["shapes"]), cfg["task"]["observation"]
 
 
-def _loader(path: str | Path, config: dict[str, Any] | None = None) -> Callable[[Any], Any]:
-    """build(task) of a trained model at ``path`` (torch is imported when it is called)."""
+class ModelFileChanged(ValueError):
+    """A shipped model file whose SHA-256 is not the one :data:`MANIFEST` lists for it."""
+
+
+def _digests(manifest: Path) -> dict[str, str]:
+    """file name -> SHA-256 of a ``sha256sum`` manifest (``<hex>  <name>`` lines)."""
+    out = {}
+    for line in manifest.read_text().splitlines():
+        digest, _, name = line.strip().partition("  ")
+        if name:
+            out[name.lstrip("*")] = digest
+    return out
+
+
+def verify(path: str | Path, manifest: str | Path | None = None) -> Path:
+    """``path`` if its SHA-256 is the one the manifest (default :data:`MANIFEST`, beside it)
+    lists for its name; :class:`ModelFileChanged` naming the file otherwise. Loading a model
+    runs code (pickle), so a shipped file is checked before it is loaded."""
+    path = Path(path)
+    manifest = Path(manifest) if manifest is not None else path.parent / MANIFEST.name
+    expected = _digests(manifest).get(path.name) if manifest.exists() else None
+    if expected is None:
+        raise ModelFileChanged(f"shipped model {path.name} is not listed in {manifest}")
+    actual = hashlib.sha256(path.read_bytes()).hexdigest()
+    if actual != expected:
+        raise ModelFileChanged(
+            f"shipped model {path} has SHA-256 {actual[:16]}..., not the {expected[:16]}... its "
+            f"manifest {manifest.name} lists: refused (reinstall the package to restore it)"
+        )
+    return path
+
+
+def _loader(
+    path: str | Path, config: dict[str, Any] | None = None, *, shipped: bool = False
+) -> Callable[[Any], Any]:
+    """build(task) of a trained model at ``path`` (torch is imported when it is called); a
+    ``shipped`` one is checked against its manifest first (:func:`verify`)."""
 
     def build(task: Any) -> Any:
         from agents.policy import load_policy
 
+        if shipped:
+            verify(path)
         return load_policy(path, task, config=config)
 
     return build
@@ -127,7 +167,7 @@ def spec_of(name: str) -> registry.PolicySpec:
     return registry.PolicySpec(
         name,
         f"shipped agent {stem}.zip (its training: {stem}.yml)",
-        build=_loader(PRETRAINED_DIR / f"{stem}.zip"),
+        build=_loader(PRETRAINED_DIR / f"{stem}.zip", shipped=True),
         env=env,
         belief=belief,
         extra="rl",
@@ -159,7 +199,7 @@ def resolve_seed(name: str) -> registry.PolicySpec | None:
     return registry.PolicySpec(
         name,
         f"training seed {seed} of shipped agent {stem} ({entry['model']})",
-        build=_loader(PRETRAINED_DIR / entry["model"], {**cfg, "seed": int(seed)}),
+        build=_loader(PRETRAINED_DIR / entry["model"], {**cfg, "seed": int(seed)}, shipped=True),
         env=env,
         belief=belief,
         extra="rl",
@@ -167,10 +207,26 @@ def resolve_seed(name: str) -> registry.PolicySpec | None:
     )
 
 
+def shipped_file(name: str) -> Path | None:
+    """The model file of shipped agent ``name`` or of its ``<name>@seed<S>`` (None: neither)."""
+    agent, tag, seed = name.partition(SEED_TAG)
+    if agent not in available():
+        return None
+    if not tag:
+        return model_path(agent)
+    entry = next((s for s in config_of(agent).get("seeds", []) if str(s["seed"]) == seed), None)
+    return None if entry is None else PRETRAINED_DIR / entry["model"]
+
+
 def check_model_file(name: str) -> None:
     """ValueError, before any episode runs, when policy ``name`` is a model path (a ``.zip`` or a
-    run folder) with no model file there; a registered name passes."""
-    if name in registry.names() or resolve_seed(name) is not None:
+    run folder) with no model file there, or a shipped agent whose file fails :func:`verify`;
+    another registered name passes."""
+    shipped = shipped_file(name)
+    if shipped is not None:
+        verify(shipped)
+        return
+    if name in registry.names():
         return
     p = Path(name)
     if p.is_dir():
