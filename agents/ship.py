@@ -33,14 +33,15 @@ from typing import Any
 import yaml
 
 from agents.models import dump_yaml
-from agents.pretrained import AGENTS, PRETRAINED_DIR
+from agents.pretrained import AGENTS, PRETRAINED_DIR, write_manifest
 from agents.runs import BEST_META
 
 
 def ship(
     run: str | Path, name: str, model: str = "best_model.zip", folder: Path | None = None
 ) -> Path:
-    """Copy ``run/model`` to the pretrained folder under agent ``name``; returns the zip."""
+    """Copy ``run/model`` to the pretrained folder under agent ``name`` (its SHA-256 manifest
+    rewritten); returns the zip."""
     run = Path(run)
     stem = _stem(name)
     cfg = shipped_config(run, model)
@@ -49,6 +50,7 @@ def ship(
         old.unlink()
     shutil.copyfile(run / model, dst)
     _write(dst, name, model, cfg)
+    write_manifest(dst.parent)
     return dst
 
 
@@ -56,7 +58,7 @@ def ship_seeds(
     trials: str | Path, name: str, model: str = "best_model.zip", folder: Path | None = None
 ) -> Path:
     """Ship the median training seed of the runs ``trials/seed<S>/`` under agent ``name``, and
-    every seed's model beside it; returns the median's zip."""
+    every seed's model beside it (the SHA-256 manifest rewritten); returns the median's zip."""
     trials = Path(trials)
     stem = _stem(name)
     runs = sorted(trials.glob("seed*/config.yml"), key=lambda p: int(p.parent.name[4:]))
@@ -81,6 +83,7 @@ def ship_seeds(
     dst = folder / f"{stem}.zip"
     shutil.copyfile(runs[median].parent / model, dst)
     _write(dst, name, model, cfg, note=f"the median of {len(seeds)} training seeds")
+    write_manifest(folder)
     return dst
 
 

@@ -59,3 +59,14 @@ def test_a_users_own_model_is_not_hashed(tmp_path):
     shutil.copy(pretrained.PRETRAINED_DIR / "learned.zip", own)
     own.write_bytes(own.read_bytes() + b"\0")  # not a shipped file: no manifest applies
     pretrained.check_model_file(str(own))  # no ModelFileChanged: loaded with the help's warning
+
+
+def test_writing_the_manifest_lists_what_a_folder_ships(tmp_path):
+    shutil.copy(pretrained.PRETRAINED_DIR / "learned.zip", tmp_path / "learned.zip")
+    manifest = pretrained.write_manifest(tmp_path)
+    assert manifest.read_text() == next(
+        line + "\n"
+        for line in pretrained.MANIFEST.read_text().splitlines()
+        if "learned.zip" in line
+    )
+    assert pretrained.verify(tmp_path / "learned.zip") == tmp_path / "learned.zip"

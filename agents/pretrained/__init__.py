@@ -119,6 +119,19 @@ def verify(path: str | Path, manifest: str | Path | None = None) -> Path:
     return path
 
 
+def write_manifest(folder: str | Path = PRETRAINED_DIR) -> Path:
+    """Write ``folder``'s :data:`MANIFEST` (the SHA-256 of every ``*.zip`` there, ``sha256sum``
+    format), as ``python -m agents.ship`` does after shipping; returns its path."""
+    folder = Path(folder)
+    lines = [
+        f"{hashlib.sha256(p.read_bytes()).hexdigest()}  {p.name}"
+        for p in sorted(folder.glob("*.zip"))
+    ]
+    path = folder / MANIFEST.name
+    path.write_text("".join(f"{line}\n" for line in lines))
+    return path
+
+
 def _loader(
     path: str | Path, config: dict[str, Any] | None = None, *, shipped: bool = False
 ) -> Callable[[Any], Any]:
