@@ -38,6 +38,8 @@ BASES = ("robust", "robust-nominal")
 DEFAULT = "robust"
 PROBE_PUSHES = 4  # pushes of the behavioural fingerprint (:meth:`BasePlanner.probe`)
 PROBE_KEY = "planner_probe"  # config.yml: the probe of the run's planner on its task
+#: Keywords of SensorlessPushPlanner-v0 that are not the task's.
+PLANNER_KEYS = ("information", "residual_contact", "residual_stroke", "planner", "reward")
 
 
 def _registry_parts(name: str) -> tuple[ParticleSettings, PhysicsPrior | None]:
@@ -193,8 +195,6 @@ def recorded(env_kwargs: dict[str, Any]) -> BasePlanner:
 
 def task_of(env_kwargs: dict[str, Any]) -> dict[str, Any]:
     """The task keywords of a planner run's ``env_kwargs`` (without the planner's own)."""
-    from agents.wrappers import PLANNER_KEYS
-
     return {k: v for k, v in env_kwargs.items() if k not in PLANNER_KEYS}
 
 

@@ -80,8 +80,8 @@ def reference(task: EvalTask, env: gym.Env, episodes: int, seed: int) -> tuple[s
 
         planner = SamplingPlanner.from_env(env, model="paper")
         return "analytic", evaluate_policy_on(task, env, planner, episodes, seed)
-    from agents.base_planner import recorded
-    from agents.wrappers import ACTION_KEYS, PLANNER_KEYS
+    from agents.base_planner import PLANNER_KEYS, recorded
+    from agents.wrappers import ACTION_KEYS
 
     base = recorded(task.env_kwargs)  # the run's pinned planner (the zero residual)
     # the planner in its own action space (a "belief" run's may be a discrete contact)

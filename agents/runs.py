@@ -75,7 +75,7 @@ def planner_kwargs(args: argparse.Namespace, time_limit: int | None = None) -> d
     full record among them (``planner``: pinned for the run's life) and, with
     ``--reward-final/--reward-env``, the training reward's weights (``reward``, with the
     training ``time_limit`` in it)."""
-    from agents.wrappers import REWARD_KEY, RewardWeights
+    from agents.rewards import REWARD_KEY, RewardWeights
 
     info = information_of(args)
     out: dict[str, Any] = {"information": info, "planner": base_of(args).to_dict()}
@@ -172,8 +172,6 @@ def auto_resume(args: argparse.Namespace) -> None:
         raise ValueError(f"{run} was trained with information={info!r}: give the same options")
     check_resumed_planner(run, args, config)
     if args.randomize is not None:
-        from agents.training import randomize_option
-
         if randomize_option(args.randomize) != config["task"].get("randomize", {}):
             raise ValueError(f"--randomize {args.randomize} differs from {run}'s world")
         args.randomize = None  # the run's config has it
@@ -253,3 +251,21 @@ def fresh_start(run: Path) -> None:
     for name in ("best_model.zip", BEST_META):
         if (run / name).exists():
             (run / name).replace(run / name.replace("best_model", "best_model_discarded"))
+
+
+def randomize_option(value: str | None) -> dict[str, Any]:
+    """``--randomize`` (:func:`push_env.randomize.parse_randomize`), validated as gym.make
+    validates it (ValueError naming the bad value); its plain-data form (ranges as lists)."""
+    import push_env
+    from push_env.randomize import parse_randomize
+
+    out = parse_randomize(value)
+    return push_env.PushTaskConfig(randomize=out).to_dict()["randomize"] if out else {}
+
+
+def run_dir_of(path: str) -> Path:
+    """The run folder of ``--resume PATH`` (a folder or a model zip in it)."""
+    p = Path(path)
+    if p.is_dir():
+        return p
+    return p.parent.parent if p.parent.name == "checkpoints" else p.parent

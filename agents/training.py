@@ -30,148 +30,18 @@ import yaml
 
 import push_env
 from agents import runs
-from agents.models import ALGOS, algo_kwargs, check_algo, dump_yaml, load_hyperparams
+from agents.models import algo_kwargs, check_algo, dump_yaml, load_hyperparams
+from agents.options import (  # noqa: F401  (train.py's parser, imported from here too)
+    build_parser,
+    check_args,
+    parse_set,
+    randomize_option,
+    reward_from_hyperparams,
+)
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
 from agents.wrappers import register as wrappers_register
-from push_env.randomize import PRESETS, parse_randomize
 
 TASK_KEYS = ("shape", "path", "observation")
-
-
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="train.py",
-        description="Train a Stable-Baselines3 agent (PPO, SAC, DQN) on SensorlessPush-v0.",
-    )
-    p.add_argument("--algo", choices=ALGOS, default="ppo")
-    p.add_argument(
-        "--timesteps",
-        type=int,
-        default=None,
-        help="total pushes, rounded up to whole rollouts (default: n_timesteps)",
-    )
-    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: yml)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument(
-        "--shape",
-        nargs="+",
-        default=["box"],
-        help="shape(s); several = a task distribution with a shape one-hot in the observation",
-    )
-    p.add_argument("--path", default="s_curve", help="s_curve, straight or arc")
-    runs.add_options(p)  # --observation, --residual and its bounds
-    p.add_argument(
-        "--randomize",
-        default=None,
-        help=f"train in a world the robot does not know: a preset ({', '.join(PRESETS)}) or "
-        "JSON, e.g. '{\"com_offset\": 0.03}' (keys: push_env.config.RANDOMIZE_KEYS); the "
-        "periodic evaluations run in the same world",
-    )
-    p.add_argument(
-        "--start-xy", type=float, default=0.0, help="[m] half-width of the random start offset"
-    )
-    p.add_argument(
-        "--start-theta", type=float, default=0.0, help="[deg] half-width of the random start angle"
-    )
-    p.add_argument("--out", default=None, help="run folder (default runs/<algo>_<shape>_<obs>)")
-    p.add_argument(
-        "--resume",
-        nargs="?",
-        const=runs.AUTO,
-        default=None,
-        help="run folder or checkpoint zip to continue; without a value: --out, if it has a "
-        "checkpoint (else a fresh start), so --seeds 0,1,2 --resume continues every seed. "
-        "Loading a model file or replay buffer runs code (pickle): load only files you trust",
-    )
-    p.add_argument("--hyperparams", default=None, help="rl-zoo style YAML (default: ours)")
-    p.add_argument(
-        "-params",
-        "--set",
-        nargs="+",
-        default=[],
-        metavar="KEY:VALUE",
-        help="override hyperparameters, YAML values (e.g. learning_rate:1e-4 gamma:0.98)",
-    )
-    p.add_argument("--max-episode-steps", type=int, default=None, help="training time limit")
-    p.add_argument("--eval-freq", type=int, default=20_000, help="steps between evaluations")
-    p.add_argument("--eval-episodes", type=int, default=10, help="episodes per eval and task")
-    p.add_argument("--no-analytic", action="store_true", help="skip the analytic reference")
-    p.add_argument("--checkpoint-freq", type=int, default=50_000, help="steps between saves")
-    p.add_argument("--vec-env", choices=["subproc", "dummy"], default=None)
-    p.add_argument("--torch-threads", type=int, default=1)
-    p.add_argument("--device", default="cpu")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--verbose", type=int, default=0)
-    return p
-
-
-def parse_set(items: list[str]) -> dict[str, Any]:
-    """``["key:value", ...]`` with YAML-typed values."""
-    out: dict[str, Any] = {}
-    for item in items:
-        key, sep, value = item.partition(":")
-        if not sep or not key:
-            raise ValueError(f"hyperparameter overrides are key:value, got {item!r}")
-        v = yaml.safe_load(value)
-        if isinstance(v, str):  # YAML 1.1 reads 5e-5 (no dot) as a string: a number meant
-            try:
-                v = float(v)
-            except ValueError:
-                pass
-        out[key] = v
-    return out
-
-
-def randomize_option(value: str | None) -> dict[str, Any]:
-    """``--randomize`` (:func:`push_env.randomize.parse_randomize`), validated as gym.make
-    validates it (ValueError naming the bad value); its plain-data form (ranges as lists)."""
-    out = parse_randomize(value)
-    return push_env.PushTaskConfig(randomize=out).to_dict()["randomize"] if out else {}
-
-
-def check_args(args: argparse.Namespace) -> None:
-    """ValueError naming a bad option before anything is written or trained: ``--randomize``
-    on every training shape as gym.make checks it (a CoM offset a shape's floor cannot carry);
-    the planner's information (:func:`agents.runs.check_information`); ``--resume`` without a
-    value against the run's config (:func:`agents.runs.auto_resume`)."""
-    _check_reward(args)
-    from agents.wrappers import ResidualBounds
-
-    ResidualBounds(args.residual_contact, args.residual_stroke)
-    runs.auto_resume(args)
-    if args.resume and args.resume != runs.AUTO:
-        runs.check_resumed_planner(_run_dir(args.resume), args)
-    if args.resume and args.randomize is not None:
-        raise ValueError("--randomize cannot change a resumed run (its config.yml has the world)")
-    randomize = randomize_option(args.randomize)
-    if randomize:
-        for shape in args.shape:
-            gym.make(push_env.ENV_ID, shape=shape, randomize=randomize).close()
-
-
-def _check_reward(args: argparse.Namespace) -> None:
-    """ValueError naming an option the planner's information cannot train with
-    (:func:`agents.runs.check_information`) or a bad training-reward weight."""
-    runs.check_information(args)
-    from agents.wrappers import RewardWeights
-
-    RewardWeights(env=args.reward_env, final=runs.reward_final(args))
-
-
-def _reward_from_hyperparams(args: argparse.Namespace, hp: dict[str, Any]) -> None:
-    """A hyperparameter entry's ``reward_final`` (so a search can draw it) as ``--reward-final``
-    when that is not given; ValueError if both are given and differ, or where the option would
-    be refused (:func:`_check_reward`)."""
-    if "reward_final" not in hp:
-        return
-    value = float(hp["reward_final"])
-    if args.reward_final is not None and float(args.reward_final) != value:
-        raise ValueError(
-            f"--reward-final {args.reward_final} disagrees with the hyperparameters' "
-            f"reward_final {value}"
-        )
-    args.reward_final = value
-    _check_reward(args)
 
 
 def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[str, Any]:
@@ -286,7 +156,7 @@ def eval_tasks(config: dict[str, Any]) -> list[Any]:
     t = config["tasks"]
     start = StartPoses(t["start_xy"], t["start_theta"])
     if config["env_id"] != TASKS_ENV_ID and config["env_id"] != push_env.ENV_ID:  # wrapped
-        from agents.wrappers import REWARD_KEY
+        from agents.rewards import REWARD_KEY
 
         drop = ("max_episode_steps", REWARD_KEY)  # evaluated on the full task, its own reward
         kw = {k: v for k, v in config["env_kwargs"].items() if k not in drop}
@@ -323,20 +193,12 @@ def _latest_checkpoint(run: Path) -> Path:
     return max(candidates, key=lambda p: p.stat().st_mtime)
 
 
-def _run_dir(path: str) -> Path:
-    """The run folder of ``--resume PATH`` (a folder or a model zip in it)."""
-    p = Path(path)
-    if p.is_dir():
-        return p
-    return p.parent.parent if p.parent.name == "checkpoints" else p.parent
-
-
 def _resume_source(path: str) -> tuple[Path, Path]:
     """(run folder, model zip) of ``--resume PATH``."""
     p = Path(path)
     if p.is_dir():
         return p, _latest_checkpoint(p)
-    return _run_dir(path), p
+    return runs.run_dir_of(path), p
 
 
 def _write_yaml(path: Path, data: dict[str, Any]) -> None:
@@ -388,7 +250,7 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
         args.algo = check_algo(args.algo)
         hp = load_hyperparams(args.algo, push_env.ENV_ID, args.hyperparams)
         hp.update(parse_set(args.set))
-        _reward_from_hyperparams(args, hp)
+        reward_from_hyperparams(args, hp)
         args.timesteps = int(args.timesteps or hp["n_timesteps"])
         args.n_envs = int(args.n_envs or hp["n_envs"])
         args.vec_env = args.vec_env or ("subproc" if args.n_envs > 1 else "dummy")

@@ -172,7 +172,7 @@ def test_the_time_limit_truncates_and_charges_the_final_error_there():
 
 
 def test_bad_reward_weights_are_value_errors_naming_them():
-    from agents.wrappers import RewardWeights
+    from agents.rewards import RewardWeights
 
     for bad, named in (
         ({"final": -1.0}, "RewardWeights.final must be finite and >= 0, got -1.0"),
@@ -203,26 +203,26 @@ def test_train_py_records_the_reward_and_evaluates_without_it(capsys):
 
 def test_reward_final_is_a_hyperparameter_a_search_can_draw():
     from agents.models import algo_kwargs
-    from agents.training import _reward_from_hyperparams, parse_args, run_config
+    from agents.training import parse_args, reward_from_hyperparams, run_config
     from experiments.search import check_keys
 
     hp = {"n_timesteps": 64, "env_kwargs": {}, "reward_final": 20, "gamma": 0.9}
     args = parse_args(["--algo", "sac", "--observation", "calibrated"])
     assert args.reward_final is None
-    _reward_from_hyperparams(args, hp)
+    reward_from_hyperparams(args, hp)
     assert run_config(args, hp)["env_kwargs"]["reward"]["final"] == 20.0
     assert "reward_final" not in algo_kwargs(hp) and algo_kwargs(hp)["gamma"] == 0.9
     check_keys({"reward_final": {"choice": [0, 30]}}, "sac")  # a known key
     same = parse_args(["--algo", "sac", "--observation", "calibrated", "--reward-final", "20"])
-    _reward_from_hyperparams(same, hp)  # the option may repeat it
+    reward_from_hyperparams(same, hp)  # the option may repeat it
     other = parse_args(["--algo", "sac", "--observation", "calibrated", "--reward-final", "5"])
     with pytest.raises(ValueError, match="--reward-final 5.0 disagrees"):
-        _reward_from_hyperparams(other, hp)
+        reward_from_hyperparams(other, hp)
     plain = parse_args(["--algo", "sac"])
     with pytest.raises(ValueError, match="shape the planner's information runs only"):
-        _reward_from_hyperparams(plain, hp)
+        reward_from_hyperparams(plain, hp)
     without = parse_args(["--algo", "sac", "--observation", "calibrated"])
-    _reward_from_hyperparams(without, {"env_kwargs": {}})
+    reward_from_hyperparams(without, {"env_kwargs": {}})
     assert "reward" not in run_config(without, {"env_kwargs": {}})["env_kwargs"]
 
 
