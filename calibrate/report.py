@@ -1,17 +1,14 @@
 """The ``calibrate`` report: identify a task's calibrated model and measure held-out errors.
 
 :func:`calibration_report` returns the data (models, timings, error rows);
-:func:`format_report` renders it; :func:`cmd_calibrate` prints it and, with ``--save``,
-stores the parameters and the residual table in the USER CACHE
-(:func:`calibrate.storage.cache_dir`), where the planners find them before the shipped data.
-The package's shipped data is written by :mod:`calibrate.ship` only. :func:`add_parser` is
-the thin argparse part (to move to the CLI floor).
+:func:`format_report` renders it; :func:`save_report` stores the parameters and the residual
+table in the USER CACHE (:func:`calibrate.storage.cache_dir`), where the planners find them
+before the shipped data (``sensorless-push calibrate --save``). The package's shipped data is
+written by :mod:`calibrate.ship` only.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +18,7 @@ import numpy as np
 
 from calibrate.fit import PushData, error_summary
 from calibrate.identify import HELD_OUT_SEED_OFFSET, identify
-from calibrate.storage import CACHE_ENV, cache_dir, save_calibration
+from calibrate.storage import save_calibration
 from calibrate.task_models import TaskModels
 from push_env.mechanics.geometry import Polygon, make_shape
 from push_env.mechanics.models import make_model
@@ -33,7 +30,6 @@ __all__ = [
     "CalibrationReport",
     "PointModel",
     "calibration_report",
-    "cmd_calibrate",
     "format_report",
     "save_report",
 ]
@@ -140,29 +136,6 @@ def save_report(r: CalibrationReport, folder: Path) -> list[Path]:
     return save_calibration(
         folder, r.shape, r.world, r.fitted.params, r.residual, digest, {"held_out": summary}
     )
-
-
-def cmd_calibrate(args: argparse.Namespace) -> int:
-    """Identify the calibrated model of a task and report held-out one-push errors."""
-    report = calibration_report(
-        args.shape,
-        pushes=args.pushes,
-        held_out=args.held_out,
-        step_size=args.step_size,
-        seed=args.seed,
-        residual=args.residual,
-    )
-    print(format_report(report))
-    if args.save:
-        folder = cache_dir()
-        if folder is None:
-            print(
-                f"sensorless-push: error: --save needs a cache ({CACHE_ENV}=off)", file=sys.stderr
-            )
-            return 2
-        for path in save_report(report, folder):
-            print(f"  saved {path}")
-    return 0
 
 
 class PointModel:

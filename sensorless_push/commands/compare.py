@@ -82,57 +82,42 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run the comparison; print the table (or JSON) and write the plot."""
     from experiments import arena_stats
-    from experiments.compare import (
-        CompareInterrupted,
-        Task,
-        check_names,
-        compare,
-        default_policies,
-        missing_extras,
-    )
+    from experiments.compare import Task, missing_extras
+    from experiments.compare_run import CompareRequest, compare_request
     from experiments.compare_view import episodes_label, format_table, plot
     from experiments.sweep import SweepFailed
 
     tasks: list[str | Task] = _list(args.tasks)
     if args.shape is not None or args.path is not None:
         tasks = [Task.custom(args.shape, args.path)]
-    obs, rand, phys = _list(args.observations), _list(args.randomize), _list(args.physics)
-    pols = default_policies() if args.policies is None else _list(args.policies)
-    check_names(obs, pols, rand, phys)
-    for extra in missing_extras(pols):
-        raise MissingExtra("sensorless-push compare", extra)
-    sweep = backend_kwargs(args, "compare")
-    progress = not (args.json or args.no_progress)
-    code = 0
+    request = CompareRequest(
+        tasks=tuple(tasks),
+        observations=tuple(_list(args.observations)),
+        policies=None if args.policies is None else tuple(_list(args.policies)),
+        randomize=tuple(_list(args.randomize)),
+        physics=tuple(_list(args.physics)),
+        episodes=args.episodes,
+        seed=args.seed,
+        reps=args.reps,
+        bootstrap_seed=args.bootstrap_seed,
+        progress=not (args.json or args.no_progress),
+        **backend_kwargs(args, NAME),
+    )
+    for extra in missing_extras(request.chosen):
+        raise MissingExtra(f"sensorless-push {NAME}", extra)
     try:
-        rows = compare(
-            tasks,
-            obs,
-            pols,
-            episodes=args.episodes,
-            seed=args.seed,
-            randomize=rand,
-            physics=phys,
-            progress=progress,
-            **sweep,
-        )
+        rows, doc = compare_request(request)
     except SweepFailed as exc:  # units that failed twice, by name
-        print(f"sensorless-push compare: {exc}", file=sys.stderr)
+        print(f"sensorless-push {NAME}: {exc}", file=sys.stderr)
         return 1
-    except CompareInterrupted as exc:  # Ctrl-C: the rows whose episodes all finished
-        print(f"interrupted: {len(exc.rows)} complete rows", file=sys.stderr)
-        rows, code = exc.rows, 130
+    code = 130 if doc.get("interrupted") else 0
+    if code:
+        print(f"interrupted: {len(rows)} complete rows", file=sys.stderr)
         if not rows:
             return code
     png = None if args.no_plot else plot(rows, args.out)
-    slim = [{k: v for k, v in r.items() if k not in ("example",)} for r in rows]
-    doc = arena_stats.with_statistics(
-        slim, reps=args.reps, seed=args.bootstrap_seed, progress=progress
-    )
     if args.json:
         doc["plot"] = str(png) if png else None
-        if code:
-            doc["interrupted"] = True
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
         return code
