@@ -177,7 +177,7 @@ def check_names(
     physics: Sequence[str] = ("pymunk",),
 ) -> None:
     """ValueError naming a comparison observation, policy, randomize preset or physics that
-    does not exist."""
+    does not exist, or a model file that is missing or fails its manifest."""
     for what, given, known in (
         ("observations", observations, OBSERVATIONS),
         ("randomize", randomize, RANDOMIZE),
@@ -189,6 +189,8 @@ def check_names(
     for p in policies:
         if p != LEARNED:
             registry.make(p)  # ValueError naming the known policies
+            for _, name in training_runs(p) or [(None, p)]:  # a seeds folder: each seed's
+                pretrained.check_model_file(name)  # a model path with no file, a changed one
 
 
 def interval(values: Sequence[float], proportion: bool = False) -> dict[str, float]:

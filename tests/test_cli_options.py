@@ -82,6 +82,15 @@ def test_a_missing_model_file_is_refused_before_any_episode(tmp_path, capsys, fo
     assert "unit/s" not in out.err  # no progress bar: nothing ran
 
 
+@pytest.mark.parametrize("command", ["compare", "robustness"])
+def test_compare_and_robustness_refuse_a_missing_model_file_too(tmp_path, capsys, command):
+    path = tmp_path / "nope.zip"
+    argv = [command, "--policies", f"analytic,{path}", "--episodes", "1", "--no-plot"]
+    assert cli.main(argv) == 2
+    out = capsys.readouterr()
+    assert out.err == f"sensorless-push: error: no model file {str(path)!r}\n"
+
+
 def test_a_policy_is_never_run_otherwise_than_asked(capsys):
     pytest.importorskip("stable_baselines3")
     argv = ["evaluate", "--policy", "learned-multi-true", "--observation", "belief"]

@@ -128,6 +128,7 @@ def setup_of(args: argparse.Namespace) -> Any:
         policies = default_policies(task.get("shape", "box"), args.observation)
     for name in policies:
         spec = registry.make(name)  # ValueError naming the known ones
+        agents.pretrained.check_model_file(name)  # a missing model file, a changed shipped one
         if not spec.installed:
             raise MissingExtra(f"sensorless-push robustness --policies {name}", spec.extra)
     episodes = (
