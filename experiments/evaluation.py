@@ -245,8 +245,8 @@ class EvaluateRequest:
         """The request of ``episodes`` episodes from ``seed`` on ``task`` (ValueError below 1)."""
         if episodes < 1:
             raise ValueError(f"episodes must be at least 1, got {episodes}")
-        return cls(policy, json.dumps(task, sort_keys=True), tuple(range(seed, seed + episodes)),
-                   **rest)  # fmt: skip
+        seeds = tuple(range(seed, seed + episodes))
+        return cls(policy, json.dumps(task, sort_keys=True), seeds, **rest)
 
     @property
     def task(self) -> dict[str, Any]:
