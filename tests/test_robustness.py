@@ -62,13 +62,15 @@ def test_the_document_keeps_every_episode_and_its_statistics(capsys):
         assert s["final_error_median_m"] == pytest.approx(np.median(final))
         assert s["final_error_p90_m"] == pytest.approx(np.percentile(final, 90))
         assert s["final_error_mean_m"] == pytest.approx(final.mean())
-        # the intervals, computed here by their formulas: Student t of the mean (a zero-width
-        # interval when the errors are equal) and Wilson's score interval of the success rate
-        from scipy.stats import norm, t
+        # the intervals, computed here by their formulas: the bootstrap of the mean of two
+        # episodes (BCa is undefined for two values; the percentile interval of the resampled
+        # means min, mean, max, each at least 25 % likely, is [min, max]; zero width when the
+        # errors are equal) and Wilson's score interval of the success rate
+        from scipy.stats import norm
 
         n = len(final)
-        half = t.ppf(0.975, n - 1) * final.std(ddof=1) / np.sqrt(n)
-        ci = (final.mean() - half, final.mean() + half) if half > 0 else (final.mean(),) * 2
+        assert n == 2
+        ci = (final.min(), final.max())
         assert s["final_error_ci95_m"] == pytest.approx(ci, rel=1e-9, abs=1e-12)
         rate, z = np.mean(final <= SUCCESS_M), norm.ppf(0.975)
         centre = rate + z * z / (2 * n)
