@@ -1,10 +1,10 @@
 """Decision time of ``robust`` as shipped against its settings before the tuning, in one run.
 
 Run: ``python benchmarks/bench_robust_settings.py [--episodes 2]``. The tuning
-(``experiments/tune_robust.py``) changed robust's weights and its end's acceptance bar; this
+(``studies/tune_robust``) changed robust's weights and its end's acceptance bar; this
 times every ``predict`` of both on the default task, nominal world, the same episodes, and
 prints each one's median and p99 [ms] and the ratio shipped / before: a ratio measured on one
-machine in one run, where absolute times move with the machine (issue 6's target: a decision
+machine in one run, where absolute times move with the machine (the decision-time target: a decision
 under 50 ms).
 """
 
@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a check
 from bench_planners import decision_times  # noqa: E402  (this folder: the script's own)
 
 from baselines import registry  # noqa: E402
-from experiments import tune_robust  # noqa: E402
+from studies.tune_robust import study as tune_robust  # noqa: E402
 
 TARGET_MS = 50.0
 

@@ -12,8 +12,8 @@ the normal times ``pusher_radius + approach_gap``) and simulated to rest.
     python benchmarks/fidelity.py --render docs/physics/fidelity.json --markdown FILE
 
 ``--worlds`` names ``MODEL@SPEED``; models: ``pymunk`` (the world as shipped), ``coulomb`` and
-``joints`` (its two ``floor_model`` values: the Coulomb floor, the default since issue 11, and
-the joint grid before it) and those of ``benchmarks/fidelity_prototype.py`` (``MODELS`` there).
+``joints`` (its two ``floor_model`` values: the Coulomb floor, the default, and the joint grid
+before it).
 The default compares the floor before and after issue 11 at quasi-static speed, and the world
 at its own pushing speed. Prints Markdown tables (per-case and worst-case summaries), writes
 everything as JSON with ``--out`` and the tables with ``--markdown``; ``--render`` rebuilds the
@@ -60,12 +60,6 @@ def _models() -> dict[str, WorldFactory]:
         "coulomb": lambda poly, params: PushWorld(poly, floor_params(params, "coulomb")),
         "joints": lambda poly, params: PushWorld(poly, floor_params(params, "joints")),
     }
-    sys.path.insert(0, str(Path(__file__).parent))
-    try:
-        import fidelity_prototype
-    except ImportError:
-        return models
-    models.update(fidelity_prototype.MODELS)
     return models
 
 

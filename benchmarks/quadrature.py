@@ -1,8 +1,8 @@
 """How well point cells integrate the floor's friction: the quadrature limit of issue 11.
 
 The pymunk world's floor is a set of point cells (anchors and load shares); on the same cells
-the exact quasi-static reference agrees with the world to ~0.1 % (benchmarks/
-fidelity_prototype.py), so what is left of its error at quasi-static speed is the quadrature.
+the exact quasi-static reference agrees with the world to ~0.1 % (a prototype's check, since
+removed), so what is left of its error at quasi-static speed is the quadrature.
 This study measures that part alone, fast: each layout's cells are handed to the reference
 (``quasistatic_push(..., cells=...)``) and its pushes compared with the committed 200 x 200
 reference of docs/physics/fidelity.json (issue 11's 252 pushes: box, triangle, Z; offsets

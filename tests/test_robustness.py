@@ -208,9 +208,9 @@ def test_quick_writes_every_world_for_its_policies(tmp_path, capsys):
 
 
 def test_the_contact_study_sees_one_plan_in_worlds_that_differ():
-    """experiments.prior_study's premise, on two tuning seeds: sensorless, robust pushes the
+    """studies.contact_study.study's premise, on two tuning seeds: sensorless, robust pushes the
     same plan whatever the world drew, so where it ends follows the world."""
-    from experiments.prior_study import open_loop
+    from studies.contact_study.study import open_loop
 
     a, b = open_loop(seeds=(0, 1))
     assert a["plan"] == b["plan"]
@@ -219,9 +219,9 @@ def test_the_contact_study_sees_one_plan_in_worlds_that_differ():
 
 
 def test_the_end_study_measures_the_truth_the_belief_and_the_particles():
-    """experiments.end_bias on one tuning seed: the truth's offset is the final error, and
+    """studies/end_bias on one tuning seed: the truth's offset is the final error, and
     without a prior the particles' mean is the only world's (one world, one range end)."""
-    from experiments.end_bias import end_offsets
+    from studies.end_bias.study import end_offsets
 
     (row,) = end_offsets("robust-point", seeds=(0,))
     assert np.hypot(*row["truth_m"]) == pytest.approx(row["final_error_m"], abs=1e-9)

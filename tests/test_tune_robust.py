@@ -1,4 +1,4 @@
-"""experiments.tune_robust: the replay is the planner's episode, the sample and the score."""
+"""studies/tune_robust: the replay is the planner's episode, the sample and the score."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from baselines import registry
-from experiments import tune_robust
 from push_env.rollout import run_episode
+from studies.tune_robust import study as tune_robust
 
 
 def test_candidates_are_distinct_and_start_with_the_shipped_settings() -> None:
@@ -70,12 +70,12 @@ def test_a_replayed_candidate_is_the_planner_pushing_itself() -> None:
 
 
 def test_robust_ships_the_tunings_pick() -> None:
-    """docs/robustness/tuning.json is self-consistent (each score recomputes from its
+    """studies/tune_robust/tuning.json is self-consistent (each score recomputes from its
     episodes, the pick has the least) and registry's robust is the pick's settings."""
     import json
     from pathlib import Path
 
-    doc = json.loads((Path(__file__).parents[1] / "docs/robustness/tuning.json").read_text())
+    doc = json.loads((Path(__file__).parents[1] / "studies/tune_robust/tuning.json").read_text())
     assert doc["seeds"][1] < 1000  # tuning seeds only: the reporting seeds start at 1000
     rows = {r["name"]: r for r in doc["candidates"]}
     for row in rows.values():
@@ -87,6 +87,11 @@ def test_robust_ships_the_tunings_pick() -> None:
             for p, v in row["cells"].items()
         }
         assert tune_robust.score(cells) == pytest.approx((row["worst_ratio"], row["mean_ratio"]))
+        # the scores the report shows are written in, and are what the cells give
+        assert row["ratios"] == pytest.approx(tune_robust.ratios(cells))
+        assert tune_robust.score(cells, tasks=("default",)) == pytest.approx(
+            (row["default_worst_ratio"], row["default_mean_ratio"])
+        )
     best = min(rows.values(), key=tune_robust.rank)
     assert doc["picked"] == best["name"]
     settings = replace(tune_robust.BASE_SETTINGS, **best["settings"])

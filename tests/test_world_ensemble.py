@@ -1,4 +1,4 @@
-"""experiments/world_ensemble.py: the summary and page of the solver study, and its errors (the
+"""studies/world_ensemble/study.py: the summary and page of the solver study, and its errors (the
 study itself identifies a calibration per world: ~1 minute a world, not a default test)."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments import world_ensemble as we
+from studies.world_ensemble import study as we
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -72,18 +72,18 @@ def test_bad_input_is_a_value_error(kwargs, match, tmp_path):
     "stem", ["world_ensemble", "world_ensemble_median", "world_ensemble_tuned"]
 )
 def test_committed_page_renders_from_its_json(stem):
-    doc = json.loads((ROOT / f"docs/physics/{stem}.json").read_text())
-    assert (ROOT / f"docs/physics/{stem}.md").read_text() == we.markdown(doc)
+    doc = json.loads((ROOT / f"studies/world_ensemble/{stem}.json").read_text())
+    assert (ROOT / f"studies/world_ensemble/{stem}.md").read_text() == we.markdown(doc)
     assert doc["shipped_iterations"] == we.C.SOLVER_ITERATIONS
     assert len([r for r in doc["worlds"] if r["shipped"]]) == 1
 
 
 def _shipped_row(stem: str) -> tuple[list[float], dict]:
-    """robust's tuning-seed final errors in the shipped world of docs/physics/STEM.json, and
-    docs/robustness/tuning.json."""
-    doc = json.loads((ROOT / f"docs/physics/{stem}.json").read_text())
+    """robust's tuning-seed final errors in the shipped world of
+    studies/world_ensemble/STEM.json, and studies/tune_robust/tuning.json."""
+    doc = json.loads((ROOT / f"studies/world_ensemble/{stem}.json").read_text())
     (shipped,) = [r for r in doc["worlds"] if r["shipped"]]
-    tuning = json.loads((ROOT / "docs/robustness/tuning.json").read_text())
+    tuning = json.loads((ROOT / "studies/tune_robust/tuning.json").read_text())
     return shipped["policies"]["robust"]["0"], tuning
 
 
@@ -95,7 +95,7 @@ def _nominal(tuning: dict, name: str, n: int) -> list[float]:
 
 def test_the_median_end_ensemble_is_of_robust_before_its_tuning():
     """world_ensemble_median.json is of robust with its last push on the median and the
-    settings before experiments.tune_robust (world_ensemble.json is of the planner before that,
+    settings before studies.tune_robust (world_ensemble.json is of the planner before that,
     with the mean): its shipped world's tuning-seed row is the tuning's "shipped" candidate on
     the same seeds, in the same world (its calibration identified again by the study: equal to
     4.4e-13 m, measured, not bit for bit; another calibration seed moves episodes by
@@ -106,7 +106,7 @@ def test_the_median_end_ensemble_is_of_robust_before_its_tuning():
 
 
 def test_the_tuned_ensemble_is_of_robust_as_shipped():
-    """world_ensemble_tuned.json is of robust with the settings experiments.tune_robust picked
+    """world_ensemble_tuned.json is of robust with the settings studies.tune_robust picked
     (the registry's): its shipped world's tuning-seed row is the picked candidate's nominal
     cell on the same seeds, in the same world."""
     row, tuning = _shipped_row("world_ensemble_tuned")

@@ -181,48 +181,43 @@ def _compare(policies: str, workers: int = 2) -> str:
 
 #: section name -> its held-out arena, none of them shipped (docs/learned.md)
 HELD_OUT: dict[str, HeldOut] = {
-    # issue 13's hybrid, retrained on robust before its tuning (agents/logs/residual_ppo_all_v2)
-    "learned-hybrid": HeldOut(
-        "agents/logs/residual_ppo_all_v2/arena_heldout.json",
-        _compare("robust,runs/residual_ppo_all_v2,runs/residual_ppo_all_v2/best_model.zip", 1),
-    ),
-    # the hybrid retrained on the tuned robust (agents/logs/residual_ppo_all_v3/README.md)
+    # the hybrid retrained on the tuned robust (studies/residual_ppo_all_v3/README.md)
     "learned-hybrid-v3": HeldOut(
-        "agents/logs/residual_ppo_all_v3/arena_heldout.json",
+        "studies/residual_ppo_all_v3/arena_heldout.json",
         _compare("robust,runs/residual_ppo_all_v3,runs/residual_ppo_all_v3/best_model.zip", 1),
     ),
-    # learned-calibrated's recipe trained under --randomize all (agents/logs/dqn_calibrated_all)
+    # learned-calibrated's recipe trained under --randomize all (studies/dqn_calibrated_all)
     "learned-randomized": HeldOut(
-        "agents/logs/dqn_calibrated_all/arena_heldout.json",
+        "studies/dqn_calibrated_all/arena_heldout.json",
         _compare("robust,runs/dqn_calibrated_all/best_model.zip"),
     ),
     # DQN in robust's action space (contact x stroke, agents/hyperparams/dqn_strokes.yml), trained
-    # in the nominal world and under --randomize all (agents/logs/dqn_strokes_*): one arena
+    # in the nominal world and under --randomize all (studies/dqn_strokes_*): one arena
     "learned-strokes": HeldOut(
-        "agents/logs/dqn_strokes_nominal/arena_heldout.json",
+        "studies/dqn_strokes_nominal/arena_heldout.json",
         _compare(
             "robust,runs/dqn_strokes_nominal/best_model.zip,runs/dqn_strokes_all/best_model.zip"
         ),
     ),
-    # DQN with the searched hyperparameters (agents/logs/dqn_search_calibrated_all/best.yml) on
-    # the calibrated belief, trained under --randomize all (agents/logs/dqn_tuned_all)
+    # DQN with the searched hyperparameters (studies/dqn_search_calibrated_all/best.yml) on
+    # the calibrated belief, trained under --randomize all (studies/dqn_tuned_all)
     "learned-tuned": HeldOut(
-        "agents/logs/dqn_tuned_all/arena_heldout.json",
+        "studies/dqn_tuned_all/arena_heldout.json",
         _compare("robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,runs/dqn_tuned_all"),
     ),
-    # PPO with its searched hyperparameters (agents/logs/ppo_search_calibrated_all/best.yml),
-    # trained likewise (agents/logs/ppo_tuned_all), beside the tuned DQN's picked models
+    # PPO with its searched hyperparameters (studies/ppo_search_calibrated_all/best.yml),
+    # trained likewise (studies/ppo_tuned_all), beside the tuned DQN's picked models
     "learned-tuned-ppo": HeldOut(
-        "agents/logs/ppo_tuned_all/arena_heldout.json",
+        "studies/ppo_tuned_all/arena_heldout.json",
         _compare(
             "robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,"
             "runs/ppo_tuned_all/best_model.zip,runs/ppo_tuned_all"
         ),
     ),
-    # SAC with its searched hyperparameters (agents/logs/sac_search_calibrated_all/best.yml),
-    # trained likewise (agents/logs/sac_tuned_all), beside the tuned DQN's and PPO's picks
+    # SAC with its searched hyperparameters (studies/sac_search_calibrated_all/best.yml),
+    # trained likewise (studies/sac_tuned_all), beside the tuned DQN's and PPO's picks
     "learned-tuned-sac": HeldOut(
-        "agents/logs/sac_tuned_all/arena_heldout.json",
+        "studies/sac_tuned_all/arena_heldout.json",
         _compare(
             "robust,learned-calibrated,runs/dqn_tuned_all/best_model.zip,"
             "runs/ppo_tuned_all/best_model.zip,runs/sac_tuned_all/best_model.zip,"

@@ -25,6 +25,7 @@ from experiments.report import (
     robust,
     robustness,
     search,
+    studies,
 )
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
@@ -65,9 +66,9 @@ SECTIONS: dict[str, Section] = {
     "robustness-targets": Section(robustness.targets_section),
     "robustness-tasks": Section(robustness.tasks_section),
     "robustness-decisions": Section(robustness.decisions_section),
-    "robustness-study": Section(robustness.study_section),
-    "robustness-end": Section(robustness.end_section),
-    "robustness-tuning": Section(robustness.tuning_section),
+    "robustness-study": Section(studies.study_section),
+    "robustness-end": Section(studies.end_section),
+    "robustness-tuning": Section(studies.tuning_section),
     "physics-fidelity": Section(physics.fidelity_summary),
     "physics-transfer": Section(physics.transfer_table),
     "physics-transfer-reading": Section(physics.transfer_reading),
@@ -104,7 +105,6 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-tuned-ppo",
         "learned-tuned-sac",
         "learned-spread",
-        "learned-hybrid",
         "learned-hybrid-v3",
     ),
     "docs/robustness/README.md": (
@@ -125,9 +125,9 @@ RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 SOURCES = (
     physics.FIDELITY,
     robustness.DECISIONS,
-    robustness.STUDY,
-    robustness.END_BIAS,
-    robustness.TUNING,
+    studies.STUDY,
+    studies.END_BIAS,
+    studies.TUNING,
     *(h.source for h in arena.HELD_OUT.values()),
     *(s.trials for s in search.SEARCHES.values()),
     *(a.trials for a in observations.SPREAD),

@@ -113,7 +113,7 @@ def _transfer(name: str, task: str, policies: Sequence[str], workers: int = 1) -
 
 
 #: Issue 12's other tasks (docs/robustness/README.md), under --randomize all on the reporting
-#: seeds. robust's tuning (experiments/tune_robust.py) ran the triangle and the Z on its tuning
+#: seeds. robust's tuning (studies/tune_robust) ran the triangle and the Z on its tuning
 #: seeds; the L-shape, the pentagon, the straight path and the arc it never saw
 PRIOR_TASKS = {
     "triangle": ("--shape", "triangle"),

@@ -33,13 +33,13 @@ _PPO = (
 SPREAD = (
     Arm(
         "calibrated",
-        "agents/logs/ppo_tuned_all/trials.json",
+        "studies/ppo_tuned_all/trials.json",
         _PPO.format(obs="calibrated", hp="runs", steps=200000, out="ppo_tuned_all"),
     ),
     Arm(
         "belief+spread",
-        "agents/logs/ppo_spread_all/trials.json",
-        _PPO.format(obs="belief+spread", hp="agents/logs", steps=100000, out="ppo_spread_all"),
+        "studies/ppo_spread_all/trials.json",
+        _PPO.format(obs="belief+spread", hp="studies", steps=100000, out="ppo_spread_all"),
     ),
 )
 EVERY = 25000  # [pushes] between the evaluations of both arms (--eval-freq)

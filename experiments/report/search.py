@@ -26,21 +26,21 @@ class Search:
 #: ``learned-search-<algo>``)
 SEARCHES: dict[str, Search] = {
     "dqn": Search(
-        "agents/logs/dqn_search_calibrated_all/trials.json",
+        "studies/dqn_search_calibrated_all/trials.json",
         "python train.py --algo dqn --observation calibrated --randomize all --search --trials "
         "24 --seeds 100 --workers 2 --timesteps 80000 --eval-freq 20000 --eval-episodes 20 "
         "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
         "--out runs/dqn_search_calibrated_all",
     ),
     "ppo": Search(
-        "agents/logs/ppo_search_calibrated_all/trials.json",
+        "studies/ppo_search_calibrated_all/trials.json",
         "python train.py --algo ppo --observation calibrated --randomize all --search --trials "
         "10 --seeds 100 --workers 2 --timesteps 200000 --eval-freq 50000 --eval-episodes 20 "
         "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "
         "--out runs/ppo_search_calibrated_all",
     ),
     "sac": Search(
-        "agents/logs/sac_search_calibrated_all/trials.json",
+        "studies/sac_search_calibrated_all/trials.json",
         "python train.py --algo sac --observation calibrated --randomize all --search --trials "
         "10 --seeds 100 --workers 2 --timesteps 100000 --eval-freq 25000 --eval-episodes 20 "
         "--search-last 2 --vec-env dummy --torch-threads 1 --no-progress "

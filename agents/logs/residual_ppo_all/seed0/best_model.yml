@@ -1,2 +1,0 @@
-final_error_m: 0.0340335991388368
-timesteps: 24576
