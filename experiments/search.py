@@ -32,144 +32,43 @@ from typing import Any
 
 import yaml
 
+from experiments.search_ranges import (
+    KINDS,
+    check_keys,
+    check_range,
+    check_ranges,
+    contains,
+    decode,
+    default_file,
+    define,
+    load_ranges,
+    param_text,
+)
 from experiments.sweep import run_units
+from experiments.training_runs import init_ray, train_unit, trial_argv, write_table
 
-KINDS = ("uniform", "loguniform", "int", "logint", "choice")
-SCALARS = (type(None), bool, int, float, str)  # what Optuna stores as a categorical choice
-#: the SB3 constructor's own arguments, which a search may not set
-RESERVED = ("self", "env", "seed", "tensorboard_log", "verbose", "device", "_init_setup_model")
-
-
-def default_file(algo: str) -> Path:
-    """``agents/hyperparams/search/<algo>.yml``."""
-    from agents.models import HYPERPARAMS_DIR, check_algo
-
-    return HYPERPARAMS_DIR / "search" / f"{check_algo(algo)}.yml"
-
-
-def _number(key: str, value: Any, integer: bool) -> float | int:
-    """A bound as a number (``1e-5``, which YAML reads as a string, included)."""
-    if isinstance(value, bool):
-        raise ValueError(f"{key}: a bound must be a number, got {value!r}")
-    if isinstance(value, str):
-        try:
-            value = float(value)
-        except ValueError:
-            raise ValueError(f"{key}: a bound must be a number, got {value!r}") from None
-    if not isinstance(value, int | float) or not math.isfinite(value):
-        raise ValueError(f"{key}: a bound must be a finite number, got {value!r}")
-    if integer:
-        if value != int(value):
-            raise ValueError(f"{key}: an int range takes integer bounds, got {value!r}")
-        return int(value)
-    return float(value)
-
-
-def check_range(key: str, spec: Any) -> dict[str, Any]:
-    """One range, checked: ``{kind: [low, high]}`` or ``{choice: [values]}`` (bounds as
-    numbers); a ValueError names the key and the bad value."""
-    if not isinstance(spec, dict) or len(spec) != 1:
-        raise ValueError(f"{key}: a range is one of {{{'|'.join(KINDS)}: ...}}, got {spec!r}")
-    ((kind, value),) = spec.items()
-    if kind not in KINDS:
-        raise ValueError(f"{key}: unknown range {kind!r}, expected one of {', '.join(KINDS)}")
-    if kind == "choice":
-        if not isinstance(value, list) or not value:
-            raise ValueError(f"{key}: choice takes a non-empty list, got {value!r}")
-        codes = [_code(v) for v in value]
-        if len(set(codes)) != len(codes):
-            raise ValueError(f"{key}: choice lists a value twice: {value!r}")
-        return {"choice": list(value)}
-    if not isinstance(value, list) or len(value) != 2:
-        raise ValueError(f"{key}: {kind} takes [low, high], got {value!r}")
-    integer = kind in ("int", "logint")
-    low, high = (_number(key, v, integer) for v in value)
-    if not low < high:
-        raise ValueError(f"{key}: {kind} needs low < high, got {value!r}")
-    if kind in ("loguniform", "logint") and low <= 0:
-        raise ValueError(f"{key}: {kind} needs low > 0, got {value!r}")
-    return {kind: [low, high]}
-
-
-def check_ranges(table: Any, source: str = "ranges") -> dict[str, dict[str, Any]]:
-    """A whole range table (hyperparameter -> range), checked."""
-    if not isinstance(table, dict) or not table:
-        raise ValueError(f"{source}: expected a mapping of hyperparameter to range, got {table!r}")
-    for key in table:
-        if not isinstance(key, str) or not key:
-            raise ValueError(f"{source}: a hyperparameter name must be a string, got {key!r}")
-    return {k: check_range(k, v) for k, v in table.items()}
-
-
-def load_ranges(path: str | Path) -> dict[str, dict[str, Any]]:
-    """The range table of a search YAML, checked."""
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"no search range file {str(path)!r}")
-    return check_ranges(yaml.safe_load(path.read_text()), str(path))
-
-
-def check_keys(ranges: dict[str, Any], algo: str, hyperparams: str | None = None) -> None:
-    """Every searched key is a hyperparameter of ``algo``: in its hyperparameter YAML or an
-    argument of its SB3 class (imports torch)."""
-    import inspect
-
-    from agents.models import SPECIAL_KEYS, algo_class, load_hyperparams
-
-    known = set(load_hyperparams(algo, path=hyperparams)) | set(SPECIAL_KEYS)
-    known |= set(inspect.signature(algo_class(algo).__init__).parameters) - set(RESERVED)
-    bad = sorted(set(ranges) - known)
-    if bad:
-        raise ValueError(f"not {algo} hyperparameters: {', '.join(bad)}")
-
-
-# ------------------------------------------------------------------------------ suggestions
-def _code(value: Any) -> str:
-    """``value`` as the YAML text ``-params key:VALUE`` takes (exact for floats)."""
-    text = yaml.safe_dump(value, default_flow_style=True, width=math.inf).strip()
-    return text.removesuffix("...").strip()
-
-
-def _encoded(choices: list[Any]) -> bool:
-    """Whether a choice list goes to Optuna as YAML strings (it has non-scalar values)."""
-    return not all(isinstance(v, SCALARS) for v in choices)
-
-
-def define(trial: Any, ranges: dict[str, dict[str, Any]]) -> dict[str, Any]:
-    """The define-by-run search space (Optuna, and Tune's ``OptunaSearch``): suggests every
-    range in the file's order; returns the trial's number, for its run folders."""
-    for key, spec in ranges.items():
-        ((kind, value),) = spec.items()
-        if kind == "choice":
-            choices = [_code(v) for v in value] if _encoded(value) else value
-            trial.suggest_categorical(key, choices)
-        elif kind in ("int", "logint"):
-            trial.suggest_int(key, value[0], value[1], log=kind == "logint")
-        else:
-            trial.suggest_float(key, value[0], value[1], log=kind == "loguniform")
-    return {"trial_number": trial.number}
-
-
-def decode(ranges: dict[str, dict[str, Any]], suggested: dict[str, Any]) -> dict[str, Any]:
-    """The hyperparameter values of Optuna's suggested params (choices decoded)."""
-    out = {}
-    for key, spec in ranges.items():
-        value = suggested[key]
-        if "choice" in spec and _encoded(spec["choice"]):
-            value = yaml.safe_load(value)
-        out[key] = value
-    return out
-
-
-def contains(spec: dict[str, Any], value: Any) -> bool:
-    """Whether ``value`` lies in the range ``spec``."""
-    ((kind, bounds),) = spec.items()
-    if kind == "choice":
-        return any(_code(value) == _code(v) for v in bounds)
-    if kind in ("int", "logint") and not isinstance(value, int):
-        return False
-    return bounds[0] <= value <= bounds[1]
-
+__all__ = [
+    "KINDS",
+    "TPE_STARTUP",
+    "best_trial",
+    "check_keys",
+    "check_range",
+    "check_ranges",
+    "contains",
+    "decode",
+    "default_file",
+    "define",
+    "load_ranges",
+    "objective",
+    "param_text",
+    "plot",
+    "run_search",
+    "sampler",
+    "search_local",
+    "summary",
+    "trial_units",
+    "write_best",
+]
 
 #: trials the TPE sampler draws at random before it suggests (Optuna's default n_startup_trials)
 TPE_STARTUP = 10
@@ -187,9 +86,7 @@ def trial_units(
     argv: Sequence[str], number: int, params: dict[str, Any], seeds: Sequence[int], out: Path
 ) -> list[tuple[str, ...]]:
     """A trial's training runs, one per seed: ``OUT/trial<K>_seed<S>``."""
-    from experiments.trials import trial_argv
-
-    text = {k: _code(v) for k, v in params.items()}
+    text = {k: param_text(v) for k, v in params.items()}
     return [tuple(trial_argv(argv, s, out, text, name=f"trial{number:03d}_seed{s}")) for s in seeds]
 
 
@@ -262,8 +159,6 @@ def run_search(
     """Search ``n_trials`` configs, training each on ``seeds``; a row per run (trial, seed,
     params, run, num_timesteps, final_error_m, evaluation_errors_m, wall_s, and the trial's
     objective_m over the last ``last`` evaluations), in trial order."""
-    from experiments.trials import train_unit, write_table
-
     if n_trials < 1:
         raise ValueError(f"--trials must be at least 1, got {n_trials}")
     if backend != "local":
@@ -295,8 +190,6 @@ def _search_trial(config: dict[str, Any]) -> None:
     """A Tune trial of the search: its runs, one after another, reported once at the end."""
     from ray import tune
 
-    from experiments.trials import train_unit
-
     ranges, seeds, number = config["ranges"], config["seeds"], config["trial_number"]
     params = decode(ranges, config)
     units = trial_units(config["argv"], number, params, seeds, Path(config["out"]))
@@ -322,8 +215,6 @@ def _search_tune(
     from ray import tune
     from ray.tune.search import ConcurrencyLimiter
     from ray.tune.search.optuna import OptunaSearch
-
-    from experiments.trials import init_ray
 
     init_ray(workers, address)
     searcher = OptunaSearch(
@@ -439,7 +330,7 @@ def plot(rows: Sequence[dict[str, Any]], out: Path) -> Path:
 def summary(rows: Sequence[dict[str, Any]], path: Path) -> str:
     """What the command prints at the end: the best trial and where its YAML is."""
     number, score, runs = best_trial(rows)
-    params = ", ".join(f"{k}: {_code(v)}" for k, v in runs[0]["params"].items())
+    params = ", ".join(f"{k}: {param_text(v)}" for k, v in runs[0]["params"].items())
     return (
         f"best: trial {number}, final error {score:.3f} m at the "
         f"{_evaluations(runs[0]['last'])} ({params}); wrote {path}"

@@ -186,7 +186,7 @@ def test_suggested_values_reach_training_exactly():
     from agents.training import parse_set
 
     for config in _configs(2, n=5):
-        items = [f"{k}:{search._code(v)}" for k, v in config.items()]
+        items = [f"{k}:{search.param_text(v)}" for k, v in config.items()]
         assert parse_set(items) == config
 
 
