@@ -104,6 +104,9 @@ def main() -> None:
             "load_1min": os.getloadavg()[0],  # others' work on the machine as it started
             "policies": rows,
         }
+        from experiments.provenance import provenance, stamp
+
+        doc = stamp(doc, provenance(Path(__file__).resolve().parents[1]))
         Path(args.json).write_text(json.dumps(doc, indent=1) + "\n")
 
 

@@ -273,6 +273,9 @@ def main(argv: list[str] | None = None) -> None:
     }
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
+        from experiments.provenance import provenance, stamp
+
+        payload = stamp(payload, provenance(Path(__file__).resolve().parents[1]))
         args.out.write_text(json.dumps(payload, indent=1))
     if args.markdown:
         args.markdown.parent.mkdir(parents=True, exist_ok=True)

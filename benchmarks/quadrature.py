@@ -152,6 +152,9 @@ def main(argv: list[str] | None = None) -> None:
         "command": " ".join(["python benchmarks/quadrature.py", *given]),
     }
     if args.out:
+        from experiments.provenance import provenance, stamp
+
+        payload = stamp(payload, provenance(Path(__file__).resolve().parents[1]))
         args.out.write_text(json.dumps(payload, indent=1) + "\n")
     if args.markdown:
         args.markdown.write_text(render(payload))

@@ -101,7 +101,10 @@ RUN_KEYS = ("run", "num_timesteps", "final_error_m", "wall_s")
 def write_table(rows: Sequence[dict[str, Any]], out: Path) -> None:
     """``out/trials.json`` (the rows) and ``out/trials.csv`` (a column per parameter, lists
     and mappings as JSON)."""
+    from experiments.provenance import SIDECAR, provenance
+
     (out / "trials.json").write_text(json.dumps(list(rows), indent=1) + "\n")
+    (out / SIDECAR).write_text(json.dumps(provenance(), indent=1) + "\n")
     keys = list(dict.fromkeys(k for r in rows for k in r["params"]))
     head = [k for k in ("trial", "seed") if any(k in r for r in rows)]
 

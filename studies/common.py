@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -15,9 +16,12 @@ from baselines import registry
 from baselines.particles import ParticlePlanner
 from calibrate.task_models import TaskModels
 from calibrate.variants import variant_models
+from experiments.provenance import provenance, stamp
 from push_env.randomize import randomize_preset
 
-__all__ = ["Recorder", "digest", "robust_env", "robust_planner"]
+__all__ = ["Recorder", "digest", "robust_env", "robust_planner", "stamped"]
+
+REPO = Path(__file__).resolve().parents[1]  # the checkout the studies run from
 
 
 def robust_env(preset: str | None, **task: Any) -> gym.Env:
@@ -52,3 +56,9 @@ class Recorder:
 def digest(actions: list[np.ndarray]) -> str:
     """A short digest of a plan (its actions as float32)."""
     return hashlib.sha1(np.asarray(actions, dtype=np.float32).tobytes()).hexdigest()[:12]
+
+
+def stamped(doc: dict[str, Any]) -> dict[str, Any]:
+    """A study's JSON document with the checkout's provenance (commit, dirty, diff hash,
+    package versions) at its top level."""
+    return stamp(doc, provenance(REPO))

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from experiments.report import documents, manifest
+from experiments.report import documents, figures, manifest
 from experiments.report.run import run_one
 from sensorless_push.cli import build_parser, main
 
@@ -20,12 +20,10 @@ ROOT = manifest.ROOT
 
 
 def _copy(tmp_path: Path) -> Path:
-    """The documents and results of the repository, copied under ``tmp_path``."""
-    sources = (*documents.RENDERED.values(), *documents.SOURCES)
-    for path in (*documents.DOCUMENTS, *documents.RENDERED, *sources):
-        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / path, tmp_path / path)
-    shutil.copytree(ROOT / manifest.RESULTS_DIR, tmp_path / manifest.RESULTS_DIR)
+    """The documents, records and figures of the repository, copied under ``tmp_path``."""
+    for folder in ("docs", "studies"):
+        shutil.copytree(ROOT / folder, tmp_path / folder)
+    shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     return tmp_path
 
 
@@ -35,6 +33,35 @@ def test_report_is_a_listed_sub_command() -> None:
 
 def test_check_passes_on_the_committed_tree(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["report", "--check"]) == 0, capsys.readouterr().err
+    out = capsys.readouterr().out  # it says what it checked
+    n_figures = len(documents.FIGURES) + len(figures.FIGURES)
+    assert re.fullmatch(
+        rf"checked {len(documents.DOCUMENTS)} documents \(\d+ generated sections\), "
+        rf"{len(documents.RENDERED)} rendered whole, {n_figures} figures, from \d+ JSON "
+        r"records: up to date\n",
+        out,
+    ), out
+
+
+def test_a_figure_drawn_from_other_data_is_stale(tmp_path: Path) -> None:
+    root = _copy(tmp_path)
+    demo = next(f for f in figures.FIGURES if f.path == "docs/figures/demo.png")
+    assert figures.check(root) == []
+    file = root / demo.sources[0]
+    committed = file.read_text()
+    record = json.loads(committed)
+    file.write_text(json.dumps({**record, "commit": "0" * 40, "dirty": False}))  # provenance only
+    assert figures.check(root) == []  # stamping a record does not make its figures stale
+    record["output"]["episodes"][0]["final_error_m"] += 0.1
+    file.write_text(json.dumps(record))
+    (problem,) = figures.check(root)
+    assert problem.startswith("docs/figures/demo.png is missing or stale")
+    with pytest.raises(ValueError, match="the demo ends .* m from the goal but"):
+        figures.write(root)  # the record no longer is the demo's episode: not drawn
+    file.write_text(committed)
+    (root / "docs/robustness/robustness.png").unlink()
+    assert "docs/robustness/robustness.png is missing or stale" in " ".join(figures.check(root))
+    assert "docs/robustness/robustness.png" in documents.write(root)  # drawn anew
 
 
 def test_every_result_is_committed_with_its_command() -> None:
@@ -99,7 +126,8 @@ def test_a_missing_result_is_named_with_its_command(
     root = _copy(tmp_path)
     (root / manifest.get("compare").path).unlink()
     problems = documents.check(root)
-    assert [p.split(":")[0] for p in problems] == ["README.md", "docs/learned.md"]
+    names = [p.split(":")[0].split(" ")[0] for p in problems]
+    assert names == ["README.md", "docs/learned.md", "docs/provenance.md"]  # one record fewer
     assert (
         "docs/results/compare.json is missing: run sensorless-push report --run compare"
         in (problems[0])
@@ -125,17 +153,38 @@ def test_select_takes_names_and_globs_and_runs_slow_ones_last() -> None:
         manifest.select(["nothing*"])
 
 
+def _git(root: Path, *args: str) -> str:
+    return subprocess.run(
+        ["git", "-c", "user.name=t", "-c", "user.email=t@t", *args],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+
+
 def test_run_one_stores_the_command_and_its_provenance(tmp_path: Path) -> None:
+    from experiments.provenance import PACKAGES, DirtyTree, require_clean
+
     result = manifest.Result(
         "evaluate/check", ("evaluate", "--policy", "analytic", "--episodes", "1", "--json")
     )
-    (tmp_path / ".git").mkdir()  # not a checkout: the commit is unknown, not an error
+    _git(tmp_path, "init", "-q")
+    _git(tmp_path, "commit", "-q", "--allow-empty", "-m", "start")
+    head = _git(tmp_path, "rev-parse", "HEAD")
     record = run_one(result, tmp_path)
     stored = json.loads((tmp_path / "docs/results/evaluate/check.json").read_text())
     assert stored == record
     assert record["command"] == "sensorless-push evaluate --policy analytic --episodes 1 --json"
     assert record["output"]["policy"] == "analytic" and len(record["output"]["episodes"]) == 1
-    assert record["version"] and record["date"] and record["commit"]
+    assert record["version"] and record["date"]
+    assert record["commit"] == head and record["dirty"] is False and "diff_sha256" not in record
+    assert set(record["packages"]) == set(PACKAGES) and record["packages"]["numpy"]
+    # the record just written is an uncommitted change: refused, or recorded with its hash
+    with pytest.raises(DirtyTree, match="--allow-dirty"):
+        run_one(result, tmp_path)
+    dirty = run_one(result, tmp_path, require_clean(tmp_path, allow_dirty=True))
+    assert dirty["dirty"] is True and len(dirty["diff_sha256"]) == 64
 
 
 def test_report_list_names_every_result() -> None:

@@ -18,10 +18,12 @@ from pathlib import Path
 
 from experiments.report import (
     arena,
+    figures,
     learned,
     observations,
     physics,
     readme,
+    records,
     robust,
     robustness,
     search,
@@ -72,6 +74,7 @@ SECTIONS: dict[str, Section] = {
     "physics-fidelity": Section(physics.fidelity_summary),
     "physics-transfer": Section(physics.transfer_table),
     "physics-transfer-reading": Section(physics.transfer_reading),
+    "provenance-records": Section(records.records_section),
 }
 #: Document -> the generated sections it must hold (in any order).
 DOCUMENTS: dict[str, tuple[str, ...]] = {
@@ -119,6 +122,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "robustness-cells",
     ),
     "docs/physics/README.md": ("physics-fidelity", "physics-transfer", "physics-transfer-reading"),
+    "docs/provenance.md": ("provenance-records",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
@@ -173,17 +177,27 @@ def _rendered(path: str, root: Path) -> str:
 
 
 def check(root: Path | str = ROOT) -> list[str]:
-    """One line per stale document (or a result it cannot be rendered without); none when
-    every document is what the JSON renders to."""
-    root = Path(root)
+    """One line per stale document or figure (or a result it cannot be rendered without); none
+    when every document and figure is what the JSON renders to."""
+    return _check(Path(root))[0]
+
+
+def checked(root: Path | str = ROOT) -> tuple[list[str], str]:
+    """:func:`check`'s problems and one line saying what was checked."""
+    return _check(Path(root))
+
+
+def _check(root: Path) -> tuple[list[str], str]:
     problems = []
     results = Results(root)
+    sections = 0
     for path in (*DOCUMENTS, *RENDERED):
         try:
             want = _one(path, root, results)
         except ValueError as exc:  # MissingResult included
             problems.append(f"{path}: cannot render: {exc}")
             continue
+        sections += len(section_names(want)) if path in DOCUMENTS else 0
         text = (root / path).read_text()
         if text != want:
             stale = _stale_sections(text, want) if path in DOCUMENTS else []
@@ -203,7 +217,15 @@ def check(root: Path | str = ROOT) -> list[str]:
                 f"{path} is missing or stale: it was not drawn from what docs/results holds; "
                 "run sensorless-push report"
             )
-    return problems
+    problems += figures.check(root)
+    n_figures = len(FIGURES) + len(figures.FIGURES)
+    records = len(results.read)
+    summary = (
+        f"checked {len(DOCUMENTS)} documents ({sections} generated sections), "
+        f"{len(RENDERED)} rendered whole, {n_figures} figures, from {records} JSON records: "
+        + ("up to date" if not problems else f"{len(problems)} stale or missing")
+    )
+    return problems, summary
 
 
 def _one(path: str, root: Path, results: Results) -> str:
@@ -236,4 +258,4 @@ def write(root: Path | str = ROOT) -> list[str]:
         if figure.figure_digest(root / path) != figure.digest(results):
             figure.write_figure(results, root / path)
             changed.append(path)
-    return changed
+    return changed + figures.write(root)

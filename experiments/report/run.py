@@ -1,8 +1,11 @@
 """``sensorless-push report --run``: rerun the manifest's commands, store their JSON.
 
 Each command runs as its own process (``python -m sensorless_push ...``), several at a time;
-its stdout is the JSON document, stored with the command line, the package version, the git
-commit and the date. A record is written as soon as its command finishes.
+its stdout is the JSON document, stored with the command line, the package version, the date
+and the provenance of the tree (:mod:`experiments.provenance`: the commit, whether the tree was
+dirty, and the package versions). A dirty tree is refused unless ``allow_dirty``; the
+provenance is taken once, before the first command, so records written during the run do not
+count as changes. A record is written as soon as its command finishes.
 """
 
 from __future__ import annotations
@@ -19,21 +22,11 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from experiments.provenance import require_clean, stamp
 from experiments.report.manifest import ROOT, Result
 
 #: Environment of every command: the shipped calibration only (no user cache), one thread each.
 RUN_ENV = {"SENSORLESS_PUSH_CACHE": "off", "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
-
-
-def git_commit(root: Path = ROOT) -> str:
-    """The commit the tree is at (``unknown`` outside a git checkout)."""
-    try:
-        out = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True
-        )
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return out.stdout.strip()
 
 
 def package_version() -> str:
@@ -44,8 +37,12 @@ def package_version() -> str:
         return "unknown"
 
 
-def run_one(result: Result, root: Path = ROOT) -> dict[str, Any]:
-    """Run ``result``'s command and write its record to ``root / result.path``; the record."""
+def run_one(
+    result: Result, root: Path = ROOT, found: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Run ``result``'s command and write its record to ``root / result.path``, stamped with
+    the provenance ``found`` (default: the tree's now, refused if dirty); the record."""
+    found = require_clean(root) if found is None else found
     env = {**os.environ, **RUN_ENV}
     started = _dt.datetime.now(_dt.timezone.utc)
     t0 = time.perf_counter()
@@ -64,11 +61,11 @@ def run_one(result: Result, root: Path = ROOT) -> dict[str, Any]:
         "command": result.command,
         "env": dict(RUN_ENV),
         "version": package_version(),
-        "commit": git_commit(root),
         "date": started.strftime("%Y-%m-%d"),
         "wall_s": round(time.perf_counter() - t0, 1),
         "output": json.loads(proc.stdout),
     }
+    record = stamp(record, found)
     file = Path(root) / result.path
     file.parent.mkdir(parents=True, exist_ok=True)
     file.write_text(json.dumps(record, indent=1) + "\n")
@@ -81,14 +78,18 @@ def run_all(
     root: Path = ROOT,
     progress: bool = True,
     echo: Callable[[str], None] | None = None,
+    allow_dirty: bool = False,
 ) -> list[str]:
-    """Run ``results`` on ``workers`` processes (slow ones are submitted last); the names that
-    failed (each failure is echoed, the others still run)."""
+    """Run ``results`` on ``workers`` processes (slow ones are submitted last), then render the
+    documents and draw the figures from them; the names that failed (each failure is echoed,
+    the others still run; nothing is rendered then). A dirty tree is refused
+    (:class:`~experiments.provenance.DirtyTree`) unless ``allow_dirty``."""
     from tqdm.auto import tqdm
 
+    found = require_clean(root, allow_dirty)
     failed = []
     with ThreadPoolExecutor(max_workers=max(workers, 1)) as pool:
-        futures = {pool.submit(run_one, r, root): r for r in results}
+        futures = {pool.submit(run_one, r, root, found): r for r in results}
         bar = tqdm(total=len(results), desc="report --run", disable=not progress)
         for future in as_completed(futures):
             r = futures[future]
@@ -102,4 +103,10 @@ def run_all(
                     echo(f"FAILED {r.name}: {exc}")
             bar.update(1)
         bar.close()
+    if not failed:  # the documents and figures drawn from what was just written
+        from experiments.report.documents import write
+
+        for path in write(root):
+            if echo:
+                echo(f"rendered {path}")
     return failed

@@ -24,6 +24,11 @@ class Results:
         self.root = Path(root)
         self._cache: dict[str, Any] = {}
 
+    @property
+    def read(self) -> list[str]:
+        """The records read so far: result names, and ``source:PATH`` for other files."""
+        return list(self._cache)
+
     def record(self, name: str) -> dict[str, Any]:
         """The stored record: ``command``, ``version``, ``commit``, ``date``, ``output``."""
         return manifest.load(name, self.root, self._cache)

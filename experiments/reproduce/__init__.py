@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from experiments.provenance import provenance, stamp
 from experiments.reproduce.document import render
 from experiments.reproduce.figures import write_figures
 from experiments.reproduce.plan import DEFAULT_EPISODES, OBJECTS, Plan
@@ -129,9 +130,10 @@ def reproduce(
         "figures": figures,
         "interval": MEAN_INTERVAL,
     }
-    doc = {"meta": meta, **rep}
+    doc = stamp({"meta": meta, **rep}, provenance())
     (folder / "results.json").write_text(json.dumps(doc, indent=1) + "\n")
     (folder / "results.md").write_text(render(doc))
+    stamp_figures(folder, figures)
     if echo is not None:
         for name, table in tables(rep).items():
             echo(f"\n## {name}\n{table}")
@@ -140,6 +142,16 @@ def reproduce(
             f"wrote {folder / 'results.md'}, results.json and {len(figures)} figures"
         )
     return doc
+
+
+def stamp_figures(folder: FsPath, names: list[str]) -> None:
+    """Stamp each figure in ``folder`` with the digest of the ``results.json`` beside it, so
+    ``sensorless-push report --check`` can tell a figure drawn from another run."""
+    from experiments.report.figures import Figure, digest, stamp_png
+
+    value = digest(Figure("figure", ("results.json",)), folder)
+    for name in names:
+        stamp_png(folder / name, value)
 
 
 def render_file(results_json: str | os.PathLike) -> str:

@@ -36,6 +36,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
+        "--allow-dirty",
+        action="store_true",
+        help="--run on a tree with uncommitted changes (the records say so, with the diff's hash)",
+    )
+    p.add_argument(
         "--root", default=None, help="the repository whose documents to render (default: this one)"
     )
     p.set_defaults(func=run)
@@ -52,26 +57,33 @@ def run(args: argparse.Namespace) -> int:
             print(f"{r.name}: {r.command}")
         return 0
     if args.run is not None:
+        from experiments.provenance import DirtyTree
         from experiments.report.run import run_all
 
         chosen = manifest.select(args.run)
-        failed = run_all(
-            chosen,
-            workers=args.workers,
-            progress=not args.no_progress,
-            root=root,
-            echo=lambda s: print(s, file=sys.stderr, flush=True),
-        )
+        try:
+            failed = run_all(
+                chosen,
+                workers=args.workers,
+                progress=not args.no_progress,
+                root=root,
+                echo=lambda s: print(s, file=sys.stderr, flush=True),
+                allow_dirty=args.allow_dirty,
+            )
+        except DirtyTree as exc:
+            print(f"sensorless-push report: error: {exc}", file=sys.stderr)
+            return 2
         if failed:
             print(f"sensorless-push report: failed: {', '.join(failed)}", file=sys.stderr)
             return 1
         return 0
-    from experiments.report.documents import check, write
+    from experiments.report.documents import checked, write
 
     if args.check:
-        problems = check(root)
+        problems, summary = checked(root)
         for line in problems:
             print(line, file=sys.stderr)
+        print(summary)
         return 1 if problems else 0
     for path in write(root):
         print(f"wrote {path}")

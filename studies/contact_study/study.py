@@ -31,7 +31,7 @@ from calibrate.pushes import random_lines
 from calibrate.task_models import TaskModels
 from calibrate.variants import PhysicsPrior, Variant, variant_model, world_pushes
 from push_env.rollout import run_episode
-from studies.common import Recorder, digest, robust_env, robust_planner
+from studies.common import Recorder, digest, robust_env, robust_planner, stamped
 
 __all__ = ["SETTINGS", "WORLDS", "open_loop", "settings_sweep", "study", "variant_accuracy"]
 
@@ -183,7 +183,7 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     doc = study(progress=not args.no_progress)
     with open(args.out, "w") as f:
-        json.dump(doc, f, indent=1)
+        json.dump(stamped(doc), f, indent=1)
         f.write("\n")
 
 

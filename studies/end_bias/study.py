@@ -33,7 +33,7 @@ from tqdm import tqdm
 import push_env
 from baselines import registry
 from push_env.rollout import run_episode
-from studies.common import Recorder, robust_env, robust_planner
+from studies.common import Recorder, robust_env, robust_planner, stamped
 
 __all__ = ["VARIANTS", "end_offsets", "study"]
 
@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"--episodes must be >= 1, got {args.episodes}")
     doc = study(tuple(range(args.episodes)), progress=not args.no_progress)
     with open(args.out, "w") as f:
-        json.dump(doc, f, indent=1)
+        json.dump(stamped(doc), f, indent=1)
         f.write("\n")
     print(f"wrote {args.out} ({doc['wall_s']:.0f} s)")
     return 0

@@ -42,7 +42,7 @@ from calibrate.variants import PhysicsPrior, variant_models
 from experiments.sweep import run_units
 from experiments.targets import TARGETS, TASK_TARGETS
 from push_env.rollout import run_episode
-from studies.common import Recorder, digest, robust_env
+from studies.common import Recorder, digest, robust_env, stamped
 
 __all__ = [
     "BASE_PRIOR",
@@ -311,7 +311,7 @@ def main(argv: list[str] | None = None) -> None:
         raise ValueError(f"--candidates must be >= 1, got {args.candidates}")
     doc = study(args.candidates, args.workers, progress=not args.no_progress)
     with open(args.out, "w") as f:
-        json.dump(doc, f, indent=1)
+        json.dump(stamped(doc), f, indent=1)
         f.write("\n")
 
 

@@ -43,6 +43,7 @@ from calibrate.task_models import forget_task_models
 from experiments.evaluation import evaluate_spec, forget_policies
 from push_env import constants as C
 from push_env.world_params import WorldParams
+from studies.common import stamped
 
 ITERATIONS = (4, 5, 6, 7, 8, 9, 10, 12, 15, 20)  # [-] solver iterations of the worlds studied
 #: identification seeds tried in the shipped world besides the shipped one (calibrate.ship's 0):
@@ -283,7 +284,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.markdown:
         words += ["--markdown", str(args.markdown)]
     doc["command"] = " ".join(words)
-    text = json.dumps(doc, indent=1) + "\n"
+    text = json.dumps(stamped(doc), indent=1) + "\n"
     if args.out:
         args.out.write_text(text)
     else:

@@ -1,0 +1,89 @@
+"""Every committed record says where it came from: the commit (an ancestor of the checkout),
+a clean tree, and the package versions. Records made before records held a tree state are
+named in tests/data/legacy_records.txt, a ratchet: the list may only shrink."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from experiments.provenance import PACKAGES, provenance, record_provenance, stamp
+from experiments.report.records import record_paths
+
+ROOT = Path(__file__).resolve().parents[1]
+LEGACY_FILE = ROOT / "tests/data/legacy_records.txt"
+
+
+def _git(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def _committed() -> list[str]:
+    out = _git("ls-files", "--", *(f"{f}/*.json" for f in ("docs", "studies")))
+    assert out.returncode == 0, f"the tests need the git checkout: {out.stderr}"
+    return sorted(p for p in out.stdout.split() if not p.endswith("/provenance.json"))
+
+
+def _legacy() -> list[str]:
+    return [line.strip() for line in LEGACY_FILE.read_text().splitlines() if line.strip()]
+
+
+def test_the_provenance_page_lists_every_committed_record() -> None:
+    missing = sorted(set(_committed()) - set(record_paths(ROOT)))
+    assert not missing, f"not on docs/provenance.md: {missing}"
+
+
+def test_the_legacy_list_names_committed_records_once() -> None:
+    legacy = _legacy()
+    assert len(legacy) == len(set(legacy)), "a record is listed twice"
+    missing = sorted(set(legacy) - set(_committed()))
+    assert not missing, f"listed but not committed (take them off the list): {missing}"
+
+
+def test_every_record_off_the_list_has_a_clean_provenance_at_an_ancestor() -> None:
+    legacy = set(_legacy())
+    for rel in _committed():
+        if rel in legacy:
+            continue
+        found = record_provenance(ROOT / rel)
+        assert found is not None, f"{rel} records no tree state (commit, dirty, packages)"
+        assert found["dirty"] is False, f"{rel} was made from a dirty tree"
+        ancestor = _git("merge-base", "--is-ancestor", found["commit"], "HEAD")
+        assert ancestor.returncode == 0, f"{rel}: {found['commit']} is not an ancestor of HEAD"
+        assert set(found["packages"]) == set(PACKAGES), rel
+
+
+def test_a_listed_record_regenerated_clean_leaves_the_list() -> None:
+    for rel in _legacy():
+        found = record_provenance(ROOT / rel)
+        assert found is None or found["dirty"], (
+            f"{rel} now has a clean provenance: remove it from {LEGACY_FILE.name}"
+        )
+
+
+def test_a_record_made_from_a_dirty_tree_holds_the_diffs_hash(tmp_path: Path) -> None:
+    run = ["git", "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run([*run, "init", "-q"], cwd=tmp_path, check=True)
+    (tmp_path / "a.txt").write_text("one\n")
+    subprocess.run([*run, "add", "a.txt"], cwd=tmp_path, check=True)
+    subprocess.run([*run, "commit", "-q", "-m", "a"], cwd=tmp_path, check=True)
+    clean = provenance(tmp_path)
+    assert clean["dirty"] is False and "diff_sha256" not in clean
+    (tmp_path / "a.txt").write_text("two\n")
+    first = provenance(tmp_path)
+    (tmp_path / "a.txt").write_text("three\n")
+    second = provenance(tmp_path)
+    assert first["dirty"] and second["dirty"]
+    assert first["diff_sha256"] != second["diff_sha256"]  # the hash is of the change
+    assert first["commit"] == clean["commit"]
+    doc = stamp({"output": 1, "commit": "old"}, first)
+    assert doc["commit"] == first["commit"] and doc["output"] == 1
+
+
+@pytest.mark.parametrize("shape", ["object", "list"])
+def test_a_record_without_a_tree_state_has_no_provenance(tmp_path: Path, shape: str) -> None:
+    path = tmp_path / "r.json"
+    path.write_text('{"commit": "abc"}' if shape == "object" else "[1, 2]")
+    assert record_provenance(path) is None
