@@ -7,7 +7,7 @@ paper < 100 us, limit surface (20 substeps) < 500 us, each >= 20x the loop.
 Then the whole paper-model decision of Algorithm 1 as ``baselines.SamplingPlanner.plan`` makes
 it (project the pose on the path, the point one step ahead, predict the 1000 candidates, cost,
 friction-cone check, argmin), against the same decision written as a plain-Python loop, timed
-in the same run (issue 9: <= 100 us and >= 15x). "warm" is the planner's steady state (the same
+in the same run (targets: <= 100 us and >= 15x). "warm" is the planner's steady state (the same
 candidates from a new pose each decision: the model reuses their body-frame motion), "cold" a
 model that has not seen the candidates. Ratios, not absolute times, are comparable across
 machines and loads.
@@ -44,8 +44,8 @@ from push_env.mechanics.paths import make_path  # noqa: E402
 SIDE = 0.7  # [m] the paper's cubic paper box (paper II.C / IV)
 TARGET_US = {"paper": 100.0, "limit_surface": 500.0}
 TARGET_SPEEDUP = 20.0
-DECISION_TARGET_US = 100.0  # [us] issue 9: the paper-model decision, projection included
-DECISION_TARGET_SPEEDUP = 15.0  # [-] issue 9: against the plain-Python loop, same run
+DECISION_TARGET_US = 100.0  # [us] target: the paper-model decision, projection included
+DECISION_TARGET_SPEEDUP = 15.0  # [-] target: against the plain-Python loop, same run
 
 
 def box_candidates(n: int, side: float = SIDE) -> tuple[np.ndarray, np.ndarray]:
@@ -132,7 +132,7 @@ def decision_loop(
 
 
 def bench_decision(repeat: int, n: int) -> bool:
-    """The issue 9 decision target; prints its time and the ratio to the plain-Python loop."""
+    """The decision-time target; prints its time and the ratio to the plain-Python loop."""
     box = make_shape("box")
     path = make_path("s_curve")
     pts, nrm, _ = box.point_at(box.sample_perimeter(n))

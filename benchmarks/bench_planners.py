@@ -5,7 +5,7 @@ Run: ``python benchmarks/bench_planners.py`` (``--policies robust analytic`` for
 builds it, from its :mod:`baselines.registry` entry; the one-off set-up (loading or building the
 calibrated model's tables, which ``spec.env_kwargs`` starts for the env's belief) is timed
 apart. Then one episode per seed is run and every
-``predict`` call is timed. Target (issue 6): a decision of ``robust`` under 50 ms.
+``predict`` call is timed. Target: a decision of ``robust`` under 50 ms.
 """
 
 from __future__ import annotations

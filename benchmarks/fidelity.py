@@ -1,4 +1,4 @@
-"""Fidelity of the pymunk world against the exact quasi-static reference (issue 11).
+"""Fidelity of the pymunk world against the exact quasi-static reference.
 
 Each case pushes a shape's bottom face (the edge with the lowest y, the object at the origin)
 along +y, ``offset`` to the right of the centroid, for ``stroke`` past first contact, with
@@ -14,7 +14,7 @@ the normal times ``pusher_radius + approach_gap``) and simulated to rest.
 ``--worlds`` names ``MODEL@SPEED``; models: ``pymunk`` (the world as shipped), ``coulomb`` and
 ``joints`` (its two ``floor_model`` values: the Coulomb floor, the default, and the joint grid
 before it).
-The default compares the floor before and after issue 11 at quasi-static speed, and the world
+The default compares the two floors at quasi-static speed, and the world
 at its own pushing speed. Prints Markdown tables (per-case and worst-case summaries), writes
 everything as JSON with ``--out`` and the tables with ``--markdown``; ``--render`` rebuilds the
 tables from a JSON file without running anything (the committed ``docs/physics/`` pair is
@@ -44,7 +44,7 @@ except ImportError:  # before the move into push_env/mechanics
 
 SHAPES = ("box", "triangle", "z_shape")
 OFFSETS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3)  # [m] contact right of the centroid
-CONTACT_FRICTIONS = (0.2, 0.35, 0.8)  # [-] issue 11's range around the paper's 0.35
+CONTACT_FRICTIONS = (0.2, 0.35, 0.8)  # [-] a range around the paper's 0.35
 STROKES = (0.1, 0.2, 0.3, 0.4)  # [m] push length past first contact
 QUICK = {"offsets": (0.05, 0.2), "mu_c": (0.35,), "strokes": (0.18,)}
 SPEEDS = {"0.02": 0.02, "0.2": 0.2}  # [m/s] quasi-static speed and the world's default

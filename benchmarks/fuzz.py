@@ -1,4 +1,4 @@
-"""The long fuzz of SensorlessPush-v0 (issue 10): random polygons, paths, options and actions.
+"""The long fuzz of SensorlessPush-v0: random polygons, paths, options and actions.
 
     python benchmarks/fuzz.py [--pushes 100000] [--seed 0] [--workers 2] [--json FILE]
     python benchmarks/fuzz.py --units 0:10 --json a.json; ... --units 10:20 --json b.json

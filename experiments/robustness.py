@@ -1,4 +1,4 @@
-"""``sensorless-push robustness``: every policy in every mis-known world of issue 12.
+"""``sensorless-push robustness``: every policy in every mis-known world (every --randomize preset).
 
 Each policy of the registry runs on one task in the nominal world and in each preset of
 :data:`push_env.randomize.PRESETS` (a world the robot does not know: floor or contact friction,

@@ -103,7 +103,7 @@ def test_a_changed_value_makes_its_documents_stale(tmp_path: Path) -> None:
     record["output"]["summary"]["final_error_median_m"] += 0.1
     file.write_text(json.dumps(record))
     stale = [line.split(" ")[0] for line in documents.check(root)]
-    assert stale == ["README.md", "docs/robust.md"]
+    assert stale == ["docs/overview.md", "docs/robust.md"]
 
 
 def test_reproduction_results_are_checked(tmp_path: Path) -> None:
@@ -127,7 +127,7 @@ def test_a_missing_result_is_named_with_its_command(
     (root / manifest.get("compare").path).unlink()
     problems = documents.check(root)
     names = [p.split(":")[0].split(" ")[0] for p in problems]
-    assert names == ["README.md", "docs/learned.md", "docs/provenance.md"]  # one record fewer
+    assert names == ["docs/overview.md", "docs/learned.md", "docs/provenance.md"]
     assert (
         "docs/results/compare.json is missing: run sensorless-push report --run compare"
         in (problems[0])

@@ -42,12 +42,13 @@ class Section:
 
 
 SECTIONS: dict[str, Section] = {
-    "readme-results": Section(readme.results_table),
-    "readme-robust": Section(robust.readme),
-    "readme-calibration": Section(robust.calibration_sentence, inline=True),
-    "readme-reproduction-time": Section(readme.reproduction_time, inline=True),
-    "readme-reproduction": Section(readme.reproduction),
-    "readme-learned": Section(readme.comparison),
+    "readme-headline": Section(arena.iqm_table),
+    "overview-results": Section(readme.results_table),
+    "overview-robust": Section(robust.readme),
+    "overview-calibration": Section(robust.calibration_sentence, inline=True),
+    "overview-reproduction-time": Section(readme.reproduction_time, inline=True),
+    "overview-reproduction": Section(readme.reproduction),
+    "overview-learned": Section(readme.comparison),
     "robust-summary": Section(robust.summary),
     "robust-default": Section(robust.default_table),
     "robust-tasks": Section(robust.tasks_table),
@@ -78,13 +79,14 @@ SECTIONS: dict[str, Section] = {
 }
 #: Document -> the generated sections it must hold (in any order).
 DOCUMENTS: dict[str, tuple[str, ...]] = {
-    "README.md": (
-        "readme-results",
-        "readme-robust",
-        "readme-calibration",
-        "readme-reproduction-time",
-        "readme-reproduction",
-        "readme-learned",
+    "README.md": ("readme-headline",),
+    "docs/overview.md": (
+        "overview-results",
+        "overview-robust",
+        "overview-calibration",
+        "overview-reproduction-time",
+        "overview-reproduction",
+        "overview-learned",
     ),
     "docs/robust.md": (
         "robust-summary",
@@ -101,26 +103,30 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-table",
         "learned-reading",
         "learned-arena",
+    ),
+    "docs/learning-experiments.md": (
         "learned-randomized",
         "learned-strokes",
+        "learned-spread",
+        "learned-hybrid-v3",
+    ),
+    "docs/tuned-agents.md": (
         *(f"learned-search-{a}" for a in search.SEARCHES),
         "learned-tuned",
         "learned-tuned-ppo",
         "learned-tuned-sac",
-        "learned-spread",
-        "learned-hybrid-v3",
     ),
     "docs/robustness/README.md": (
         "robustness-summary",
         "robustness-targets",
         "robustness-tasks",
         "robustness-decisions",
-        "robustness-study",
-        "robustness-end",
-        "robustness-tuning",
         "robustness-median",
         "robustness-cells",
     ),
+    "studies/tune_robust/README.md": ("robustness-tuning",),
+    "studies/contact_study/README.md": ("robustness-study",),
+    "studies/end_bias/README.md": ("robustness-end",),
     "docs/physics/README.md": ("physics-fidelity", "physics-transfer", "physics-transfer-reading"),
     "docs/provenance.md": ("provenance-records",),
 }

@@ -88,7 +88,7 @@ TASK_VARIANTS = {  # variant -> evaluate options (robust.md's other paths and st
 }
 
 
-#: Issue 11's sim-to-sim transfer (docs/physics/README.md): every planner but world-model (slow)
+#: The sim-to-sim transfer (docs/physics/README.md): every planner but world-model (slow)
 #: and random (not a planner; ~300 pushes an episode), and the shipped agents, in both worlds on
 #: the reporting seeds; models identified in pymunk only. One compare per task on one worker (the
 #: quasi-static world is the cost), the Z agent's 280-push episodes in one of their own; the
@@ -112,7 +112,7 @@ def _transfer(name: str, task: str, policies: Sequence[str], workers: int = 1) -
     )
 
 
-#: Issue 12's other tasks (docs/robustness/README.md), under --randomize all on the reporting
+#: robust's other tasks (docs/robustness/README.md), under --randomize all on the reporting
 #: seeds. robust's tuning (studies/tune_robust) ran the triangle and the Z on its tuning
 #: seeds; the L-shape, the pentagon, the straight path and the arc it never saw
 PRIOR_TASKS = {
@@ -131,7 +131,7 @@ PRIOR_PRESET = "all"
 
 
 def prior_name(policy: str, task: str) -> str:
-    """The name of issue 12's result of ``policy`` on ``task`` (a key of PRIOR_TASKS)."""
+    """The name of the other-task result of ``policy`` on ``task`` (a key of PRIOR_TASKS)."""
     return f"evaluate/{policy}_belief_{PRIOR_PRESET}_{task}"
 
 
@@ -185,7 +185,7 @@ MANIFEST: tuple[Result, ...] = (
     _transfer("z_shape", "z_shape", TRANSFER_POLICIES, workers=2),
     _transfer("ablations", "default,triangle", TRANSFER_ABLATIONS, workers=2),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
-    # Issue 12's robustness table (docs/robustness/README.md), on the reporting seeds: every
+    # The robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
     Result(
         "robustness",

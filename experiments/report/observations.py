@@ -1,4 +1,4 @@
-"""Issue 13's "measure which helps": one recipe trained on two observations (the calibrated
+"""Which observation helps: one recipe trained on two observations (the calibrated
 belief alone, and with the spread of the planner's particles), same training seeds, same
 budget, compared by their validation curves, rendered from each run's committed
 ``trials.json`` (``python -m agents.ship RUN --seeds --logs ...``: a row per training seed with

@@ -1,5 +1,5 @@
 """docs/physics/README.md's generated parts: the fidelity summary (from
-``docs/physics/fidelity.json``, written by ``benchmarks/fidelity.py``) and issue 11's sim-to-sim
+``docs/physics/fidelity.json``, written by ``benchmarks/fidelity.py``) and the sim-to-sim
 transfer table and its reading, from the ``transfer/<task>`` results (``compare`` over both
 physics, one run per task).
 

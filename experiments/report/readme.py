@@ -93,10 +93,10 @@ def reproduction(r: Results) -> str:
     ]
     return (
         f"The committed run, {doc['meta']['episodes']} seeds per point: "
-        "[docs/reproduction/results.md](docs/reproduction/results.md), with figures like the "
-        "paper's Fig. 7 ([step sizes](docs/reproduction/step_sizes.png)) and Fig. 8 "
-        "([objects](docs/reproduction/objects.png)), and "
-        "[one panel per assumption](docs/reproduction/assumptions.png). In short: our "
+        "[reproduction/results.md](reproduction/results.md), with figures like the "
+        "paper's Fig. 7 ([step sizes](reproduction/step_sizes.png)) and Fig. 8 "
+        "([objects](reproduction/objects.png)), and "
+        "[one panel per assumption](reproduction/assumptions.png). In short: our "
         "progress-aware planner needs about path length / step pushes "
         f"({paper['pushes']['mean']:.0f} at {PLANNER_STEP:g} m, the paper {row['paper_pushes']}: "
         f"its criterion pushes ~{row['paper_pushes'] * PLANNER_STEP:.0f} m for "
@@ -155,14 +155,14 @@ def comparison(r: Results) -> str:
         f"{minutes(r.record(COMPARE)['wall_s'])}, {len(policies)} policies on the same "
         f"episodes: {', '.join(policies)}), seeds {first}-{last}, mean final error "
         f"[m]{robust}, pushes where a policy needs over 1.25x the paper planner's "
-        "([docs/learned.md](docs/learned.md) has the full table, lateral errors, pushes, "
+        "([learned.md](learned.md) has the full table, lateral errors, pushes, "
         "success rates and 95 % intervals):\n\n"
         + table(("task", *COMPARISON_COLUMNS), out)
         + "\n\nThe same policies on the default task, nominal and with every world parameter "
         "randomized (`--randomize all`), with the statistics of "
         "[rliable](https://github.com/google-research/rliable): "
         + arena.iqm_table(r)
-        + f"\n\n![Performance profiles of the arena]({arena.FIGURE})\n\n"
+        + "\n\n![Performance profiles of the arena](results/compare_arena.png)\n\n"
         "*Performance profiles (rliable): the share of episodes that end within tau of the "
         "goal, tau from 5 mm to 1 m on a log axis, with 95 % stratified-bootstrap bands.*"
     )

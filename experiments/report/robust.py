@@ -60,8 +60,8 @@ def summary(r: Results) -> str:
     a, b, h = r.ev("analytic"), r.ev(BEST), _held_out(r)
     lo, hi = b.seeds
     return (
-        "A calibrated push model and a particle belief over the start pose (and, since issue "
-        "12, over the physics the robot cannot measure) take the paper's "
+        "A calibrated push model and a particle belief over the start pose (and over the "
+        "physics the robot cannot measure) take the paper's "
         "sensorless task (0.7 m box, 4 m S-curve, 0.18 m pushes, start noise 1 cm / 1 deg, no "
         f"sensing) from a median final error of {m(a.median)} m to {m(b.median)} m "
         f"({seeds_text(lo, hi)}, the seeds the planner was tuned on). The worst of "
@@ -187,7 +187,7 @@ LEVERS = (  # lever, (policy, observation) before, after
         ("world-model", "belief"),
     ),
     (
-        "physics prior (issue 12; docs/robustness)",
+        "physics prior (robustness/README.md)",
         ("robust-nominal", "belief"),
         ("robust", "belief"),
     ),
@@ -235,7 +235,7 @@ def readme(r: Results) -> str:
     head = ("policy", "final error median [m]", "p90 [m]", "mean lateral [m]", "pushes")
     return (
         f"Default task, {seeds_text(first, last)} (the tuning seeds; "
-        "[docs/robust.md](docs/robust.md) has every lever's share, other shapes and paths, and "
+        "[robust.md](robust.md) has every lever's share, other shapes and paths, and "
         f"the caveats). On the reporting seeds never used for tuning, {seeds_text(*h.seeds)} "
         f"(`--seed {HELD_OUT_SEED} --episodes {len(h.final)}`), the median is {m(h.median)} m "
         f"and p90 {m(h.p90)} m:\n\n" + table((*head, "ms / decision"), rows)
@@ -276,7 +276,7 @@ def calibration_table(r: Results) -> str:
         f"Held-out one-push errors of the shipped calibration (`{doc['command']}`; fitted on "
         f"{first['train_pushes']} random pushes of seed {doc['seed']}, tested on "
         f"{first['held_out_pushes']} pushes of seed {first['held_out_seed']}). Each cell is "
-        "mean / p90. The issue's target for the box is 3 mm / 0.5 deg."
+        "mean / p90. The target for the box is 3 mm / 0.5 deg."
     )
     return wrap(intro) + "\n\n" + table(head, rows)
 

@@ -235,7 +235,7 @@ def _bound(bound: float | None) -> str:
 
 
 def targets_table(doc: dict[str, Any]) -> str:
-    """Issue 12's targets on the default task: robust (with the prior) against them, and the
+    """The accuracy targets on the default task: robust (with the prior) against them, and the
     same planner without the prior."""
     rows = []
     for preset, (med_bound, p90_bound) in TARGETS.items():
@@ -279,7 +279,7 @@ def targets_section(r: Results) -> str:
 
 
 def tasks_section(r: Results) -> str:
-    """Issue 12's other tasks under ``all``: robust with and without the prior."""
+    """The other tasks under ``all``: robust with and without the prior."""
     from experiments.report.manifest import PRIOR_POLICIES, PRIOR_PRESET, PRIOR_TASKS, prior_name
     from experiments.report.studies import TUNING
 

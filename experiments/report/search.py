@@ -1,6 +1,6 @@
-"""Issue 13's hyperparameter searches (``train.py --search``), rendered from the ``trials.json``
-each committed with its logs: a row per trial, its values, its validation errors and its
-objective, the chosen trial in bold."""
+"""The hyperparameter searches of the learned agents (``train.py --search``), rendered from
+the ``trials.json`` each committed with its logs: a row per trial, its values, its validation
+errors and its objective, the chosen trial in bold."""
 
 from __future__ import annotations
 

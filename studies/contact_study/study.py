@@ -1,4 +1,4 @@
-"""Why ``robust`` misses issue 12's ``contact`` target: a study on the tuning seeds.
+"""Why ``robust`` misses its ``contact`` target: a study on the tuning seeds.
 
 ``python -m studies.contact_study.study --out studies/contact_study/contact_study.json`` runs three
 measurements, all on the default task and the tuning seeds 0-19 (never the reporting seeds):

@@ -1,4 +1,4 @@
-"""Issue 13 step 2: does the env's reward rank episodes as the final error does?
+"""Does the env's reward rank episodes as the final error does?
 Episodes on validation seeds 10000+ (randomize all) of robust (zero residual), the first
 residual run's seed models, and robust plus random residuals (PPO's exploration at std 1 and
 at std e^-2). Per episode: return (env reward), final error, pushes.

@@ -1,7 +1,7 @@
-"""Tuning ``robust`` on the tuning seeds, every preset of issue 12 at once.
+"""Tuning ``robust`` on the tuning seeds, every accuracy target at once.
 
 ``python -m studies.tune_robust.study --out studies/tune_robust/tuning.json --workers 2`` tries a
-seeded sample of ``robust``'s settings (:data:`GRID`) on every target of issue 12: the default
+seeded sample of ``robust``'s settings (:data:`GRID`) on every accuracy target: the default
 task in the nominal world and under every ``--randomize`` preset, and the triangle and the Z
 under ``all`` (:data:`CELLS`), on the **tuning seeds** 0-49 only (the reporting seeds 1000-1019
 are never run here). It picks the candidate whose worst target ratio is least: each cell's
@@ -20,7 +20,7 @@ the planner would have pushed, 100 times cheaper (one plan per task). The planne
 time is the planned default-task episode's (one core, the machine's other core busy).
 
 ``n_particles`` stays at robust's 64 (the decision-time budget of 50 ms, p99 28.9 ms now);
-the prior's ranges stay issue 12's (they are what the robot is told, not a knob).
+the prior's ranges stay as stated (they are what the robot is told, not a knob).
 ``docs/robustness/README.md`` renders the result (``experiments.report.robustness``).
 """
 
@@ -73,7 +73,7 @@ TASKS: dict[str, dict[str, Any]] = {
     "triangle": {"shape": "triangle"},
     "z_shape": {"shape": "z_shape"},
 }
-#: (task, preset) -> (median bound, p90 bound or None) [m]: issue 12's targets
+#: (task, preset) -> (median bound, p90 bound or None) [m]: the accuracy targets
 CELLS: dict[tuple[str, str], tuple[float, float | None]] = {
     **{("default", preset): bounds for preset, bounds in TARGETS.items()},
     **{(task, "all"): (bound, None) for task, bound in TASK_TARGETS.items()},
@@ -200,7 +200,7 @@ def ratios(
 def score(
     cells: dict[str, dict[str, float]], tasks: tuple[str, ...] = tuple(TASKS)
 ) -> tuple[float, float]:
-    """(worst, mean) target ratio over issue 12's targets of ``tasks`` (:func:`ratios`): the
+    """(worst, mean) target ratio over the accuracy targets of ``tasks`` (:func:`ratios`): the
     pick is the candidate of least score."""
     r = list(ratios(cells, tasks).values())
     return float(max(r)), float(np.mean(r))
