@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import subprocess
 from importlib import metadata
 from pathlib import Path
@@ -32,6 +33,9 @@ PACKAGES = ("numpy", "scipy", "pymunk", "gymnasium", "stable-baselines3", "torch
 KEYS = ("commit", "dirty", "diff_sha256", "packages")  # what stamp() writes
 SIDECAR = "provenance.json"  # beside a record that is a JSON list
 REPO = Path(__file__).resolve().parents[1]  # the checkout this package runs from
+#: set by ``report --run`` for a command that writes its own record: the provenance taken
+#: before the run's first command (JSON), so records written meanwhile do not count as changes
+INHERITED = "SENSORLESS_PUSH_PROVENANCE"
 
 
 class DirtyTree(RuntimeError):
@@ -59,10 +63,12 @@ def package_versions() -> dict[str, str | None]:
 
 def provenance(root: Path | str = REPO) -> dict[str, Any]:
     """The provenance of a record made now from the checkout at ``root`` (default: this
-    package's): ``commit``
+    package's, or what ``report --run`` handed down in :data:`INHERITED`): ``commit``
     (``unknown`` outside git), ``dirty`` (tracked or untracked changes, ignored files aside),
     ``diff_sha256`` when dirty (of ``git diff HEAD`` plus the untracked files' names and
     contents) and ``packages``."""
+    if os.environ.get(INHERITED):
+        return json.loads(os.environ[INHERITED])
     root = Path(root)
     commit = (_git(root, "rev-parse", "HEAD") or "unknown").strip()
     status = _git(root, "status", "--porcelain", "--untracked-files=all")

@@ -87,3 +87,25 @@ def test_a_record_without_a_tree_state_has_no_provenance(tmp_path: Path, shape: 
     path = tmp_path / "r.json"
     path.write_text('{"commit": "abc"}' if shape == "object" else "[1, 2]")
     assert record_provenance(path) is None
+
+
+def test_a_command_run_by_report_inherits_its_provenance(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """report --run takes the provenance once, before its first command, and hands it to a
+    command that writes its own record (the reproduction), so the records it wrote meanwhile
+    do not make that one dirty."""
+    import json
+
+    from experiments.provenance import INHERITED
+    from experiments.report import documents, figures, manifest
+
+    found = {"commit": "a" * 40, "dirty": False, "packages": dict.fromkeys(PACKAGES, "1")}
+    monkeypatch.setenv(INHERITED, json.dumps(found))
+    assert provenance(tmp_path) == found  # not a checkout, yet the run's provenance
+    monkeypatch.delenv(INHERITED)
+    assert provenance(tmp_path)["dirty"] is True  # not a checkout: never clean
+    reproduction = manifest.get("reproduction")
+    assert reproduction.path.as_posix() in documents.RENDERED.values()
+    drawn_by_it = [f for f in figures.FIGURES if f.draw is None]
+    assert drawn_by_it and all(f.by.endswith("report --run reproduction") for f in drawn_by_it)

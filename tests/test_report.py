@@ -67,6 +67,9 @@ def test_a_figure_drawn_from_other_data_is_stale(tmp_path: Path) -> None:
 def test_every_result_is_committed_with_its_command() -> None:
     for result in manifest.MANIFEST:
         record = json.loads((ROOT / result.path).read_text())
+        if result.writes:  # a record the command writes itself (the reproduction)
+            assert record["meta"]["command"] == result.command
+            continue
         assert record["command"] == result.command
         assert record["name"] == result.name
         assert {"version", "commit", "date", "output"} <= set(record)

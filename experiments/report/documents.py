@@ -178,7 +178,9 @@ def _rendered(path: str, root: Path) -> str:
 
     source = root / RENDERED[path]
     if not source.is_file():
-        raise MissingResult(f"{RENDERED[path]} is missing: run sensorless-push reproduce")
+        raise MissingResult(
+            f"{RENDERED[path]} is missing: run sensorless-push report --run reproduction"
+        )
     return render_file(source)
 
 

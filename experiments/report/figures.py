@@ -5,7 +5,8 @@ A figure holds, in its PNG ``Source`` text field, the digest of what it was draw
 provenance keys). ``sensorless-push report`` redraws a figure whose digest is not its sources'
 (``report --run`` does after rerunning), and ``report --check`` names it. A figure whose
 drawing needs more than its sources (the reproduction's episode grids need the episodes) is
-drawn, and stamped, by the command that writes its sources (:attr:`Figure.by`).
+drawn, and stamped, by the command that writes its sources (:attr:`Figure.by`), which
+``report --run`` runs too.
 """
 
 from __future__ import annotations
@@ -135,7 +136,7 @@ def _curves(folder: str, seeds: int) -> Callable[[Path, Path], None]:
 _SEARCHES = ("dqn", "ppo", "sac")
 _HYBRID = "studies/residual_ppo_all_v3"
 REPRODUCTION = "docs/reproduction"
-REPRODUCE = "sensorless-push reproduce --out docs/reproduction --seed 0 --workers 2"
+REPRODUCE = "sensorless-push report --run reproduction"
 #: the reproduction's figures, drawn by ``reproduce`` beside its results.json
 REPRODUCTION_FIGURES = (
     "step_sizes.png",

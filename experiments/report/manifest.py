@@ -36,11 +36,12 @@ class Result:
     name: str
     args: tuple[str, ...]
     slow: bool = False
+    writes: str | None = None  # the record the command writes itself (no JSON on stdout)
 
     @property
     def path(self) -> Path:
         """The JSON file, relative to the repository."""
-        return Path(RESULTS_DIR) / f"{self.name}.json"
+        return Path(self.writes) if self.writes else Path(RESULTS_DIR) / f"{self.name}.json"
 
     @property
     def command(self) -> str:
@@ -185,6 +186,13 @@ MANIFEST: tuple[Result, ...] = (
     _transfer("z_shape", "z_shape", TRANSFER_POLICIES, workers=2),
     _transfer("ablations", "default,triangle", TRANSFER_ABLATIONS, workers=2),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
+    # the paper's experiments in simulation: results.json, results.md and the figures beside them
+    Result(
+        "reproduction",
+        ("reproduce", "--out", "docs/reproduction", "--seed", "0", "--workers", "2"),
+        slow=True,
+        writes="docs/reproduction/results.json",
+    ),
     # The robustness table (docs/robustness/README.md), on the reporting seeds: every
     # policy but world-model (compare's SLOW: ~40 s an episode), 20 seeds, every preset
     Result(

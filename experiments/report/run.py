@@ -22,7 +22,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from experiments.provenance import require_clean, stamp
+from experiments.provenance import INHERITED, require_clean, stamp
 from experiments.report.manifest import ROOT, Result
 
 #: Environment of every command: the shipped calibration only (no user cache), one thread each.
@@ -43,7 +43,7 @@ def run_one(
     """Run ``result``'s command and write its record to ``root / result.path``, stamped with
     the provenance ``found`` (default: the tree's now, refused if dirty); the record."""
     found = require_clean(root) if found is None else found
-    env = {**os.environ, **RUN_ENV}
+    env = {**os.environ, **RUN_ENV, INHERITED: json.dumps(found)}
     started = _dt.datetime.now(_dt.timezone.utc)
     t0 = time.perf_counter()
     proc = subprocess.run(
@@ -56,6 +56,9 @@ def run_one(
     if proc.returncode != 0:
         tail = "\n".join(proc.stderr.strip().splitlines()[-5:])
         raise RuntimeError(f"{result.command} exited {proc.returncode}:\n{tail}")
+    if result.writes:  # the command wrote (and stamped) its own record
+        written = json.loads((Path(root) / result.writes).read_text())
+        return {**written, "wall_s": round(time.perf_counter() - t0, 1)}
     record = {
         "name": result.name,
         "command": result.command,
