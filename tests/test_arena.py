@@ -105,13 +105,9 @@ def test_the_committed_figure_is_drawn_from_the_committed_json() -> None:
 
 
 def test_a_changed_profile_makes_the_figure_stale(tmp_path: Path) -> None:
-    for path in documents.DOCUMENTS:
-        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / path, tmp_path / path)
-    for path in (*documents.RENDERED, *documents.RENDERED.values(), *documents.SOURCES):
-        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / path, tmp_path / path)
-    shutil.copytree(ROOT / manifest.RESULTS_DIR, tmp_path / manifest.RESULTS_DIR)
+    for folder in ("docs", "studies"):  # the documents, their records and figures
+        shutil.copytree(ROOT / folder, tmp_path / folder)
+    shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     assert documents.check(tmp_path) == []
     file = tmp_path / manifest.get(arena.ARENA).path
     record = json.loads(file.read_text())

@@ -5,6 +5,7 @@ versions of the main packages. A record made before records held a tree state sa
 from __future__ import annotations
 
 import json
+import subprocess
 from pathlib import Path
 
 from experiments.provenance import PACKAGES, SIDECAR, record_provenance
@@ -15,8 +16,22 @@ UNRECORDED = "tree state not recorded"
 
 
 def record_paths(root: Path | str) -> list[str]:
-    """Every JSON record under :data:`FOLDERS` (relative paths, sorted), sidecars aside."""
+    """Every JSON record under :data:`FOLDERS` (relative paths, sorted), sidecars aside: the
+    committed ones in a git checkout (a command's by-products are not records), every one
+    found elsewhere."""
     root = Path(root)
+    try:
+        listed = subprocess.run(
+            ["git", "ls-files", "--", *(f"{f}/*.json" for f in FOLDERS)],
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.split()
+    except (OSError, subprocess.CalledProcessError):
+        listed = []
+    if listed and (root / ".git").exists():
+        return sorted(p for p in listed if Path(p).name != SIDECAR)
     found = []
     for folder in FOLDERS:
         for path in (root / folder).rglob("*.json"):
