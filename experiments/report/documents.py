@@ -18,13 +18,16 @@ from pathlib import Path
 
 from experiments.report import (
     arena,
+    figures,
     learned,
     observations,
     physics,
     readme,
+    records,
     robust,
     robustness,
     search,
+    studies,
 )
 from experiments.report.manifest import ROOT, MissingResult
 from experiments.report.tables import Results, wrap
@@ -39,12 +42,13 @@ class Section:
 
 
 SECTIONS: dict[str, Section] = {
-    "readme-results": Section(readme.results_table),
-    "readme-robust": Section(robust.readme),
-    "readme-calibration": Section(robust.calibration_sentence, inline=True),
-    "readme-reproduction-time": Section(readme.reproduction_time, inline=True),
-    "readme-reproduction": Section(readme.reproduction),
-    "readme-learned": Section(readme.comparison),
+    "readme-headline": Section(arena.iqm_table),
+    "overview-results": Section(readme.results_table),
+    "overview-robust": Section(robust.readme),
+    "overview-calibration": Section(robust.calibration_sentence, inline=True),
+    "overview-reproduction-time": Section(readme.reproduction_time, inline=True),
+    "overview-reproduction": Section(readme.reproduction),
+    "overview-learned": Section(readme.comparison),
     "robust-summary": Section(robust.summary),
     "robust-default": Section(robust.default_table),
     "robust-tasks": Section(robust.tasks_table),
@@ -65,22 +69,24 @@ SECTIONS: dict[str, Section] = {
     "robustness-targets": Section(robustness.targets_section),
     "robustness-tasks": Section(robustness.tasks_section),
     "robustness-decisions": Section(robustness.decisions_section),
-    "robustness-study": Section(robustness.study_section),
-    "robustness-end": Section(robustness.end_section),
-    "robustness-tuning": Section(robustness.tuning_section),
+    "robustness-study": Section(studies.study_section),
+    "robustness-end": Section(studies.end_section),
+    "robustness-tuning": Section(studies.tuning_section),
     "physics-fidelity": Section(physics.fidelity_summary),
     "physics-transfer": Section(physics.transfer_table),
     "physics-transfer-reading": Section(physics.transfer_reading),
+    "provenance-records": Section(records.records_section),
 }
 #: Document -> the generated sections it must hold (in any order).
 DOCUMENTS: dict[str, tuple[str, ...]] = {
-    "README.md": (
-        "readme-results",
-        "readme-robust",
-        "readme-calibration",
-        "readme-reproduction-time",
-        "readme-reproduction",
-        "readme-learned",
+    "README.md": ("readme-headline",),
+    "docs/overview.md": (
+        "overview-results",
+        "overview-robust",
+        "overview-calibration",
+        "overview-reproduction-time",
+        "overview-reproduction",
+        "overview-learned",
     ),
     "docs/robust.md": (
         "robust-summary",
@@ -97,37 +103,41 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "learned-table",
         "learned-reading",
         "learned-arena",
+    ),
+    "docs/learning-experiments.md": (
         "learned-randomized",
         "learned-strokes",
+        "learned-spread",
+        "learned-hybrid-v3",
+    ),
+    "docs/tuned-agents.md": (
         *(f"learned-search-{a}" for a in search.SEARCHES),
         "learned-tuned",
         "learned-tuned-ppo",
         "learned-tuned-sac",
-        "learned-spread",
-        "learned-hybrid",
-        "learned-hybrid-v3",
     ),
     "docs/robustness/README.md": (
         "robustness-summary",
         "robustness-targets",
         "robustness-tasks",
         "robustness-decisions",
-        "robustness-study",
-        "robustness-end",
-        "robustness-tuning",
         "robustness-median",
         "robustness-cells",
     ),
+    "studies/tune_robust/README.md": ("robustness-tuning",),
+    "studies/contact_study/README.md": ("robustness-study",),
+    "studies/end_bias/README.md": ("robustness-end",),
     "docs/physics/README.md": ("physics-fidelity", "physics-transfer", "physics-transfer-reading"),
+    "docs/provenance.md": ("provenance-records",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
 SOURCES = (
     physics.FIDELITY,
     robustness.DECISIONS,
-    robustness.STUDY,
-    robustness.END_BIAS,
-    robustness.TUNING,
+    studies.STUDY,
+    studies.END_BIAS,
+    studies.TUNING,
     *(h.source for h in arena.HELD_OUT.values()),
     *(s.trials for s in search.SEARCHES.values()),
     *(a.trials for a in observations.SPREAD),
@@ -168,22 +178,34 @@ def _rendered(path: str, root: Path) -> str:
 
     source = root / RENDERED[path]
     if not source.is_file():
-        raise MissingResult(f"{RENDERED[path]} is missing: run sensorless-push reproduce")
+        raise MissingResult(
+            f"{RENDERED[path]} is missing: run sensorless-push report --run reproduction"
+        )
     return render_file(source)
 
 
 def check(root: Path | str = ROOT) -> list[str]:
-    """One line per stale document (or a result it cannot be rendered without); none when
-    every document is what the JSON renders to."""
-    root = Path(root)
+    """One line per stale document or figure (or a result it cannot be rendered without); none
+    when every document and figure is what the JSON renders to."""
+    return _check(Path(root))[0]
+
+
+def checked(root: Path | str = ROOT) -> tuple[list[str], str]:
+    """:func:`check`'s problems and one line saying what was checked."""
+    return _check(Path(root))
+
+
+def _check(root: Path) -> tuple[list[str], str]:
     problems = []
     results = Results(root)
+    sections = 0
     for path in (*DOCUMENTS, *RENDERED):
         try:
             want = _one(path, root, results)
         except ValueError as exc:  # MissingResult included
             problems.append(f"{path}: cannot render: {exc}")
             continue
+        sections += len(section_names(want)) if path in DOCUMENTS else 0
         text = (root / path).read_text()
         if text != want:
             stale = _stale_sections(text, want) if path in DOCUMENTS else []
@@ -203,7 +225,15 @@ def check(root: Path | str = ROOT) -> list[str]:
                 f"{path} is missing or stale: it was not drawn from what docs/results holds; "
                 "run sensorless-push report"
             )
-    return problems
+    problems += figures.check(root)
+    n_figures = len(FIGURES) + len(figures.FIGURES)
+    records = len(results.read)
+    summary = (
+        f"checked {len(DOCUMENTS)} documents ({sections} generated sections), "
+        f"{len(RENDERED)} rendered whole, {n_figures} figures, from {records} JSON records: "
+        + ("up to date" if not problems else f"{len(problems)} stale or missing")
+    )
+    return problems, summary
 
 
 def _one(path: str, root: Path, results: Results) -> str:
@@ -236,4 +266,4 @@ def write(root: Path | str = ROOT) -> list[str]:
         if figure.figure_digest(root / path) != figure.digest(results):
             figure.write_figure(results, root / path)
             changed.append(path)
-    return changed
+    return changed + figures.write(root)
