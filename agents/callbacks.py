@@ -18,6 +18,7 @@ from agents.curves import REFERENCES  # noqa: F401  (the planners a model is com
 from agents.policy import LearnedPolicy
 from agents.runs import BEST_META
 from agents.tasks import StartPoses
+from experiments.seeds import VALIDATION, check_not_reporting
 
 EVAL_COLUMNS = (
     "timesteps",
@@ -115,7 +116,7 @@ class PlannerEvalCallback(BaseCallback):
         out: str | Path,
         eval_freq: int = 20_000,
         episodes: int = 10,
-        seed: int = 10_000,
+        seed: int = VALIDATION.start,
         analytic: bool = True,
         at_start: bool = False,
         verbose: int = 1,
@@ -128,6 +129,7 @@ class PlannerEvalCallback(BaseCallback):
         self.eval_freq = int(eval_freq)
         self.episodes = int(episodes)
         self.seed = int(seed)
+        check_not_reporting(range(self.seed, self.seed + self.episodes), "the training evaluation")
         self.analytic = analytic
         self.best = np.inf
         self._envs: list[gym.Env] = []

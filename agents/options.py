@@ -109,6 +109,9 @@ def check_args(args: argparse.Namespace) -> None:
     value against the run's config (:func:`agents.runs.auto_resume`)."""
     _check_reward(args)
     from agents.wrappers import ResidualBounds
+    from experiments.seeds import check_not_reporting
+
+    check_not_reporting(range(args.seed, args.seed + (args.n_envs or 1)), "train.py --seed")
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
     runs.auto_resume(args)

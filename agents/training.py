@@ -40,6 +40,7 @@ from agents.options import (  # noqa: F401  (train.py's parser, imported from he
 )
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
 from agents.wrappers import register as wrappers_register
+from experiments.seeds import resumed_seeds
 
 TASK_KEYS = ("shape", "path", "observation")
 
@@ -267,7 +268,8 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
     algo = config["algo"]
     hp = config["hyperparams"]
     sessions = len(config.get("training", {}).get("sessions", []))  # a resumed run: new episodes
-    venv = make_vec(config, config["n_envs"], config["vec_env"], config["seed"] + 1000 * sessions)
+    env_seed = resumed_seeds(config["seed"], sessions, config["n_envs"])[0]
+    venv = make_vec(config, config["n_envs"], config["vec_env"], env_seed)
     if resume_zip is not None:
         norm = resume_zip.parent / "vecnormalize.pkl"
         if hasattr(venv, "obs_rms") and norm.exists():

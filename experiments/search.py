@@ -44,6 +44,7 @@ from experiments.search_ranges import (
     load_ranges,
     param_text,
 )
+from experiments.seeds import check_not_reporting
 from experiments.sweep import run_units
 from experiments.training_runs import init_ray, train_unit, trial_argv, write_table
 
@@ -161,6 +162,7 @@ def run_search(
     objective_m over the last ``last`` evaluations), in trial order."""
     if n_trials < 1:
         raise ValueError(f"--trials must be at least 1, got {n_trials}")
+    check_not_reporting(seeds, "train.py --search --seeds")
     if backend != "local":
         return _search_tune(argv, ranges, n_trials, seeds, out, search_seed, last, workers, address)
     from tqdm import tqdm

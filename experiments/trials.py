@@ -26,6 +26,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from experiments.seeds import check_not_reporting
 from experiments.sweep import BACKENDS, RAY_EXTRA, ray_installed, run_units
 from experiments.training_runs import (
     RUN_KEYS,
@@ -225,6 +226,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f'{what} needs the {RAY_EXTRA} extra: pip install -e ".[ray]"', file=sys.stderr)
         return 2
     seeds = [int(s) for s in args.seeds.split(",") if s.strip()]
+    try:
+        check_not_reporting(seeds, "train.py --seeds")
+    except ValueError as exc:
+        print(f"train.py: error: {exc}", file=sys.stderr)
+        return 2
     out = Path(args.out or f"runs/{args.algo}_{'search' if args.search is not None else 'trials'}")
     if args.search is not None:
         return _main_search(args, rest, seeds, out.resolve())

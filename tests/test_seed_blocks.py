@@ -98,3 +98,70 @@ def test_resumed_seeds_bad_input():
                    {"seed": 0, "session": 1, "n_envs": S.MAX_ENVS + 1}):  # fmt: skip
         with pytest.raises(ValueError, match="must be an integer"):
             S.resumed_seeds(**kwargs)
+
+
+def _train(tmp_path):
+    from agents.training import main
+
+    out = tmp_path / "run"
+    code = main(["--algo", "ppo", "--seed", "1000", "--timesteps", "8", "--out", str(out)])
+    assert not out.exists()  # refused before anything is written
+    return code
+
+
+def _trials(tmp_path):
+    from experiments.trials import main
+
+    return main(["--algo", "ppo", "--seeds", "0,1003", "--timesteps", "8", "--out", str(tmp_path)])
+
+
+def _search(tmp_path):
+    from experiments.search import run_search
+
+    run_search([], {}, 1, [1000], tmp_path, progress=False)
+
+
+def _callback(tmp_path):
+    from agents.callbacks import PlannerEvalCallback
+
+    PlannerEvalCallback([], shapes=("box",), out=tmp_path, seed=995, episodes=10)
+
+
+def _tune_robust(tmp_path):
+    from studies.tune_robust.study import study
+
+    study(n=1, seeds=(1000,), progress=False)
+
+
+def _end_bias(tmp_path):
+    from studies.end_bias.study import study
+
+    study(seeds=(1019,), progress=False)
+
+
+def _contact_study(tmp_path):
+    from studies.contact_study.study import open_loop
+
+    open_loop(seeds=(0, 1000))
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [_train, _trials, _search, _callback, _tune_robust, _end_bias, _contact_study],
+    ids=lambda f: f.__name__.strip("_"),
+)
+def test_every_tuning_search_and_training_entry_point_refuses_reporting_seeds(
+    entry, tmp_path, capsys
+):
+    """Each entry point that tunes, searches or trains is driven with a reporting seed: a CLI
+    (train.py, its trials) exits 2 with one line naming the seed, a function raises the same
+    ValueError."""
+    if entry in (_train, _trials):
+        assert entry(tmp_path) == 2
+        message = capsys.readouterr().err.strip()
+    else:
+        with pytest.raises(ValueError) as exc:
+            entry(tmp_path)
+        message = str(exc.value)
+    assert "\n" not in message and "reporting seeds" in message
+    assert any(str(s) in message for s in (1000, 1003, 995, 1019)), message

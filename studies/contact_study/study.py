@@ -30,12 +30,13 @@ from tqdm import tqdm
 from calibrate.pushes import random_lines
 from calibrate.task_models import TaskModels
 from calibrate.variants import PhysicsPrior, Variant, variant_model, world_pushes
+from experiments.seeds import TUNING, check_not_reporting
 from push_env.rollout import run_episode
 from studies.common import Recorder, digest, robust_env, robust_planner, stamped
 
 __all__ = ["SETTINGS", "WORLDS", "open_loop", "settings_sweep", "study", "variant_accuracy"]
 
-TUNING_SEEDS = tuple(range(20))  # the tuning seeds: the reporting seeds 1000.. are not used
+TUNING_SEEDS = tuple(TUNING[:20])  # the first 20 seeds of the tuning block (experiments.seeds)
 PRESET = "contact"
 #: name -> (changes to ROBUST_SETTINGS, changes to PRIOR): what the sweep tries
 SETTINGS: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
@@ -70,6 +71,7 @@ def open_loop(
     """Each episode of robust (with these changes): plan digest, drawn world, final offset,
     and what the planner itself foresaw: the median distance of its particles (pose x prior
     world) from the path's end after its last push."""
+    check_not_reporting(seeds, "studies.contact_study")
     env = robust_env(preset)
     task = env.unwrapped.task
     policy = robust_planner(task, settings or {}, prior or {})

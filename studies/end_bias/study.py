@@ -32,12 +32,13 @@ from tqdm import tqdm
 
 import push_env
 from baselines import registry
+from experiments.seeds import TUNING, check_not_reporting
 from push_env.rollout import run_episode
 from studies.common import Recorder, robust_env, robust_planner, stamped
 
 __all__ = ["VARIANTS", "end_offsets", "study"]
 
-TUNING_SEEDS = tuple(range(10))  # the tuning seeds: the reporting seeds 1000.. are not used
+TUNING_SEEDS = tuple(TUNING[:10])  # the first 10 seeds of the tuning block (experiments.seeds)
 #: name -> (changes to ROBUST_SETTINGS, changes to PRIOR), or a registry name (a planner
 #: without the prior)
 VARIANTS: dict[str, tuple[dict[str, Any], dict[str, Any]] | str] = {
@@ -123,6 +124,7 @@ def _summary(rows: list[dict[str, Any]]) -> dict[str, float]:
 
 def study(seeds: tuple[int, ...] = TUNING_SEEDS, progress: bool = True) -> dict[str, Any]:
     """Every variant on ``seeds``: the JSON document."""
+    check_not_reporting(seeds, "studies.end_bias")
     t0 = time.perf_counter()
     out = []
     for name, variant in tqdm(VARIANTS.items(), disable=not progress, desc="variants"):

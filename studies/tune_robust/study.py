@@ -39,6 +39,7 @@ import numpy as np
 from baselines.particles import ParticlePlanner, ParticleSettings
 from calibrate.task_models import TaskModels
 from calibrate.variants import PhysicsPrior, variant_models
+from experiments.seeds import TUNING, check_not_reporting
 from experiments.sweep import run_units
 from experiments.targets import TARGETS, TASK_TARGETS
 from push_env.rollout import run_episode
@@ -66,7 +67,7 @@ __all__ = [
 #: "shipped" is these unchanged (fixed here, so the sweep reruns the same after robust moves)
 BASE_SETTINGS = ParticleSettings(orientation_weight=30.0, end_statistic="median")
 BASE_PRIOR = PhysicsPrior()
-TUNING_SEEDS = tuple(range(50))  # tuning seeds; the reporting seeds are 1000-1019
+TUNING_SEEDS = tuple(TUNING[:50])  # the first 50 seeds of the tuning block (experiments.seeds)
 #: the task keywords of the tasks tuned on (their names are those of TASK_TARGETS)
 TASKS: dict[str, dict[str, Any]] = {
     "default": {},
@@ -277,6 +278,7 @@ def study(
     progress: bool = True,
 ) -> dict[str, Any]:
     """Every candidate's row and the one picked, as one JSON document."""
+    check_not_reporting(seeds, "studies.tune_robust")
     t0 = time.perf_counter()
     units = [replace(c, seeds=seeds) for c in candidates(n)]
     rows = run_units(run_candidate, units, workers=workers, progress=progress, desc="candidates")
