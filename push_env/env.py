@@ -8,23 +8,22 @@ import gymnasium as gym
 import numpy as np
 
 from push_env.config import PushTaskConfig
+from push_env.env_render import RenderMixin
 from push_env.mechanics.floor_cells import max_com_offset
-from push_env.mechanics.frames import rotate_vectors, to_local, to_world
+from push_env.mechanics.frames import rotate_vectors, to_world
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models import PushModel
 from push_env.mechanics.paths import Path
 from push_env.quasistatic_world import QuasiStaticWorld
 from push_env.randomize import draw_world, perturb_push
+from push_env.step_terms import info_row, observe, reward_terms, terminated
 from push_env.tasks import Task
 from push_env.unicycle import UnicyclePush
 from push_env.world import PushWorld
 from push_env.world_params import PushResult, WorldParams
 
-RENDER_PAD = 0.8  # [m] margin around the path in rendered frames
-RENDER_MARGIN = 0.1  # [m] the object and pusher keep at least this far from the frame's edge
 
-
-class SensorlessPushEnv(gym.Env):
+class SensorlessPushEnv(RenderMixin, gym.Env):
     """Push an object along a path with a disc robot that cannot see the object.
 
     One ``step`` is one push. The robot knows the object's shape and the path, and where it
@@ -34,7 +33,8 @@ class SensorlessPushEnv(gym.Env):
     physics takes it. With ``physics="quasistatic"``
     the object moves instead by the exact quasi-static reference
     (:mod:`push_env.quasistatic_world`: no inertia, no slide after the push; no unicycle
-    transit).
+    transit); with ``physics="model"`` by the identified push model, the batched model world
+    of :mod:`push_env.model_world` with one env (``gym.make_vec`` runs N of them at once).
 
     ## Action Space
     ``Box(-1, 1, (1,), float32)``: ``s = (a + 1) / 2`` is the contact point as a fraction of the
@@ -128,6 +128,11 @@ class SensorlessPushEnv(gym.Env):
         self._pusher_xy: np.ndarray | None = None
         if cfg.randomize.get("com_offset"):
             self._check_com_offset(cfg.randomize["com_offset"])
+        self._batch = None
+        if cfg.physics == "model":
+            from push_env.model_world import ModelBatch
+
+            self._batch = ModelBatch(cfg, self.task, 1)
 
     def _check_com_offset(self, radius: float) -> None:
         """A ``randomize`` CoM offset this object's floor cannot carry is a ValueError now,
@@ -160,25 +165,34 @@ class SensorlessPushEnv(gym.Env):
             self._reachable_cache[s] = hit
         return hit
 
-    def _observe(self, pose: np.ndarray, progress: float | None = None) -> np.ndarray:
-        path = self.path
+    def observation(self, pose: np.ndarray, progress: float | None = None) -> np.ndarray:
+        """The observation of ``pose`` (3,) at path ``progress`` [m] (None: its projection's)
+        after the pushes so far: :func:`push_env.step_terms.observe` of one row."""
         if progress is None:
-            progress = float(path.project(pose[:2])[0])
-        ahead = path.point_at(progress + self._lookahead)
-        local = to_local(pose, ahead)
-        tangent = rotate_vectors(-pose[2], path.tangent_at(progress))
-        obs = np.concatenate(
-            [
-                pose[:2],
-                [np.cos(pose[2]), np.sin(pose[2])],
-                local.reshape(-1),
-                np.reshape(tangent, -1),
-                [progress / path.length, self._pushes / self.config.max_pushes],
-            ]
-        )
-        return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
-            np.float32
-        )
+            progress = float(self.path.project(pose[:2])[0])
+        space, cfg = self.observation_space, self.config
+        return observe(
+            self.path, self._lookahead, cfg.max_pushes, space.low, space.high,
+            np.asarray(pose)[None], np.array([progress]), np.array([self._pushes]),
+        )[0]  # fmt: skip
+
+    def reward(
+        self, progress_gain: float, lateral: float, reachable: bool
+    ) -> tuple[float, dict[str, float]]:
+        """(reward, its terms) of one push: :func:`push_env.step_terms.reward_terms`."""
+        cfg = self.config
+        terms = reward_terms(
+            np.array([progress_gain]), np.array([lateral]), np.array([reachable]),
+            cfg.lateral_weight, cfg.unreachable_penalty,
+        )  # fmt: skip
+        terms = {k: float(v[0]) for k, v in terms.items()}
+        return float(sum(terms.values())), terms
+
+    def terminated(self, observed: np.ndarray, observed_progress: float) -> bool:
+        """Whether the observed pose (3,) at that progress [m] ends the episode
+        (:func:`push_env.step_terms.terminated`)."""
+        xy = np.asarray(observed)[None, :2]
+        return bool(terminated(self.path, self.config.tolerance, xy, [observed_progress])[0])
 
     @property
     def observed_pose(self) -> np.ndarray:
@@ -186,6 +200,8 @@ class SensorlessPushEnv(gym.Env):
 
     @property
     def true_pose(self) -> np.ndarray:
+        if self._batch is not None:
+            return self._batch.true[0].copy()
         assert self.world is not None, "call reset() first"
         return self.world.pose
 
@@ -245,14 +261,13 @@ class SensorlessPushEnv(gym.Env):
         if unknown:
             raise ValueError(f"unknown reset options {sorted(unknown)}; known: pose, true_pose")
         cfg = self.config
-        belief = np.array([*self.path.start, 0.0], dtype=float)
-        if "pose" in options:
-            belief = _pose_option("pose", options["pose"])
+        poses = {k: _pose_option(k, v) for k, v in options.items()}
+        if self._batch is not None:
+            return self._reset_model(poses)
+        belief = poses.get("pose", np.array([*self.path.start, 0.0], dtype=float))
         sxy, sth = cfg.start_noise
         noise = self.np_random.normal(size=3) * np.array([sxy, sxy, sth])
-        true = belief + noise
-        if "true_pose" in options:
-            true = _pose_option("true_pose", options["true_pose"])
+        true = poses.get("true_pose", belief + noise)
         self.world = self._make_world()
         self.world.set_pose(true)
         self._update_floor()
@@ -265,12 +280,9 @@ class SensorlessPushEnv(gym.Env):
         self._pusher_xy = None
         progress, lateral, _ = self.path.project(true[:2])
         self._progress = float(progress)
-        self._history: dict[str, list] = {
-            "true": [self.true_pose],
-            "belief": [belief.copy()],
-            "contacts": [],
-        }
-        obs = self._observe(self.observed_pose)
+        self._history: dict[str, list] = {"true": [self.true_pose], "belief": [belief.copy()]}
+        self._history["contacts"] = []
+        obs = self.observation(self.observed_pose)
         info = self._info(
             None,
             self.true_pose,
@@ -288,6 +300,8 @@ class SensorlessPushEnv(gym.Env):
             raise RuntimeError("call reset() before step()")
         cfg = self.config
         s, length = self.contact_of(action)
+        if self._batch is not None:
+            return self._step_model(action)
         if cfg.observation == "true":  # closed loop: the robot senses the pose before each push
             self.belief_pose = self.true_pose
         point, normal, _ = self.polygon.point_at(s)
@@ -314,20 +328,14 @@ class SensorlessPushEnv(gym.Env):
         self._pushes += 1
         true = self.true_pose
         progress, lateral, _ = self.path.project(true[:2])
-        terms = {
-            "progress": float(progress - self._progress),
-            "lateral": -cfg.lateral_weight * float(abs(lateral)),
-            "unreachable": 0.0 if reachable else -cfg.unreachable_penalty,
-        }
+        reward, terms = self.reward(float(progress - self._progress), lateral, reachable)
         self._progress = float(progress)
-        reward = float(sum(terms.values()))
         observed = self.observed_pose
         if cfg.observation == "true":
             obs_progress = float(progress)
         else:
             obs_progress = float(self.path.project(observed[:2])[0])
-        to_end = float(np.hypot(*(observed[:2] - self.path.end)))
-        terminated = bool(to_end <= cfg.tolerance or obs_progress >= self.path.length - 1e-9)
+        terminated = self.terminated(observed, obs_progress)
         truncated = bool(not terminated and self._pushes >= cfg.max_pushes)
         self._history["true"].append(true)
         self._history["belief"].append(self.belief_pose.copy())
@@ -346,61 +354,41 @@ class SensorlessPushEnv(gym.Env):
             info["final_error"] = self.path.final_error(true)
         if self.render_mode == "human":
             self.render()
-        return self._observe(observed, obs_progress), reward, terminated, truncated, info
+        return self.observation(observed, obs_progress), reward, terminated, truncated, info
 
-    # ------------------------------------------------------------------ rendering
-    def render(self) -> np.ndarray | None:
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode to make()")
-            return None
-        from push_env import render as R
+    # ------------------------------------------------------------------ the model world
+    def _reset_model(self, poses: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, Any]]:
+        batch = self._batch
+        batch.rngs[0] = self.np_random  # env 0 of a batch of one draws from the env's stream
+        obs, info = batch.reset(np.zeros(1, np.intp), poses.get("pose"), poses.get("true_pose"))
+        self.belief_pose = batch.belief[0].copy()
+        self._pushes = 0
+        self._render_bounds, self._pusher_xy = None, None
+        self._history = {"true": [self.true_pose], "belief": [self.belief_pose], "contacts": []}
+        if self.render_mode == "human":
+            self.render()
+        return obs[0], info_row(info)
 
-        if self._render_bounds is None:
-            self._render_size = self._frame_size()
-            self._render_bounds = R.frame_bounds(self.path.waypoints, RENDER_PAD, self._render_size)
-        outline = to_world(self.true_pose, self.polygon.vertices)
-        believed = to_world(self.belief_pose, self.polygon.vertices)
-        keep = [outline, believed]  # in view: the object, the belief and the whole pusher disc
-        if self._pusher_xy is not None:
-            r = self.world_params.pusher_radius
-            keep.append(self._pusher_xy + np.array([[r, r], [-r, -r]]))
-        self._render_bounds = R.grow_bounds(
-            self._render_bounds, np.concatenate(keep), RENDER_MARGIN, self._render_size
-        )
-        frame = R.render_frame(
-            object_outline=outline,
-            belief_outline=believed,
-            pusher=self._pusher_xy,
-            pusher_radius=self.world_params.pusher_radius,
-            path=self.path.waypoints,
-            contacts=np.array(self._history["contacts"]).reshape(-1, 2),
-            com_trail=np.array(self._history["true"])[:, :2],
-            belief_trail=np.array(self._history["belief"])[:, :2],
-            size=self._render_size,
-            bounds=self._render_bounds,
-        )
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._viewer is None:
-            self._viewer = R.HumanViewer()
-        self._viewer.show(frame)
-        return None
-
-    def _frame_size(self) -> tuple[int, int]:
-        """(W, H) pixels: 800 wide, the height following the path's aspect (200 to 800)."""
-        span = np.ptp(self.path.waypoints, axis=0) + 2 * RENDER_PAD
-        h = int(np.clip(800 * span[1] / span[0], 200, 800)) if span[0] > 0 else 800
-        return (800, h - h % 2)
+    def _step_model(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        batch = self._batch
+        obs, reward, term, trunc, info = batch.step(np.asarray(action)[None])
+        info = info_row(info)
+        if not (term[0] or trunc[0]):
+            del info["final_error"]
+        self.belief_pose = batch.belief[0].copy()
+        self._pushes = int(batch.pushes[0])
+        self._history["true"].append(self.true_pose)
+        self._history["belief"].append(self.belief_pose.copy())
+        self._history["contacts"].append(info["contact_point"])
+        self._pusher_xy = None if not info["reachable"] else info["pusher_end"]
+        if self.render_mode == "human":
+            self.render()
+        return obs[0], float(reward[0]), bool(term[0]), bool(trunc[0]), info
 
     @property
     def history(self) -> dict[str, np.ndarray]:
         """Poses and contacts of the episode so far, for plots."""
         return {k: np.array(v) for k, v in self._history.items()}
-
-    def close(self) -> None:
-        if self._viewer is not None:
-            self._viewer.close()
-            self._viewer = None
 
 
 def _pose_option(name: str, value: Any) -> np.ndarray:
