@@ -15,7 +15,11 @@ __version__ = "0.1.0"
 ENV_ID = "SensorlessPush-v0"
 
 if ENV_ID not in gymnasium.registry:
-    gymnasium.register(id=ENV_ID, entry_point="push_env.env:SensorlessPushEnv")
+    gymnasium.register(
+        id=ENV_ID,
+        entry_point="push_env.env:SensorlessPushEnv",
+        vector_entry_point="push_env.vector_env:make_vector_env",
+    )
 
 
 def __getattr__(name: str):

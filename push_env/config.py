@@ -21,7 +21,8 @@ PATH_NAMES = ("s_curve", "straight", "arc")
 OBSERVATIONS = ("belief", "true")
 BELIEF_MODELS = MODEL_NAMES  # the one list of model names: push_env.mechanics.models
 TRANSITS = ("teleport", "unicycle")
-PHYSICS = ("pymunk", "quasistatic")  # the world: push_env.world or push_env.quasistatic_world
+# the world: push_env.world, push_env.quasistatic_world or push_env.model_world
+PHYSICS = ("pymunk", "quasistatic", "model")
 ACTION_TYPES = ("continuous", "discrete")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
 # The world parameters `randomize` can draw at each reset (the robot's model does not know them):
@@ -185,9 +186,9 @@ class PushTaskConfig:
             )
         _choice("transit", self.transit, TRANSITS)
         _choice("physics", self.physics, PHYSICS)
-        if self.physics == "quasistatic" and self.transit == "unicycle":
+        if self.physics != "pymunk" and self.transit == "unicycle":
             raise ValueError(
-                "transit='unicycle' needs physics='pymunk': the quasi-static world has no "
+                f"transit='unicycle' needs physics='pymunk': the {self.physics} world has no "
                 "dynamics to drive a robot with"
             )
         iterations = self.solver_iterations
@@ -195,10 +196,10 @@ class PushTaskConfig:
             raise ValueError(f"solver_iterations must be a positive integer, got {iterations!r}")
         if iterations < 1:
             raise ValueError(f"solver_iterations must be a positive integer, got {iterations!r}")
-        if self.physics == "quasistatic" and iterations != C.SOLVER_ITERATIONS:
+        if self.physics != "pymunk" and iterations != C.SOLVER_ITERATIONS:
             raise ValueError(
-                "solver_iterations applies to physics='pymunk' (the quasi-static world has no "
-                f"iterative solver), got {iterations!r}"
+                f"solver_iterations applies to physics='pymunk' (the {self.physics} world has "
+                f"no iterative solver), got {iterations!r}"
             )
         set_(self, "solver_iterations", int(iterations))
         _choice("action_type", self.action_type, ACTION_TYPES)

@@ -360,6 +360,7 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
     def _reset_model(self, poses: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, Any]]:
         batch = self._batch
         batch.rngs[0] = self.np_random  # env 0 of a batch of one draws from the env's stream
+        self.world = batch  # the episode's world: a batch of one env
         obs, info = batch.reset(np.zeros(1, np.intp), poses.get("pose"), poses.get("true_pose"))
         self.belief_pose = batch.belief[0].copy()
         self._pushes = 0
