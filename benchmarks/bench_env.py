@@ -3,10 +3,13 @@
 Prints pushes per second, simulated seconds per wall second, pymunk substeps per second and
 the share of the time spent stepping pymunk. The reference, measured in the same run when
 ``--pusht-python`` names an interpreter with gym-pusht, is gym-pusht's PushT-v0, the closest
-pymunk peer (it needs pymunk 6, so it runs in its own virtual environment).
+pymunk peer (it needs pymunk 6, so it runs in its own virtual environment); without it the
+peer is skipped. Then the batched model world (``physics="model"``, ``gym.make_vec``) at 1, 16
+and 256 envs, each as a ratio to the pymunk env measured in the same run.
 
-    python benchmarks/bench_env.py [--pushes 3000] [--pusht-python /tmp/pusht/bin/python]
+    python benchmarks/bench_env.py [--pushes 3000] [--pusht-python PYTHON]
         [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}] [--iterations N]
+        [--model-envs 1 16 256] [--model-seconds 2]
 
 ``--floor-model`` runs the env's world with ``push_env.world_params.floor_params(..., MODEL)``
 (its cells and substep): ``coulomb``, the default world since issue 11, or ``joints``, the
@@ -74,6 +77,28 @@ def bench_push_env(
     }
 
 
+def bench_model(num_envs: int, seconds: float, **env_kwargs) -> float:
+    """Pushes per second of ``num_envs`` model-world envs stepped together (random actions,
+    autoreset), over at least ``seconds`` of wall time after one warm-up step."""
+    envs = gym.make_vec(
+        push_env.ENV_ID,
+        num_envs=num_envs,
+        physics="model",
+        vectorization_mode="vector_entry_point",
+        **env_kwargs,
+    )
+    envs.reset(seed=0)
+    rng = np.random.default_rng(0)
+    shape = (num_envs, *envs.single_action_space.shape)
+    actions = [rng.uniform(-1, 1, size=shape).astype(np.float32) for _ in range(64)]
+    envs.step(actions[0])
+    steps, t0 = 0, time.perf_counter()
+    while steps < 20 or time.perf_counter() - t0 < seconds:
+        envs.step(actions[steps % len(actions)])
+        steps += 1
+    return steps * num_envs / (time.perf_counter() - t0)
+
+
 _PUSHT_SCRIPT = """
 import json, time, gymnasium as gym, gym_pusht
 env = gym.make("gym_pusht/PushT-v0", obs_type="state")
@@ -108,15 +133,25 @@ def main() -> None:
     parser.add_argument(
         "--pusht-python",
         default=None,
-        help="a Python with gym-pusht installed (python -m venv /tmp/pusht && "
-        "/tmp/pusht/bin/pip install gym-pusht), to measure it in the same run",
+        help="a Python with gym-pusht installed (python -m venv VENV && VENV/bin/pip install "
+        "gym-pusht), to measure it in the same run",
     )
     parser.add_argument("--floor-model", choices=FLOOR_MODELS, default="coulomb")
     parser.add_argument("--physics", choices=PHYSICS, default="pymunk")
     parser.add_argument("--iterations", type=int, default=None, help="pymunk solver iterations")
+    parser.add_argument(
+        "--model-envs", type=int, nargs="*", default=[1, 16, 256], help="model-world batch sizes"
+    )
+    parser.add_argument(
+        "--model-seconds", type=float, default=2.0, help="wall time per model-world batch size"
+    )
     args = parser.parse_args()
     if args.iterations is not None and args.iterations < 1:
         parser.error(f"--iterations must be >= 1, got {args.iterations}")
+    if any(n < 1 for n in args.model_envs):
+        parser.error(f"--model-envs must be >= 1, got {args.model_envs}")
+    if not args.model_seconds > 0:
+        parser.error(f"--model-seconds must be > 0, got {args.model_seconds}")
     ours = bench_push_env(args.pushes, args.floor_model, args.iterations, physics=args.physics)
     print(
         f"SensorlessPush-v0, random policy, {args.pushes} pushes (one core), "
@@ -128,6 +163,13 @@ def main() -> None:
     print(f"  pymunk substeps per second {ours['substeps_per_s']:10.0f}")
     print(f"  substeps per push          {ours['substeps_per_push']:10.1f}")
     print(f"  share of time in stepping  {ours['step_share']:10.0%}")
+    if args.model_envs:
+        print("model world (physics='model', gym.make_vec), random policy, one core:")
+        print("  num_envs     pushes/s   x this run's env above")
+        for n in args.model_envs:
+            rate = bench_model(n, args.model_seconds)
+            print(f"  {n:8d} {rate:12.0f} {rate / ours['pushes_per_s']:10.0f}x")
+        print("  (targets at 256 envs: >= 100,000 pushes/s and >= 150x the pymunk env)")
     if args.pusht_python is None:
         print("gym-pusht reference: skipped (pass --pusht-python, see --help)")
         return

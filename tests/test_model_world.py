@@ -1,0 +1,157 @@
+"""The batched model world (physics="model"): API, seeding, fidelity, autoreset, SB3, no leaks."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+import push_env
+from push_env.model_world import one_push_errors
+from push_env.randomize import randomize_preset
+from push_env.tasks import Task
+
+ENV_ID = push_env.ENV_ID
+ALL = randomize_preset("all")
+
+
+def make_vec(n, **kw):
+    return gym.make_vec(
+        ENV_ID, num_envs=n, physics="model", vectorization_mode="vector_entry_point", **kw
+    )
+
+
+def rollout(envs, seed, actions):
+    """Observations, rewards, flags and true poses of every env over ``actions`` (T, N, ...)."""
+    obs, info = envs.reset(seed=seed)
+    out = [(obs, info["true_pose"])]
+    for a in actions:
+        obs, r, term, trunc, info = envs.step(a)
+        out.append((obs, r, term, trunc, info["true_pose"]))
+    return out
+
+
+def test_gymnasium_checker_passes_without_warnings():
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(ENV_ID, physics="model", render_mode="rgb_array")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=False)
+
+
+def test_make_vec_steps_n_envs_inside_the_spaces_with_the_single_envs_info_keys():
+    envs = make_vec(16, randomize=ALL)
+    obs, _ = envs.reset(seed=0)
+    assert envs.observation_space.contains(obs)
+    single = gym.make(ENV_ID, physics="model")
+    _, info0 = single.reset(seed=0)
+    _, _, _, _, info1 = single.step(single.action_space.sample())
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        obs, r, term, trunc, info = envs.step(rng.uniform(-1, 1, (16, 1)).astype(np.float32))
+        assert envs.observation_space.contains(obs)
+        assert r.shape == term.shape == trunc.shape == (16,)
+    keys = {k for k in info if not k.startswith("_")}
+    assert keys == set(info1) | {"final_error"}
+    assert set(info0) <= keys
+
+
+def test_gym_make_is_env_0_of_the_vector_env_bit_for_bit():
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (30, 3, 1)).astype(np.float32)
+    vec = rollout(make_vec(3, randomize=ALL), 5, actions)
+    env = gym.make(ENV_ID, physics="model", randomize=ALL)
+    obs, info = env.reset(seed=5)
+    assert obs.tobytes() == vec[0][0][0].tobytes()
+    for t, a in enumerate(actions):
+        obs, r, term, trunc, info = env.step(a[0])
+        assert obs.tobytes() == vec[t + 1][0][0].tobytes()
+        assert info["true_pose"].tobytes() == vec[t + 1][4][0].tobytes()
+        if term or trunc:
+            break
+
+
+def test_env_i_has_the_same_trajectory_whatever_the_number_of_envs():
+    rng = np.random.default_rng(2)
+    actions = rng.uniform(-1, 1, (80, 8, 1)).astype(np.float32)
+    four = rollout(make_vec(4, randomize=ALL, max_episode_steps=25), 11, actions[:, :4])
+    eight = rollout(make_vec(8, randomize=ALL, max_episode_steps=25), 11, actions)
+    for a, b in zip(four, eight, strict=True):  # through autoresets (every 25 pushes)
+        for x, y in zip(a, b, strict=True):
+            assert x[:4].tobytes() == y[:4].tobytes()
+    other = rollout(make_vec(4, randomize=ALL), 12, actions[:10, :4])
+    assert not np.array_equal(other[-1][4], four[10][4])  # another seed, another world
+
+
+def test_one_push_error_against_pymunk_stays_within_its_bound():
+    """Held-out pushes (seed 7; the noise was sized on seed 1): the model's p90 error is
+    1.3 mm and 0.11 deg on 400 pushes (docs/model-world.md); bound 2.5 mm and 0.3 deg."""
+    err, _ = one_push_errors(Task.make(), 60, seed=7)
+    assert np.percentile(np.hypot(err[:, 0], err[:, 1]), 90) < 2.5e-3
+    assert np.degrees(np.percentile(np.abs(err[:, 2]), 90)) < 0.3
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_autoreset_follows_gymnasium(mode):
+    envs = make_vec(2, max_episode_steps=3, autoreset_mode=mode)
+    assert envs.metadata["autoreset_mode"] == mode
+    envs.reset(seed=0)
+    a = np.zeros((2, 1), np.float32)
+    for _ in range(2):
+        _, _, term, trunc, info = envs.step(a)
+        assert not (term | trunc).any() and not info["_final_error"].any()
+    obs, r, term, trunc, info = envs.step(a)
+    assert trunc.all() and info["_final_error"].all()
+    if mode == AutoresetMode.SAME_STEP:
+        assert (obs[:, -1] == 0).all()  # already the next episode's first observation
+        assert (info["final_obs"][0][-1] > 0) and info["final_info"]["_final_error"].all()
+        assert (info["pushes"] == 0).all()
+        return
+    assert (obs[:, -1] > 0).all()  # the last observation; the reset comes with the next step
+    obs, r, term, trunc, info = envs.step(a)
+    assert (obs[:, -1] == 0).all() and (r == 0).all() and not (term | trunc).any()
+    assert (info["pushes"] == 0).all() and not info["_reward_terms"].any()
+
+
+def test_the_observation_does_not_see_the_drawn_world():
+    """Two batches with the same actions and belief, one of them with another drawn world
+    (CoM, frictions, floor, true start): the same observations, other true poses."""
+    a, b = make_vec(4, randomize=ALL), make_vec(4, randomize=ALL)
+    a.reset(seed=3)
+    b.reset(seed=3)
+    wb = b.unwrapped.batch
+    wb.com = -wb.com
+    wb.contact_mu = wb.contact_mu[::-1].copy()
+    wb.patches = wb.patches[::-1].copy()
+    wb.true[:, :2] += 0.05
+    rng = np.random.default_rng(4)
+    for _ in range(15):
+        act = rng.uniform(-1, 1, (4, 1)).astype(np.float32)
+        oa, _, _, _, ia = a.step(act)
+        ob, _, _, _, ib = b.step(act)
+        assert oa.tobytes() == ob.tobytes()
+    assert not np.allclose(ia["true_pose"], ib["true_pose"])
+
+
+def test_sb3_adapter_trains_ppo_a_few_hundred_steps():
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+
+    from agents.vecenv import make_model_vec_env
+
+    venv = make_model_vec_env(8, seed=0, max_episode_steps=5)
+    obs = venv.reset()
+    assert obs.shape == (8, 18) and len(venv.unwrapped.reset_infos) == 8
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=2, seed=0, device="cpu")
+    model.learn(512)
+    assert model.num_timesteps >= 512
+    _, _, dones, infos = venv.step(np.zeros((8, 1), np.float32))
+    for _ in range(6):
+        _, _, dones, infos = venv.step(np.zeros((8, 1), np.float32))
+        if dones.any():
+            break
+    i = int(np.flatnonzero(dones)[0])
+    assert infos[i]["terminal_observation"].shape == (18,)
+    assert infos[i]["TimeLimit.truncated"] and "episode" in infos[i]
