@@ -24,6 +24,10 @@ TRANSITS = ("teleport", "unicycle")
 # the world: push_env.world, push_env.quasistatic_world or push_env.model_world
 PHYSICS = ("pymunk", "quasistatic", "model")
 ACTION_TYPES = ("continuous", "discrete")
+# the per-push reward (push_env.step_terms.reward_terms): "shaped", potential-based progress
+# and lateral error plus the final error at the episode's end, or "progress", the reward
+# before it (progress minus the lateral error's level every push)
+REWARD_MODES = ("shaped", "progress")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
 # The world parameters `randomize` can draw at each reset (the robot's model does not know them):
 RANDOMIZE_KEYS = {
@@ -120,7 +124,9 @@ class PushTaskConfig:
     # discrete only: strokes per contact, action k = contact k // L with stroke (k % L + 1) / L
     # of step_size (1: every push a full step, the paper's); Discrete(n_actions * n_push_lengths)
     n_push_lengths: int = 1
-    lateral_weight: float = 1.0  # reward penalty per metre of lateral error, per push
+    lateral_weight: float = 1.0  # reward penalty per metre of lateral error (change, if shaped)
+    reward_mode: str = "shaped"  # one of REWARD_MODES
+    final_weight: float = 1.0  # [1/m] shaped: penalty per metre of true final error at the end
     unreachable_penalty: float = 0.5  # reward penalty for a contact the pusher cannot reach
     goal_tolerance: float | None = None  # [m] default: half a step
     lookahead: tuple[float, ...] = LOOKAHEAD
@@ -220,6 +226,8 @@ class PushTaskConfig:
             "lateral_weight",
             _positive("lateral_weight", self.lateral_weight, allow_zero=True),
         )
+        _choice("reward_mode", self.reward_mode, REWARD_MODES)
+        set_(self, "final_weight", _positive("final_weight", self.final_weight, allow_zero=True))
         set_(
             self,
             "unreachable_penalty",

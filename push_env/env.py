@@ -61,10 +61,12 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
     (So the size is ``8 + 2 K``: 18 with the default five look-ahead distances.)
 
     ## Rewards
-    Per push: ``progress`` (metres the *true* CoM advanced along the path) minus
-    ``lateral_weight`` times the true CoM's distance from the path, minus
-    ``unreachable_penalty`` if the chosen contact cannot be reached by the pusher disc. The terms
-    are in ``info["reward_terms"]``.
+    Per push (``reward_mode="shaped"``, the default): ``progress`` (metres the *true* CoM
+    advanced along the path) minus ``lateral_weight`` times the change of the true CoM's
+    distance from the path, minus ``unreachable_penalty`` if the chosen contact cannot be
+    reached by the pusher disc; at the episode's end minus ``final_weight`` times the true
+    final error. With ``reward_mode="progress"`` the lateral term is the distance itself, every
+    push, and there is no final term. The terms are in ``info["reward_terms"]``.
 
     With ``observation="true"`` the robot senses the object before every push (closed loop): it
     plans and executes from the simulated pose, and ``belief_pose`` is only the model's
@@ -148,7 +150,6 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
     def _world_class(self) -> type[PushWorld] | type[QuasiStaticWorld]:
         return QuasiStaticWorld if self.config.physics == "quasistatic" else PushWorld
 
-    # ------------------------------------------------------------------ helpers
     def contact_of(self, action: Any) -> tuple[float, float]:
         """(perimeter fraction s, push length) of an action; ValueError on a bad action."""
         codec = self.__dict__.get("_action_codec")
@@ -177,13 +178,18 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
         )[0]  # fmt: skip
 
     def reward(
-        self, progress_gain: float, lateral: float, reachable: bool
+        self, gain: float, lateral: float, reachable: bool, before: float = 0.0, end: Any = None
     ) -> tuple[float, dict[str, float]]:
-        """(reward, its terms) of one push: :func:`push_env.step_terms.reward_terms`."""
+        """(reward, its terms) of one push of progress ``gain`` [m]: the lateral errors [m]
+        after and ``before`` it, the final error [m] if it ends the episode (None: it goes on),
+        :func:`push_env.step_terms.reward_terms`."""
         cfg = self.config
+        end = np.nan if end is None else end
         terms = reward_terms(
-            np.array([progress_gain]), np.array([lateral]), np.array([reachable]),
-            cfg.lateral_weight, cfg.unreachable_penalty,
+            np.array([gain]), np.array([lateral]), np.array([before]),
+            np.array([reachable]), np.array([end]), mode=cfg.reward_mode,
+            lateral_weight=cfg.lateral_weight, unreachable_penalty=cfg.unreachable_penalty,
+            final_weight=cfg.final_weight,
         )  # fmt: skip
         terms = {k: float(v[0]) for k, v in terms.items()}
         return float(sum(terms.values())), terms
@@ -208,9 +214,8 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
     def _make_world(self) -> PushWorld | QuasiStaticWorld:
         """The world of this episode, with what ``randomize`` draws (always in the same order,
         from ``self.np_random``, so a seed fixes the world)."""
-        draw = draw_world(
-            self.config.randomize, self.world_params, self.path.waypoints, self.np_random
-        )
+        cfg, params, waypoints = self.config, self.world_params, self.path.waypoints
+        draw = draw_world(cfg.randomize, params, waypoints, self.np_random)
         self._floor_patches = draw.floor
         self.world_truth = draw.truth
         return self._world_class()(self.polygon, draw.params, com_offset=draw.com_offset)
@@ -222,12 +227,7 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
             self.world.set_cell_friction(self._floor_patches.friction_at(cells))
 
     def _info(
-        self,
-        result: PushResult | None,
-        true: np.ndarray,
-        progress: float,
-        lateral: float,
-        **extra: Any,
+        self, result: PushResult | None, true: np.ndarray, progress: float, lateral: float, **extra
     ) -> dict[str, Any]:
         info: dict[str, Any] = {
             "true_pose": true,
@@ -279,7 +279,7 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
         self._render_bounds = None  # each episode's view starts from the path
         self._pusher_xy = None
         progress, lateral, _ = self.path.project(true[:2])
-        self._progress = float(progress)
+        self._progress, self._lateral = float(progress), float(lateral)
         self._history: dict[str, list] = {"true": [self.true_pose], "belief": [belief.copy()]}
         self._history["contacts"] = []
         obs = self.observation(self.observed_pose)
@@ -328,8 +328,6 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
         self._pushes += 1
         true = self.true_pose
         progress, lateral, _ = self.path.project(true[:2])
-        reward, terms = self.reward(float(progress - self._progress), lateral, reachable)
-        self._progress = float(progress)
         observed = self.observed_pose
         if cfg.observation == "true":
             obs_progress = float(progress)
@@ -337,6 +335,10 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
             obs_progress = float(self.path.project(observed[:2])[0])
         terminated = self.terminated(observed, obs_progress)
         truncated = bool(not terminated and self._pushes >= cfg.max_pushes)
+        end = self.path.final_error(true) if terminated or truncated else None
+        gain = float(progress - self._progress)
+        reward, terms = self.reward(gain, lateral, reachable, self._lateral, end)
+        self._progress, self._lateral = float(progress), float(lateral)
         self._history["true"].append(true)
         self._history["belief"].append(self.belief_pose.copy())
         self._history["contacts"].append(contact_world)
@@ -350,13 +352,12 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
             reachable=reachable,
             reward_terms=terms,
         )
-        if terminated or truncated:
-            info["final_error"] = self.path.final_error(true)
+        if end is not None:
+            info["final_error"] = end
         if self.render_mode == "human":
             self.render()
         return self.observation(observed, obs_progress), reward, terminated, truncated, info
 
-    # ------------------------------------------------------------------ the model world
     def _reset_model(self, poses: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, Any]]:
         batch = self._batch
         batch.rngs[0] = self.np_random  # env 0 of a batch of one draws from the env's stream

@@ -170,6 +170,7 @@ class ModelBatch:
         self.true, self.belief = np.zeros(n3), np.zeros(n3)
         self.pushes = np.zeros(self.n, dtype=np.int64)
         self.progress = np.zeros(self.n)
+        self.lateral = np.zeros(self.n)
         self.com = np.zeros((self.n, 2))
         self.contact_mu = np.full(self.n, self.params.contact_friction)
         self.floor_mu = np.full(self.n, self.params.floor_friction)
@@ -222,7 +223,7 @@ class ModelBatch:
                 self.patches[i] = d.patches
         self.pushes[rows] = 0
         progress, lateral = self.index.project(self.true[rows, :2])
-        self.progress[rows] = progress
+        self.progress[rows], self.lateral[rows] = progress, lateral
         observed = self._observed(rows)
         obs_progress = progress if self.task.closed_loop else self.index.project(observed[:, :2])[0]
         obs = self._observe(observed, obs_progress, self.pushes[rows])
@@ -355,19 +356,20 @@ class ModelBatch:
         self.belief = np.where(reachable[:, None], predicted, b)
         self.pushes += 1
         progress, lateral = self.index.project(self.true[:, :2])
-        terms = reward_terms(
-            progress - self.progress,
-            lateral,
-            reachable,
-            cfg.lateral_weight,
-            cfg.unreachable_penalty,
-        )
-        self.progress = progress
-        reward = terms["progress"] + terms["lateral"] + terms["unreachable"]
         observed = self._observed()
         obs_progress = progress if self.task.closed_loop else self.index.project(observed[:, :2])[0]
         term = terminated(self.path, cfg.tolerance, observed[:, :2], obs_progress)
         trunc = ~term & (self.pushes >= cfg.max_pushes)
+        done = term | trunc
+        end = self.path.waypoints[-1]
+        final = np.where(done, np.hypot(self.true[:, 0] - end[0], self.true[:, 1] - end[1]), np.nan)
+        terms = reward_terms(
+            progress - self.progress, lateral, self.lateral, reachable, final,
+            mode=cfg.reward_mode, lateral_weight=cfg.lateral_weight,
+            unreachable_penalty=cfg.unreachable_penalty, final_weight=cfg.final_weight,
+        )  # fmt: skip
+        self.progress, self.lateral = progress, lateral
+        reward = sum(terms.values())
         obs = self._observe(observed, obs_progress, self.pushes)
         t_end = np.where(touched, t0 + stroke, t_start + p.approach_gap + 2.0 * length)
         travel = np.where(reachable, t_end - t_start, 0.0)
@@ -384,9 +386,5 @@ class ModelBatch:
             reachable=reachable,
             reward_terms=terms,
         )
-        done = term | trunc
-        end = self.path.waypoints[-1]
-        info["final_error"] = np.where(
-            done, np.hypot(self.true[:, 0] - end[0], self.true[:, 1] - end[1]), np.nan
-        )
+        info["final_error"] = final
         return obs, reward, term, trunc, info

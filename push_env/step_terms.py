@@ -57,19 +57,38 @@ def observe(
 def reward_terms(
     progress_gain: np.ndarray,
     lateral: np.ndarray,
+    lateral_before: np.ndarray,
     reachable: np.ndarray,
+    final_error: np.ndarray,
+    *,
+    mode: str,
     lateral_weight: float,
     unreachable_penalty: float,
+    final_weight: float,
 ) -> dict[str, np.ndarray]:
-    """The reward's terms (N,) each: metres of path progress the true CoM made, minus
-    ``lateral_weight`` times its distance from the path [m], minus ``unreachable_penalty`` for
-    a contact the pusher cannot reach. The reward is their sum in this order."""
-    lateral = np.asarray(lateral, dtype=float)
-    return {
+    """The reward's terms (N,) each; the reward is their sum in this order.
+
+    ``progress``: metres of path progress the true CoM made (the change of the potential
+    "progress"). ``lateral``: minus ``lateral_weight`` times the change of the true CoM's
+    distance from the path (``mode="shaped"``: potential-based, so a push that keeps a lateral
+    error is not charged again for it; ``lateral_before`` is the distance before the push), or
+    times the distance itself (``mode="progress"``, the reward before shaping). ``unreachable``:
+    minus ``unreachable_penalty`` for a contact the pusher cannot reach. Shaped only,
+    ``final_error``: minus ``final_weight`` [1/m] times the true CoM's distance from the path's
+    end [m] where the episode ends (``final_error`` is NaN where it goes on)."""
+    lateral = np.abs(np.asarray(lateral, dtype=float))
+    shaped = mode == "shaped"
+    if shaped:
+        lateral = lateral - np.abs(np.asarray(lateral_before, dtype=float))
+    terms = {
         "progress": np.asarray(progress_gain, dtype=float),
-        "lateral": -lateral_weight * np.abs(lateral),
+        "lateral": -lateral_weight * lateral,
         "unreachable": np.where(np.asarray(reachable, dtype=bool), 0.0, -unreachable_penalty),
     }
+    if shaped:
+        err = np.asarray(final_error, dtype=float)
+        terms["final_error"] = np.where(np.isnan(err), 0.0, -final_weight * err)
+    return terms
 
 
 def terminated(

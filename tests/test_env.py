@@ -382,3 +382,50 @@ def test_rendered_frames_keep_the_object_and_pusher_in_view() -> None:
     pts = np.concatenate(pts)
     assert np.all((pts[:, 0] > xmin) & (pts[:, 0] < xmax) & (pts[:, 1] > ymin) & (pts[:, 1] < ymax))
     assert frame.shape[1] == 800
+
+
+def test_shaped_reward_pays_a_full_push_toward_the_goal_more_than_a_1_mm_push_in_place():
+    """Potential-based progress and lateral error: pushing 1 mm in place earns about nothing,
+    a full push toward the goal its progress."""
+    rewards = {}
+    for stroke in (-1.0, 1.0):  # 1 mm, a full step, at the back face
+        env = make(path="straight", push_length_action=True, start_noise=0)
+        env.reset(seed=0)
+        _, r, _, _, info = env.step(np.array([0.75, stroke], np.float32))
+        rewards[stroke] = r
+        assert set(info["reward_terms"]) == {"progress", "lateral", "unreachable", "final_error"}
+    assert abs(rewards[-1.0]) < 0.01 and rewards[1.0] > 0.15 > rewards[-1.0] + 0.1
+
+
+def test_shaped_reward_charges_ending_on_the_belief_while_the_object_is_far():
+    """The belief reaches the end in one push; the object is there too, or 1.4 m behind (out
+    of the pusher's way)."""
+    out = {}
+    for name, true in (("reached", (3.8, 0.0, 0.0)), ("far", (2.4, 0.0, 0.0))):
+        env = make(path="straight", start_noise=0, final_weight=1.0)
+        env.reset(seed=0, options={"pose": (3.8, 0.0, 0.0), "true_pose": true})
+        _, r, term, _, info = env.step(np.array([0.75], np.float32))
+        assert term
+        assert info["reward_terms"]["final_error"] == -info["final_error"]
+        out[name] = (r, info["final_error"])
+    (r_reached, e_reached), (r_far, e_far) = out["reached"], out["far"]
+    assert e_far > 1.5 > 0.05 > e_reached and r_far < -1.5 < 0.1 < r_reached
+
+
+def test_reward_mode_progress_is_the_reward_before_shaping():
+    env = make(reward_mode="progress", start_noise=0, lateral_weight=2.0)
+    env.reset(seed=0)
+    for _ in range(3):
+        _, r, _, _, info = env.step(np.array([0.75], np.float32))
+        terms = info["reward_terms"]
+        assert set(terms) == {"progress", "lateral", "unreachable"}
+        assert terms["lateral"] == -2.0 * info["lateral_error"]
+        assert r == terms["progress"] + terms["lateral"] + terms["unreachable"]
+    shaped = make(start_noise=0, lateral_weight=2.0)
+    _, info = shaped.reset(seed=0)
+    for _ in range(3):  # shaped: the change of the lateral error is charged
+        before = info["lateral_error"]
+        _, r, _, _, info = shaped.step(np.array([0.75], np.float32))
+        assert info["reward_terms"]["lateral"] == -2.0 * (info["lateral_error"] - before)
+    with pytest.raises(ValueError, match="reward_mode"):
+        make(reward_mode="sparse")
