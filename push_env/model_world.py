@@ -91,9 +91,9 @@ def world_model(task: Task, randomize: dict[str, Any]) -> tuple[TabulatedModel, 
 def one_push_errors(task: Task, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """Errors (n, 3) [m, m, rad] of the model world's push model (nominal world, no noise)
     against pymunk on ``n`` held-out pushes from rest, and their strokes (n,) [m]: contacts
-    uniform on the perimeter, strokes uniform in [1 mm, step], the directions off the normal
-    by 2 deg and the contacts by 1 cm (std, the ``actuation`` preset). Object frame before
-    the push, model minus world."""
+    uniform on the perimeter where the pusher can reach, strokes uniform in [1 mm, step], the
+    directions off the normal by 2 deg and the contacts by 1 cm (std, the ``actuation``
+    preset). Object frame before the push, model minus world."""
     from push_env.world import PushWorld
 
     rng = np.random.default_rng(seed)
@@ -101,6 +101,10 @@ def one_push_errors(task: Task, n: int, seed: int) -> tuple[np.ndarray, np.ndarr
     params = task.world_params
     world = PushWorld(task.polygon, params)
     s = rng.uniform(0, 1, n)
+    bad = ~task.polygon.reachable(s, params.pusher_radius)
+    while bad.any():  # only contacts the env would push at (a concave outline has others)
+        s[bad] = rng.uniform(0, 1, int(bad.sum()))
+        bad = ~task.polygon.reachable(s, params.pusher_radius)
     point, normal, _ = task.polygon.point_at(s)
     angle = np.radians(2.0) * rng.normal(size=n)
     c, si = np.cos(angle), np.sin(angle)
