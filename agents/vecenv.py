@@ -87,6 +87,7 @@ class GymnasiumVecEnv(VecEnv):
 def make_model_vec_env(n_envs: int, seed: int | None = None, **env_kwargs: Any) -> VecEnv:
     """The SB3 VecEnv of ``n_envs`` model-world envs (``gym.make`` keywords, ``physics`` set
     to ``"model"``; ``max_episode_steps`` truncates), seeded ``seed + i``, with ``VecMonitor``."""
+    import calibrate  # noqa: F401  (registers the model world's push models)
     import push_env
 
     env_kwargs = {**env_kwargs, "physics": "model"}

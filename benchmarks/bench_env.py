@@ -29,6 +29,7 @@ import gymnasium as gym
 import numpy as np
 import pymunk
 
+import calibrate  # noqa: F401  (registers the model world's push models)
 import push_env
 from push_env import world as W
 from push_env.config import PHYSICS

@@ -8,5 +8,9 @@
   residual and calibrated models of a task, built once and stored;
 - :mod:`calibrate.storage`: the user cache (written) and the shipped ``push_env/data`` (read);
 - :mod:`calibrate.report`: the ``sensorless-push calibrate`` report;
-- :mod:`calibrate.ship`: the maintainer's script that produces the shipped data.
+- :mod:`calibrate.ship`: the maintainer's script that produces the shipped data;
+- :mod:`calibrate.world_models`: the model world's push models (registered with
+  ``push_env.model_world`` on import).
 """
+
+from calibrate import world_models as _world_models  # noqa: F401  (registers physics="model")

@@ -1,20 +1,21 @@
 """The model world (``physics="model"``): N envs pushed at once by the identified push model.
 
 Instead of pymunk, the object moves by the calibrated table model that ``robust`` plans with
-(:attr:`calibrate.task_models.TaskModels.calibrated`: the disc model fitted to the world plus
-its residual table, post-push slide included), for the shipped shapes and any shape
-``calibrate`` identifies (identified once and cached, as for the planners). Everything is
-numpy over the N envs: one :meth:`ModelBatch.step` is one push of every env.
+(the disc model fitted to the world plus its residual table, post-push slide included), for
+the shipped shapes and any shape ``calibrate`` identifies (identified once and cached, as for
+the planners). Everything is numpy over the N envs: one :meth:`ModelBatch.step` is one push
+of every env. The models come from the floor above, through :func:`register_world_models`:
+``import calibrate`` registers :func:`calibrate.world_models.world_model`.
 
 What the robot does not know is drawn per env, as ``randomize`` draws it for the pymunk env
 (:func:`push_env.randomize.draw_world`, from the env's own generator): the centre-of-mass
-offset and the two friction coefficients pick the nearest of ``MODEL_VARIANTS`` worlds of the
-prior they span (:func:`calibrate.variants.variant_models`: the calibrated model plus what the
-disc model says changes there); floor patches change the floor coefficient of each push (the
-patch under the CoM when the push starts); the actuation errors are those of
-:func:`push_env.randomize.perturb_push`. On top, every push carries a model-error noise of
-the size of the model's held-out one-push error against pymunk (``MODEL_ERROR_STD``), so that a
-policy cannot exploit the model being exact. The policy sees none of it.
+offset and the two friction coefficients pick the nearest of the model's layers, worlds of
+the prior they span (the variant models of :mod:`calibrate.variants`); floor patches change
+the floor coefficient of each push (the patch under the CoM when the push starts); the
+actuation errors are those of :func:`push_env.randomize.perturb_push`. On top, every push
+carries a model-error noise of the size of the model's held-out one-push error against pymunk
+(``MODEL_ERROR_STD``), so that a policy cannot exploit the model being exact. The policy sees
+none of it.
 
 Env ``i`` draws only from its own generator (seeded ``seed + i`` by the vector env), at reset,
 so its trajectory does not depend on how many envs run beside it.
@@ -22,6 +23,7 @@ so its trajectory does not depend on how many envs run beside it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -36,98 +38,34 @@ from push_env.randomize import draw_world
 from push_env.step_terms import observe, reward_terms, terminated
 from push_env.tasks import Task
 
-__all__ = [
-    "MODEL_ERROR_STD",
-    "MODEL_VARIANTS",
-    "ModelBatch",
-    "model_error_std",
-    "one_push_errors",
-    "world_model",
-]
+__all__ = ["MODEL_ERROR_STD", "ModelBatch", "register_world_models", "world_model"]
 
-# Worlds that stand for the randomize prior (calibrate.variants' default design, the count
-# robust plans with: baselines.registry.PRIOR).
-MODEL_VARIANTS = 16
 # [m, m, rad] per full step (scaled by stroke / step_size), object frame: the std of the
 # calibrated model's one-push error against pymunk on 400 held-out pushes of the default task,
-# model_error_std(Task.make(), 400, seed=1) = (1.114e-3, 1.202e-3, 2.286e-3) (docs/model-world.md)
+# calibrate.world_models.model_error_std(Task.make(), 400, seed=1) (docs/model-world.md)
 MODEL_ERROR_STD = np.array([1.114e-3, 1.202e-3, 2.286e-3])
-_WORLD_KEYS = ("com_offset", "contact_friction", "floor_friction", "floor_patches")
 _N_NOISE = 5  # per push: contact, angle, model error x, y, theta (standard normals)
 
 
-def _range(randomize: dict[str, Any], key: str, nominal: float) -> tuple[float, float]:
-    v = randomize.get(key, nominal)
-    return (float(v[0]), float(v[1])) if isinstance(v, tuple) else (float(v), float(v))
+WorldModels = Callable[[Task, dict[str, Any]], tuple[TabulatedModel, np.ndarray | None]]
+_WORLD_MODELS: list[WorldModels] = []  # the provider registered by calibrate (one floor up)
+
+
+def register_world_models(provider: WorldModels) -> None:
+    """Set the function that gives the model world's push model of a task and ``randomize``
+    option: the table model and, if the physics is drawn, its layers' worlds (K, 4) (CoM x,
+    y [m], contact and floor coefficient). ``calibrate`` registers its own on import."""
+    _WORLD_MODELS[:] = [provider]
 
 
 def world_model(task: Task, randomize: dict[str, Any]) -> tuple[TabulatedModel, np.ndarray | None]:
-    """The push model of the model world and, if ``randomize`` draws the physics, the
-    coordinates (K, 4) of its layers' worlds: CoM x, y [m], contact and floor coefficient."""
-    from calibrate.task_models import TaskModels
-    from calibrate.variants import PhysicsPrior, variant_models
-
-    models = TaskModels.of_task(task)
-    if not any(k in randomize for k in _WORLD_KEYS):
-        return models.calibrated, None
-    lo, hi = _range(randomize, "floor_friction", task.floor_friction)
-    if "floor_patches" in randomize:  # a patch multiplies the floor by 1 +- spread
-        spread = randomize["floor_patches"][1]
-        lo, hi = lo * (1 - spread), hi * (1 + spread)
-    try:
-        prior = PhysicsPrior(
-            com_offset=float(randomize.get("com_offset", 0.0)),
-            contact_friction=_range(randomize, "contact_friction", task.contact_friction),
-            floor_friction=(lo, hi),
-            n_variants=MODEL_VARIANTS,
+    """The registered provider's push model of ``task`` (ValueError if none is registered)."""
+    if not _WORLD_MODELS:
+        raise ValueError(
+            "physics='model' moves the object by the calibrated push models, which the "
+            "calibrate package provides: import calibrate first"
         )
-    except ValueError as exc:
-        raise ValueError(f"physics='model' cannot model randomize={randomize!r}: {exc}") from exc
-    worlds = prior.variants()
-    coords = np.array([[*v.com_offset, v.contact_friction, v.floor_friction] for v in worlds])
-    return TabulatedModel.stack(variant_models(models, prior)), coords
-
-
-def one_push_errors(task: Task, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """Errors (n, 3) [m, m, rad] of the model world's push model (nominal world, no noise)
-    against pymunk on ``n`` held-out pushes from rest, and their strokes (n,) [m]: contacts
-    uniform on the perimeter where the pusher can reach, strokes uniform in [1 mm, step], the
-    directions off the normal by 2 deg and the contacts by 1 cm (std, the ``actuation``
-    preset). Object frame before the push, model minus world."""
-    from push_env.world import PushWorld
-
-    rng = np.random.default_rng(seed)
-    model, _ = world_model(task, {})
-    params = task.world_params
-    world = PushWorld(task.polygon, params)
-    s = rng.uniform(0, 1, n)
-    bad = ~task.polygon.reachable(s, params.pusher_radius)
-    while bad.any():  # only contacts the env would push at (a concave outline has others)
-        s[bad] = rng.uniform(0, 1, int(bad.sum()))
-        bad = ~task.polygon.reachable(s, params.pusher_radius)
-    point, normal, _ = task.polygon.point_at(s)
-    angle = np.radians(2.0) * rng.normal(size=n)
-    c, si = np.cos(angle), np.sin(angle)
-    d = np.stack([c * normal[:, 0] - si * normal[:, 1], si * normal[:, 0] + c * normal[:, 1]], 1)
-    point = point + 0.01 * rng.normal(size=(n, 1)) * np.stack([normal[:, 1], -normal[:, 0]], 1)
-    length = rng.uniform(MIN_PUSH_LENGTH, task.step_size, n)
-    predicted = model.predict(np.zeros(3), point, d, length)
-    back = params.pusher_radius + params.approach_gap
-    out = np.zeros((n, 3))
-    for i in range(n):
-        world.set_pose(np.zeros(3))
-        out[i] = world.push(point[i] - back * d[i], d[i], float(length[i])).pose_after
-    err = predicted - out
-    err[:, 2] = wrap_angle_atan2(err[:, 2])
-    return err, length
-
-
-def model_error_std(task: Task, n: int, seed: int) -> np.ndarray:
-    """[m, m, rad] The noise std per full step that matches :func:`one_push_errors`: the
-    least-squares fit of ``err = std * (stroke / step) * z``, z standard normal."""
-    err, length = one_push_errors(task, n, seed)
-    scale = length / task.step_size
-    return np.sqrt((err**2).sum(axis=0) / (scale**2).sum())
+    return _WORLD_MODELS[0](task, randomize)
 
 
 @dataclass

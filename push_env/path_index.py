@@ -15,7 +15,6 @@ candidates are tested with the same arithmetic, in path order, so the result is
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from push_env.mechanics.paths import Path
 
@@ -28,6 +27,8 @@ class PathIndex:
     """Batched projection onto ``path`` (see the module docstring)."""
 
     def __init__(self, path: Path) -> None:
+        from scipy.spatial import cKDTree  # only when a batch is projected
+
         self.path = path
         self._tree = cKDTree(path.waypoints)
         self._k = min(NEAREST_WAYPOINTS, len(path.waypoints))

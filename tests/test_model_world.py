@@ -8,7 +8,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import push_env
-from push_env.model_world import one_push_errors
+from calibrate.world_models import one_push_errors  # and registers the model world's models
 from push_env.randomize import randomize_preset
 from push_env.tasks import Task
 
