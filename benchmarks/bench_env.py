@@ -5,7 +5,7 @@ the share of the time spent stepping pymunk. The reference, measured in the same
 ``--pusht-python`` names an interpreter with gym-pusht, is gym-pusht's PushT-v0, the closest
 pymunk peer (it needs pymunk 6, so it runs in its own virtual environment); without it the
 peer is skipped. Then the batched model world (``physics="model"``, ``gym.make_vec``) at 1, 16
-and 256 envs, each as a ratio to the pymunk env measured in the same run.
+and 256 envs, each as a ratio to the pymunk env measured in the same run just before it.
 
     python benchmarks/bench_env.py [--pushes 3000] [--pusht-python PYTHON]
         [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}] [--iterations N]
@@ -165,11 +165,13 @@ def main() -> None:
     print(f"  substeps per push          {ours['substeps_per_push']:10.1f}")
     print(f"  share of time in stepping  {ours['step_share']:10.0%}")
     if args.model_envs:
+        # on a shared machine the load drifts: each ratio is to a pymunk run just before it
         print("model world (physics='model', gym.make_vec), random policy, one core:")
-        print("  num_envs     pushes/s   x this run's env above")
+        print("  num_envs     pushes/s   pymunk env just before   ratio")
         for n in args.model_envs:
+            ref = bench_push_env(max(300, args.pushes // 5))["pushes_per_s"]
             rate = bench_model(n, args.model_seconds)
-            print(f"  {n:8d} {rate:12.0f} {rate / ours['pushes_per_s']:10.0f}x")
+            print(f"  {n:8d} {rate:12.0f} {ref:17.0f} {rate / ref:13.0f}x")
         print("  (targets at 256 envs: >= 100,000 pushes/s and >= 150x the pymunk env)")
     if args.pusht_python is None:
         print("gym-pusht reference: skipped (pass --pusht-python, see --help)")
