@@ -215,16 +215,20 @@ class ModelBatch:
         if codec.discrete:
             k = np.asarray(actions).reshape(-1)
             size = codec.size
-            if k.shape != (n,) or not np.all((k >= 0) & (k < size) & (k == np.floor(k))):
-                raise ValueError(f"actions must be {n} integers in [0, {size}), got {actions!r}")
+            if k.shape != (n,):
+                raise ValueError(f"actions must be {n} integers, got shape {np.shape(actions)}")
+            bad = ~((k >= 0) & (k < size) & (k == np.floor(k)))
+            if bad.any():
+                raise ValueError(f"actions must be in [0, {size}), got {k[bad][:5].tolist()}")
             contact, stroke = np.divmod(k.astype(np.int64), codec.n_lengths)
             length = (stroke + 1.0) / codec.n_lengths * codec.step_size
             return (contact + 0.5) / codec.n_actions, length
         a = np.asarray(actions, dtype=float)
         if a.shape != (n, *codec.shape):
             raise ValueError(f"actions must have shape {(n, *codec.shape)}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"actions must be finite, got {actions!r}")
+        bad = ~np.isfinite(a)
+        if bad.any():
+            raise ValueError(f"actions must be finite, got {a[bad][:5].tolist()}")
         a = np.clip(a, -1.0, 1.0)
         s = ((a[:, 0] + 1.0) / 2.0) % 1.0
         length = np.full(n, codec.step_size)

@@ -155,3 +155,18 @@ def test_sb3_adapter_trains_ppo_a_few_hundred_steps():
     i = int(np.flatnonzero(dones)[0])
     assert infos[i]["terminal_observation"].shape == (18,)
     assert infos[i]["TimeLimit.truncated"] and "episode" in infos[i]
+
+
+def test_bad_batches_are_one_line_errors_naming_the_value():
+    envs = make_vec(3)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError, match=r"finite, got \[nan"):
+        envs.step(np.full((3, 1), np.nan, np.float32))
+    with pytest.raises(ValueError, match=r"shape \(3, 1\), got \(2, 1\)"):
+        envs.step(np.zeros((2, 1), np.float32))
+    discrete = make_vec(3, action_type="discrete")
+    discrete.reset(seed=0)
+    with pytest.raises(ValueError, match=r"\[0, 64\), got \[70\]"):
+        discrete.step(np.array([1, 70, 2]))
+    with pytest.raises(ValueError, match="num_envs"):
+        make_vec(0)
