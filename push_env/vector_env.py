@@ -5,7 +5,9 @@
 termination, truncation and ``info`` keys (batched with their ``_key`` masks, as
 :class:`gymnasium.vector.SyncVectorEnv` batches them), autoreset in either of Gymnasium's modes
 (``AutoresetMode.NEXT_STEP``, the default, or ``SAME_STEP``, with ``final_obs`` and
-``final_info``), and ``max_episode_steps`` as :class:`gymnasium.wrappers.TimeLimit` would.
+``final_info``), and ``max_episode_steps`` as :class:`gymnasium.wrappers.TimeLimit` would
+(``info["final_error"]`` there too; the reward's final term only where the env itself ends
+the episode, as for the single env under a ``TimeLimit``).
 ``reset(seed=s)`` seeds env i with ``s + i``: its trajectory does not depend on N.
 
 :func:`make_vector_env` is the registered ``vector_entry_point``; for another physics it
@@ -191,6 +193,10 @@ class ModelVectorEnv(VectorEnv):
             self._elapsed[restart] = 0
             _put(info, restart, r_info)
         final_error = info.pop("final_error")
+        cut = has_final & np.isnan(final_error)  # the time limit ended it: the error there too
+        if cut.any():
+            end, xy = self.task.path.waypoints[-1], info["true_pose"][:, :2]
+            final_error = np.where(cut, np.hypot(xy[:, 0] - end[0], xy[:, 1] - end[1]), final_error)
         stepped = np.ones(self.num_envs, bool)
         stepped[restart] = False  # a reset's info has no reward terms (the single env's)
         terms = info.pop("reward_terms")

@@ -104,6 +104,11 @@ def test_autoreset_follows_gymnasium(mode):
         assert not (term | trunc).any() and not info["_final_error"].any()
     obs, r, term, trunc, info = envs.step(a)
     assert trunc.all() and info["_final_error"].all()
+    end = envs.unwrapped.task.path.end
+    final = (
+        info["final_info"]["true_pose"] if mode == AutoresetMode.SAME_STEP else info["true_pose"]
+    )
+    np.testing.assert_array_equal(info["final_error"], np.hypot(*(final[:, :2] - end).T))
     if mode == AutoresetMode.SAME_STEP:
         assert (obs[:, -1] == 0).all()  # already the next episode's first observation
         assert (info["final_obs"][0][-1] > 0) and info["final_info"]["_final_error"].all()
