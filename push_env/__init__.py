@@ -29,7 +29,11 @@ def _register_envs() -> None:
     except ImportError:  # the mechanics and the config work without Gymnasium
         return
     if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point="push_env.env:SensorlessPushEnv")
+        gymnasium.register(
+            id=ENV_ID,
+            entry_point="push_env.env:SensorlessPushEnv",
+            vector_entry_point="push_env.vector_env:make_vector_env",
+        )
 
 
 _register_envs()
