@@ -18,7 +18,7 @@ from agents.curves import REFERENCES  # noqa: F401  (the planners a model is com
 from agents.policy import LearnedPolicy
 from agents.runs import BEST_META
 from agents.tasks import StartPoses
-from experiments.seeds import VALIDATION, check_not_reporting
+from push_env.seeds import VALIDATION, check_not_reporting
 
 EVAL_COLUMNS = (
     "timesteps",

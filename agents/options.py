@@ -109,7 +109,7 @@ def check_args(args: argparse.Namespace) -> None:
     value against the run's config (:func:`agents.runs.auto_resume`)."""
     _check_reward(args)
     from agents.wrappers import ResidualBounds
-    from experiments.seeds import check_not_reporting
+    from push_env.seeds import check_not_reporting
 
     check_not_reporting(range(args.seed, args.seed + (args.n_envs or 1)), "train.py --seed")
 

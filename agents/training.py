@@ -40,7 +40,7 @@ from agents.options import (  # noqa: F401  (train.py's parser, imported from he
 )
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
 from agents.wrappers import register as wrappers_register
-from experiments.seeds import resumed_seeds
+from push_env.seeds import resumed_seeds
 
 TASK_KEYS = ("shape", "path", "observation")
 

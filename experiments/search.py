@@ -44,9 +44,9 @@ from experiments.search_ranges import (
     load_ranges,
     param_text,
 )
-from experiments.seeds import check_not_reporting
 from experiments.sweep import run_units
 from experiments.training_runs import init_ray, train_unit, trial_argv, write_table
+from push_env.seeds import check_not_reporting
 
 __all__ = [
     "KINDS",

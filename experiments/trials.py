@@ -26,7 +26,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from experiments.seeds import check_not_reporting
 from experiments.sweep import BACKENDS, RAY_EXTRA, ray_installed, run_units
 from experiments.training_runs import (
     RUN_KEYS,
@@ -37,6 +36,7 @@ from experiments.training_runs import (
     trial_argv,
     write_table,
 )
+from push_env.seeds import check_not_reporting
 
 __all__ = [
     "RUN_KEYS",

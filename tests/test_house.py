@@ -10,17 +10,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("push_env", "baselines", "calibrate", "agents", "experiments", "sensorless_push")
 MAX_LINES = 400
 #: Cycles other work is removing; empty this once it is merged (each a sorted tuple of modules).
-KNOWN_CYCLES: set[tuple[str, ...]] = {
-    ("experiments.search", "experiments.trials"),
-    ("experiments.report.robustness", "experiments.tune_robust"),
-}
+KNOWN_CYCLES: set[tuple[str, ...]] = set()
 #: Modules over MAX_LINES that other work is splitting; empty this once it is merged.
-KNOWN_LONG: set[str] = {
-    "experiments/report/robustness.py",
-    "experiments/search.py",
-    "push_env/world.py",
-    "push_env/env.py",
-}
+KNOWN_LONG: set[str] = set()
 
 
 def _modules() -> dict[str, Path]:

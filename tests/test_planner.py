@@ -10,7 +10,7 @@ import pytest
 import push_env
 from baselines import RandomPolicy, SamplingPlanner
 from experiments.evaluation import evaluate, run_episode, summarize
-from experiments.seeds import check_not_reporting, command_seeds
+from push_env.seeds import check_not_reporting, command_seeds
 
 ENV_ID = push_env.ENV_ID
 

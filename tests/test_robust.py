@@ -15,8 +15,8 @@ from baselines.particles import ParticlePlanner, ParticleSettings
 from baselines.world_model import WorldCloneModel
 from calibrate.task_models import TaskModels
 from experiments.evaluation import evaluate_spec, run_episode
-from experiments.seeds import check_not_reporting, command_seeds
 from push_env.mechanics.geometry import make_shape
+from push_env.seeds import check_not_reporting, command_seeds
 from push_env.tasks import Task
 from push_env.world import PushWorld
 from push_env.world_params import WorldParams

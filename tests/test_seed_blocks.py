@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from experiments import seeds as S
+from push_env import seeds as S
 
 
 def _number(n: int) -> str:

@@ -30,13 +30,13 @@ from tqdm import tqdm
 from calibrate.pushes import random_lines
 from calibrate.task_models import TaskModels
 from calibrate.variants import PhysicsPrior, Variant, variant_model, world_pushes
-from experiments.seeds import TUNING, check_not_reporting
 from push_env.rollout import run_episode
+from push_env.seeds import TUNING, check_not_reporting
 from studies.common import Recorder, digest, robust_env, robust_planner, stamped
 
 __all__ = ["SETTINGS", "WORLDS", "open_loop", "settings_sweep", "study", "variant_accuracy"]
 
-TUNING_SEEDS = tuple(TUNING[:20])  # the first 20 seeds of the tuning block (experiments.seeds)
+TUNING_SEEDS = tuple(TUNING[:20])  # the first 20 seeds of the tuning block (push_env.seeds)
 PRESET = "contact"
 #: name -> (changes to ROBUST_SETTINGS, changes to PRIOR): what the sweep tries
 SETTINGS: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {

@@ -32,13 +32,13 @@ from tqdm import tqdm
 
 import push_env
 from baselines import registry
-from experiments.seeds import TUNING, check_not_reporting
 from push_env.rollout import run_episode
+from push_env.seeds import TUNING, check_not_reporting
 from studies.common import Recorder, robust_env, robust_planner, stamped
 
 __all__ = ["VARIANTS", "end_offsets", "study"]
 
-TUNING_SEEDS = tuple(TUNING[:10])  # the first 10 seeds of the tuning block (experiments.seeds)
+TUNING_SEEDS = tuple(TUNING[:10])  # the first 10 seeds of the tuning block (push_env.seeds)
 #: name -> (changes to ROBUST_SETTINGS, changes to PRIOR), or a registry name (a planner
 #: without the prior)
 VARIANTS: dict[str, tuple[dict[str, Any], dict[str, Any]] | str] = {

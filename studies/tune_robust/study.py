@@ -39,10 +39,10 @@ import numpy as np
 from baselines.particles import ParticlePlanner, ParticleSettings
 from calibrate.task_models import TaskModels
 from calibrate.variants import PhysicsPrior, variant_models
-from experiments.seeds import TUNING, check_not_reporting
 from experiments.sweep import run_units
 from experiments.targets import TARGETS, TASK_TARGETS
 from push_env.rollout import run_episode
+from push_env.seeds import TUNING, check_not_reporting
 from studies.common import Recorder, digest, robust_env, stamped
 
 __all__ = [
@@ -67,7 +67,7 @@ __all__ = [
 #: "shipped" is these unchanged (fixed here, so the sweep reruns the same after robust moves)
 BASE_SETTINGS = ParticleSettings(orientation_weight=30.0, end_statistic="median")
 BASE_PRIOR = PhysicsPrior()
-TUNING_SEEDS = tuple(TUNING[:50])  # the first 50 seeds of the tuning block (experiments.seeds)
+TUNING_SEEDS = tuple(TUNING[:50])  # the first 50 seeds of the tuning block (push_env.seeds)
 #: the task keywords of the tasks tuned on (their names are those of TASK_TARGETS)
 TASKS: dict[str, dict[str, Any]] = {
     "default": {},
