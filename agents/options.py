@@ -15,6 +15,9 @@ from agents.models import ALGOS
 from agents.runs import randomize_option
 from push_env.randomize import PRESETS
 
+#: The worlds train.py trains in: pymunk (the truth), or the batched model world.
+PHYSICS = ("pymunk", "model")
+
 __all__ = ["build_parser", "check_args", "parse_set", "randomize_option", "reward_from_hyperparams"]
 
 
@@ -73,6 +76,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="override hyperparameters, YAML values (e.g. learning_rate:1e-4 gamma:0.98)",
     )
     p.add_argument("--max-episode-steps", type=int, default=None, help="training time limit")
+    p.add_argument(
+        "--physics",
+        choices=PHYSICS,
+        default="pymunk",
+        help="the training world: pymunk, or the batched model world (every --n-envs env in "
+        "one numpy call; one shape, the env's own belief); the evaluations always run in pymunk",
+    )
     p.add_argument("--eval-freq", type=int, default=20_000, help="steps between evaluations")
     p.add_argument("--eval-episodes", type=int, default=10, help="episodes per eval and task")
     p.add_argument("--no-analytic", action="store_true", help="skip the analytic reference")
@@ -112,6 +122,7 @@ def check_args(args: argparse.Namespace) -> None:
     from push_env.seeds import check_not_reporting
 
     check_not_reporting(range(args.seed, args.seed + (args.n_envs or 1)), "train.py --seed")
+    check_physics(args)
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
     runs.auto_resume(args)
@@ -123,6 +134,26 @@ def check_args(args: argparse.Namespace) -> None:
     if randomize:
         for shape in args.shape:
             gym.make(push_env.ENV_ID, shape=shape, randomize=randomize).close()
+
+
+def check_physics(args: argparse.Namespace) -> None:
+    """ValueError naming what ``--physics model`` cannot train: the model world is one shape
+    with the env's own belief, so no shape distribution, random start or planner wrapper."""
+    if args.physics != "model":
+        return
+    given = {
+        "--shape": len(args.shape) > 1 and " ".join(args.shape),
+        "--start-xy": args.start_xy and args.start_xy,
+        "--start-theta": args.start_theta and args.start_theta,
+    }
+    info = runs.information_of(args)
+    if info:  # the planner's information comes with its own wrapper around the env
+        given["--residual" if info == "residual" else "--observation"] = (
+            "(a planner wrapper)" if info == "residual" else args.observation
+        )
+    bad = [f"{k} {v}" for k, v in given.items() if v]
+    if bad:
+        raise ValueError(f"--physics model trains one shape from a fixed start: not {bad[0]}")
 
 
 def _check_reward(args: argparse.Namespace) -> None:

@@ -62,6 +62,8 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         task.setdefault("action_type", "discrete")
     multi = len(shapes) > 1 or start.active
     train_kwargs = {**task, "max_episode_steps": env_kwargs.get("max_episode_steps")}
+    if getattr(args, "physics", "pymunk") != "pymunk":  # the training world only (checked)
+        train_kwargs["physics"] = args.physics
     env_id = TASKS_ENV_ID if multi else push_env.ENV_ID
     if info:  # robust's belief model and action space, its information (agents.wrappers)
         from agents.wrappers import PLANNER_ENV_ID
@@ -130,18 +132,25 @@ def make_env(env_id: str, **kwargs: Any) -> gym.Env:
 
 
 def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> Any:
-    """The training VecEnv (Monitor-wrapped, seeded, reward-normalized if configured)."""
+    """The training VecEnv (Monitor-wrapped, seeded, reward-normalized if configured): in the
+    model world one batched env (:func:`agents.vecenv.make_model_vec_env`), else one
+    ``gym.make`` per env in a Dummy or Subproc VecEnv."""
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
-    cls = SubprocVecEnv if vec_env == "subproc" and n_envs > 1 else DummyVecEnv
-    venv = make_vec_env(
-        make_env,
-        n_envs=n_envs,
-        seed=seed,
-        env_kwargs={"env_id": config["env_id"], **config["env_kwargs"]},
-        vec_env_cls=cls,
-    )
+    if config["env_kwargs"].get("physics") == "model":
+        from agents.vecenv import make_model_vec_env
+
+        venv = make_model_vec_env(n_envs, seed=seed, **config["env_kwargs"])
+    else:
+        cls = SubprocVecEnv if vec_env == "subproc" and n_envs > 1 else DummyVecEnv
+        venv = make_vec_env(
+            make_env,
+            n_envs=n_envs,
+            seed=seed,
+            env_kwargs={"env_id": config["env_id"], **config["env_kwargs"]},
+            vec_env_cls=cls,
+        )
     norm = config["hyperparams"].get("normalize")
     if norm:
         kw = dict(norm) if isinstance(norm, dict) else {}
@@ -166,7 +175,7 @@ def eval_tasks(config: dict[str, Any]) -> list[Any]:
     extra = {
         k: v
         for k, v in config["env_kwargs"].items()
-        if k not in ("max_episode_steps", "shape", "shapes", "start_xy", "start_theta")
+        if k not in ("max_episode_steps", "shape", "shapes", "start_xy", "start_theta", "physics")
         and k not in task
     }
     return [

@@ -175,3 +175,37 @@ def test_bad_batches_are_one_line_errors_naming_the_value():
         discrete.step(np.array([1, 70, 2]))
     with pytest.raises(ValueError, match="num_envs"):
         make_vec(0)
+
+
+def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path):
+    """``train.py --physics model``: the batched model world trains, the config records it, and
+    the periodic evaluation runs in the pymunk world (the truth), not in the model world."""
+    import yaml
+
+    from agents.training import eval_tasks, main, make_vec
+    from agents.vecenv import GymnasiumVecEnv
+
+    out = tmp_path / "run"
+    argv = ["--algo", "ppo", "--physics", "model", "--n-envs", "8", "--timesteps", "64"]
+    argv += ["-params", "n_steps:8", "batch_size:32", "--eval-freq", "64", "--eval-episodes", "1"]
+    assert main([*argv, "--no-analytic", "--no-progress", "--out", str(out)]) == 0
+    config = yaml.safe_load((out / "config.yml").read_text())
+    assert config["env_kwargs"]["physics"] == "model"
+    venv = make_vec(config, 8, "dummy", 0)
+    assert isinstance(venv.unwrapped, GymnasiumVecEnv) and venv.num_envs == 8
+    venv.close()
+    (task,) = eval_tasks(config)
+    assert "physics" not in task.env_kwargs  # evaluated in pymunk
+    assert len((out / "evaluations.csv").read_text().splitlines()) >= 2
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [["--shape", "box", "triangle"], ["--start-xy", "0.1"], ["--observation", "calibrated"]],
+)
+def test_train_py_refuses_what_the_model_world_cannot_train(extra, capsys):
+    from agents.training import main
+
+    assert main(["--algo", "ppo", "--physics", "model", *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "--physics model" in err and extra[0].split("/")[0] in err
