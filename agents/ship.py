@@ -14,7 +14,7 @@ seed by its evaluation score (the mean final error of the periodic evaluation th
 best. The ``.yml`` records every seed's score and compute (training pushes,
 wall time) under ``seeds``, and their sums under ``compute``.
 
-    python -m agents.ship RUN_OR_TRIALS_DIR [--seeds] --logs agents/logs/NAME
+    python -m agents.ship RUN_OR_TRIALS_DIR [--seeds] --logs studies/NAME
 
 copies a run's (or every seed's) logs without the models or checkpoints: ``config.yml``,
 ``args.yml``, ``command.txt``, the evaluations and the ``best_model.yml``; with ``--seeds`` also

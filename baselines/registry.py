@@ -34,7 +34,7 @@ learned ones need the ``rl`` extra) without importing torch.
 | ``particles`` | particles over the start pose, one-step target | calibrated |
 | ``particles-point`` | ``particles`` with a point belief | calibrated |
 | ``robust`` | particles over pose and physics prior: the best sensorless planner | calibrated |
-| ``robust-nominal`` | ``robust`` without the prior (issue 6's planner) | calibrated |
+| ``robust-nominal`` | ``robust`` without the prior (pose only) | calibrated |
 | ``robust-point`` | ``robust-nominal`` with a point belief | calibrated |
 | ``robust-parametric`` | ``robust-nominal`` without the residual table | fitted disc table |
 | ``world-model`` | ``robust-nominal`` predicting with a cloned pymunk world | cloned world |
@@ -232,21 +232,21 @@ def _particles(
     )
 
 
-#: The particle planner of issue 6 (start pose only); robust-nominal, robust-parametric.
+#: The particle planner over the start pose only; robust-nominal, robust-parametric.
 NOMINAL_SETTINGS = ParticleSettings()
 #: robust: particles over the pose and the physics prior. Its orientations spread with the
-#: unknown CoM, so that spread is priced higher than issue 6's 10. The prior's worlds end a plan
-#: spread unevenly along the path (-0.04 to +0.12 m: docs/robustness/end_bias.json), so the last
-#: push puts their median on the goal, not their mean (2026-12-21). The weights and the end's
-#: acceptance bar are the pick of experiments.tune_robust (docs/robustness/tuning.json,
-#: 2026-12-21): 48 candidates on the tuning seeds 0-49 of every target of issue 12, the least
+#: unknown CoM, so that spread is priced higher than the default's 10. The prior's worlds end a plan
+#: spread unevenly along the path (-0.04 to +0.12 m: studies/end_bias/end_bias.json), so the last
+#: push puts their median on the goal, not their mean. The weights and the end's
+#: acceptance bar are the pick of experiments.tune_robust (studies/tune_robust/tuning.json):
+#: 48 candidates on the tuning seeds 0-49 of every robustness target, the least
 #: worst ratio to its bounds (0.57, against 0.89 for orientation price 30, lateral weight 1 and
 #: a 1 cm bar before it).
 ROBUST_SETTINGS = ParticleSettings(
     orientation_weight=80.0, lateral_weight=2.0, accept_error=0.015, end_statistic="median"
 )
-#: What robust is told of the physics it cannot measure: issue 12's ranges (a CoM within 3 cm,
-#: contact and floor coefficients in 0.35 +- 0.1), as 16 worlds.
+#: What robust is told of the physics it cannot measure: the randomize presets' ranges (a CoM
+#: within 3 cm, contact and floor coefficients in 0.35 +- 0.1), as 16 worlds.
 PRIOR = PhysicsPrior()
 PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
 POINT_SETTINGS = ParticleSettings(n_particles=1)

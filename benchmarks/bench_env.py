@@ -12,9 +12,9 @@ and 256 envs, each as a ratio to the pymunk env measured in the same run just be
         [--model-envs 1 16 256] [--model-seconds 2]
 
 ``--floor-model`` runs the env's world with ``push_env.world_params.floor_params(..., MODEL)``
-(its cells and substep): ``coulomb``, the default world since issue 11, or ``joints``, the
-floor before it (for the before/after figures). ``--iterations`` overrides the pymunk solver's
-iterations (issue 11's speed study; the world ships with ``SOLVER_ITERATIONS``).
+(its cells and substep): ``coulomb``, the default world, or ``joints``, the
+older floor model (for the before/after figures). ``--iterations`` overrides the pymunk solver's
+iterations (the speed study; the world ships with ``SOLVER_ITERATIONS``).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ suite (its pinned planner numbers follow the shipped data), and commits the file
 
     python -m calibrate.ship --held-out docs/calibration/held_out.json   # what is shipped
     python -m calibrate.ship                       # every shape, into the checkout's push_env/data
-    python -m calibrate.ship --shapes box --out /tmp/data   # somewhere else (to compare)
+    python -m calibrate.ship --shapes box --out out/data    # somewhere else (to compare)
 
 Each shape is identified in the nominal world (``WorldParams()``) from 400 random pushes
 (seed 0; held-out: 200 of seed 10000) plus the residual grid: about 30 s per shape.

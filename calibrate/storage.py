@@ -34,8 +34,8 @@ CACHE_FOLDER = "sensorless-push"  # the cache's name under $XDG_CACHE_HOME or ~/
 PARAMS_FILE = "calibration.json"  # fitted parameters, one entry per world key
 # bump when PushWorld.push or the residual table layout changes: every cached table and
 # cached parameter entry of an older version is then ignored (and rebuilt)
-# 4: the Coulomb floor is the default world (issue 11); 5: the pusher holds on after a late
-# contact (constants.PUSHER_RELAX_DEPTH, issue 10)
+# 4: the Coulomb floor is the default world; 5: the pusher holds on after a late
+# contact (constants.PUSHER_RELAX_DEPTH)
 CALIBRATION_VERSION = "5"
 # the world parameters a calibration key names (the others enter the world digest only)
 KEY_FIELDS = ("floor_friction", "contact_friction", "mass", "pusher_radius", "push_speed")

@@ -1,7 +1,7 @@
 """Push models of worlds the robot does not know: a prior over the physics it cannot measure.
 
 A sensorless robot cannot measure the object's centre of mass, the pusher-object friction or
-the floor friction; it can only be told a prior over them (:class:`PhysicsPrior`, issue 12).
+the floor friction; it can only be told a prior over them (:class:`PhysicsPrior`).
 This module turns the prior into a few equally weighted worlds (:meth:`PhysicsPrior.variants`:
 a sunflower of centre-of-mass offsets over the disc, and low-discrepancy friction values) and
 gives each its push model (:func:`variant_models`), which the particle planner assigns to its
@@ -64,10 +64,10 @@ class Variant:
 class PhysicsPrior:
     """What the robot is told about the physics it cannot measure (SI units).
 
-    Defaults: issue 12's magnitudes (``push_env.randomize.PRESETS``): the centre of mass
-    anywhere within ``com_offset`` of the centroid, each coefficient uniform in its range.
-    A range ``(v, v)`` (or ``com_offset = 0``) says the value is known. ``n_variants`` worlds
-    stand for the prior; the planner gives each its share of the particles.
+    Defaults: the magnitudes of the named randomize presets (``push_env.randomize.PRESETS``):
+    the centre of mass anywhere within ``com_offset`` of the centroid, each coefficient uniform
+    in its range. A range ``(v, v)`` (or ``com_offset = 0``) says the value is known.
+    ``n_variants`` worlds stand for the prior; the planner gives each its share of the particles.
     """
 
     com_offset: float = 0.03  # [m] radius of the disc of possible centres of mass

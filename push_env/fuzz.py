@@ -32,10 +32,10 @@ import shapely
 
 import push_env
 
-MAX_OVERLAP = 1e-3  # [m] the pusher may sink this far into the object (issue 10's bound)
-SIZE_RANGE = (0.15, 0.6)  # [m] largest extent of a random polygon (issue 10)
-VERTEX_RANGE = (3, 8)  # vertices of a random polygon (issue 10)
-UNICYCLE_SHARE = 0.3  # share of episodes with transit="unicycle" (issue 10)
+MAX_OVERLAP = 1e-3  # [m] the pusher may sink this far into the object
+SIZE_RANGE = (0.15, 0.6)  # [m] largest extent of a random polygon
+VERTEX_RANGE = (3, 8)  # vertices of a random polygon
+UNICYCLE_SHARE = 0.3  # share of episodes with transit="unicycle"
 PUSHES_PER_EPISODE = (5, 60)  # max_pushes of a random episode: many short episodes
 
 

@@ -28,7 +28,7 @@ __all__ = [
 
 PATCH_BORDER = 3.0  # [m] floor patches cover the path's bounding box grown by this
 
-# Named mis-known worlds (issue 12's magnitudes), for `--randomize NAME` and
+# Named mis-known worlds (the robustness presets' magnitudes), for `--randomize NAME` and
 # `gym.make(..., randomize=randomize_preset(NAME))`. Each is a value of the `randomize` option.
 _PRESET_PARTS: dict[str, dict[str, Any]] = {
     "floor": {"floor_friction": (0.25, 0.45)},  # floor mu uniform in 0.35 +- 0.1

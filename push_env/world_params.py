@@ -45,7 +45,7 @@ class WorldParams:
     min_friction_cells: int = C.COULOMB_FRICTION_CELLS
     approach_gap: float = C.APPROACH_GAP  # [m] pusher start outside the planned contact
     backoff: float = 0.05  # [m] the pusher backs off this far after a push (unicycle mode)
-    floor_model: str = "coulomb"  # one of FLOOR_MODELS; "joints" is the floor before issue 11
+    floor_model: str = "coulomb"  # one of FLOOR_MODELS; "joints" is the older floor model
 
     def __post_init__(self) -> None:
         if self.floor_model not in FLOOR_MODELS:

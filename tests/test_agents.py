@@ -282,7 +282,7 @@ def test_compare_cli_json(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("conf", [False, True], ids=["zoo-defaults", "our-yml"])
 def test_rl_zoo_trains_the_env_and_its_model_loads(tmp_path, conf):
-    """The issue's command, ``python -m rl_zoo3.train --algo ppo --env SensorlessPush-v0
+    """The rl-zoo3 command, ``python -m rl_zoo3.train --algo ppo --env SensorlessPush-v0
     --gym-packages push_env -n 256``, with the zoo's defaults or with ``-conf`` our yml."""
     pytest.importorskip("rl_zoo3")
     from agents import load_policy

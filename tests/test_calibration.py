@@ -180,13 +180,13 @@ def test_fit_recovers_known_parameters():
 
 
 def test_calibrated_held_out_error_is_below_the_uncalibrated_one():
-    """Issue 6: fitted on world pushes, tested on other world pushes."""
+    """Fitted on world pushes, tested on other world pushes."""
     params = WorldParams()
     base, fitted, train, test = identify(BOX, params, n_fit=120, n_test=60, seed=3)
     before, after = error_summary(base, test), error_summary(fitted, test)
     assert after["pos_mean_mm"] < 0.5 * before["pos_mean_mm"]
     assert after["ang_mean_deg"] < 0.5 * before["ang_mean_deg"]
-    assert after["pos_mean_mm"] < 3.0 and after["ang_mean_deg"] < 0.5  # the issue's target
+    assert after["pos_mean_mm"] < 3.0 and after["ang_mean_deg"] < 0.5  # the calibration's target
 
 
 def _off_grid_lines(table, n, seed, step):
@@ -207,7 +207,7 @@ def _off_grid_lines(table, n, seed, step):
 
 
 def test_calibrated_model_beats_the_plain_models_on_pushes_off_its_table_grid(cache):
-    """Issue 10: the shipped model (fitted parameters + residual table) on world pushes that
+    """The shipped model (fitted parameters + residual table) on world pushes that
     are none of its table's nodes (another seed, other angles, mid-cell contacts and strokes):
     the one-push target of 1 mm / 0.1 deg, and far better than the uncalibrated disc model and
     the paper's point model."""

@@ -1,6 +1,6 @@
-"""The Coulomb floor of the pymunk world (the default since issue 11; the joints floor before it
-is WorldParams(floor_model="joints")): validation, the composite body, floor patches,
-com_offset, real dynamics, and the calibration names of each floor."""
+"""The Coulomb floor of the pymunk world (the default world; the joints floor, the older floor
+model kept for comparison, is WorldParams(floor_model="joints")): validation, the composite
+body, floor patches, com_offset, real dynamics, and the calibration names of each floor."""
 
 from __future__ import annotations
 

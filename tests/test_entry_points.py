@@ -1,4 +1,4 @@
-"""The README's commands as a new user types them, in subprocesses (issue 10: fresh install).
+"""The README's commands as a new user types them, in subprocesses, as after a fresh install.
 
 Every other training test passes ``--no-progress``; here ``train.py`` runs with its progress bar
 on, as in the README, so a missing dependency of the bar (SB3's needs tqdm and rich) fails CI.

@@ -229,7 +229,8 @@ def test_env_pickles_mid_episode_and_continues_identically():
     # pymunk does not pickle its solver's warm-start impulses (the accumulated impulses of the
     # Coulomb floor's 2 x 36 joints at rest), so a clone continues only up to them (measured:
     # 1.6e-5 m after one push with 5 solver iterations, 7e-7 m with 10; 1 ulp on the joints
-    # floor before issue 11): the fewer the iterations, the more a step owes to the warm start.
+    # floor, the older floor model): the fewer the iterations, the more a step owes to the warm
+    # start.
     # A fresh env with the same seed and actions is bit-identical (test above).
     np.testing.assert_allclose(a[0], b[0], atol=5e-5)  # float32 observation
     np.testing.assert_allclose(a[4]["true_pose"], b[4]["true_pose"], atol=5e-5)

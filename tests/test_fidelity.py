@@ -1,10 +1,10 @@
-"""Fidelity of the pymunk world against the exact quasi-static reference (issue 11).
+"""Fidelity of the pymunk world against the exact quasi-static reference.
 
 A representative subset of benchmarks/fidelity.py's table (box, triangle, Z; offsets across the
 face; contact friction 0.2, 0.35, 0.8, sliding included; strokes 0.1 to 0.4 m), pushed at
 quasi-static speed. The reference is computed here, on a coarser grid than the benchmark's:
 60 cells across and 5 mm substeps move the triangle's 0.4 m push (46 deg) by 0.01 deg and
-0.03 mm from 200 cells and 2 mm substeps (measured for issue 11), far below the bounds.
+0.03 mm from 200 cells and 2 mm substeps (measured for the fidelity study), far below the bounds.
 
 The bounds of the Coulomb floor are what it reaches (plus a small margin), not the targets it
 was built for (3 %, 3 %, 1 mm): rotation is within them, lateral motion misses by 0.2 points on
@@ -31,7 +31,7 @@ CASES = [  # (shape, offsets [m]): across each face, up to near its corner
     ("triangle", (0.0, 0.1, 0.25)),
     ("z_shape", (0.05, 0.15)),
 ]
-CONTACT_FRICTIONS = (0.2, 0.35, 0.8)  # [-] issue 11's range
+CONTACT_FRICTIONS = (0.2, 0.35, 0.8)  # [-] the fidelity study's range
 STROKES = (0.1, 0.25, 0.4)  # [m] past first contact
 ROT_FLOOR, LAT_FLOOR = 1.0, 5e-3  # [deg], [m] relative errors only above these (fidelity.py)
 # The Coulomb floor's worst errors, as measured, each bound 5 % above its measurement (room for
@@ -110,7 +110,7 @@ def test_coulomb_floor_matches_the_reference(table):
 
 
 def test_joints_floor_is_measurably_off(table):
-    """Documentation: the joints floor (the default before issue 11) is not Coulomb."""
+    """Documentation: the joints floor (the older floor model) is not Coulomb."""
     worst = _errors(table, "joints")
     assert worst["rotation"] > JOINTS_OFF, worst
 

@@ -59,7 +59,7 @@ def test_transit_route_leaves_and_enters_an_obstacle_it_starts_or_ends_in() -> N
 
 
 def test_unicycle_push_from_inside_the_safety_margin_does_not_raise() -> None:
-    """Issue 10's crash: the robot inside the believed safety outline (here: put there) made
+    """A crash the fuzzer found: the robot inside the believed safety outline (here: put there) made
     ``step`` raise from the visibility graph; now it backs out first and says so in info."""
     env = gym.make(push_env.ENV_ID, transit="unicycle")
     env.reset(seed=0)

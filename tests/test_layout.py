@@ -1,4 +1,4 @@
-"""The floors of the house (shared/ARCHITECTURE.md): each package imports only floors below it.
+"""The floors of the house (docs/environment.md, layout): each package imports only floors below it.
 
 Read statically from the source (every ``import`` statement, also those inside functions, and
 every ``importlib.import_module("...")`` with a literal name), so a lazy import that runs back up

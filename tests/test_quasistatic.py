@@ -1,6 +1,6 @@
-"""The exact quasi-static reference (push_env.mechanics.quasistatic, issue 11): closed forms,
-an independent brute-force solve, symmetry, convergence, sticking vs sliding, and the issue's
-numbers."""
+"""The exact quasi-static reference (push_env.mechanics.quasistatic): closed forms,
+an independent brute-force solve, symmetry, convergence, sticking vs sliding, and the fidelity
+study's numbers."""
 
 import math
 
@@ -232,7 +232,7 @@ def test_cells_are_validated():
         FrictionGrid(np.zeros((3, 2)), np.ones(2))
 
 
-# --- issue 11's numbers ---------------------------------------------------------------------
+# --- the fidelity study's numbers -----------------------------------------------------------
 @pytest.mark.parametrize(
     "offset, rot_deg, lateral, forward",
     [(0.05, 3.42, 0.0208, 0.1767), (0.10, 6.54, 0.0393, 0.1675)],
@@ -240,7 +240,7 @@ def test_cells_are_validated():
 def test_issue_11_reference_numbers(offset, rot_deg, lateral, forward):
     # 0.7 m box, mu 0.35 floor and contact, 0.18 m push on the bottom face. Grid 100 is within
     # 2e-4 deg of grid 400 (test_grid_and_substep_convergence): a 0.005 deg / 0.05 mm band.
-    # The issue gives rotation and lateral; forward is ours (the issue's 0.1763 is the
+    # The fidelity study gives rotation and lateral; forward is ours (its 0.1763 is the
     # pymunk world's at 0.02 m/s, benchmarks/fidelity.py).
     res = _face_push(BOX, offset, grid=100)
     assert not res.slid

@@ -1,5 +1,5 @@
 """The quasi-static world (push_env/quasistatic_world.py) and the env on it,
-``gym.make("SensorlessPush-v0", physics="quasistatic")`` (issue 11)."""
+``gym.make("SensorlessPush-v0", physics="quasistatic")``."""
 
 from __future__ import annotations
 

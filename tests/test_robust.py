@@ -106,7 +106,7 @@ def test_robust_on_discrete_contacts_and_strokes_ends_with_a_short_stroke(box_mo
 
 
 def test_particle_mean_tracks_the_truth_better_than_the_point_belief(box_model):
-    """Issue 6: same seeds, same pushes (the planner's), the same model for both beliefs."""
+    """Same seeds, same pushes (the planner's), the same model for both beliefs."""
     env = _env(box_model)
     planner = _robust(env, box_model)
     err_mean, err_point = [], []
@@ -149,7 +149,7 @@ def test_planner_never_reads_the_world(box_model, monkeypatch):
 
 
 def test_robust_plans_with_unicycle_transit(box_model):
-    """Issue 10: the particle planners run with transit='unicycle' (measured seed 0: 44 pushes,
+    """The particle planners run with transit='unicycle' (measured seed 0: 44 pushes,
     final error 0.030 m; teleport transit gets 0.017 m on the 20 pinned seeds)."""
     env = _env(box_model, transit="unicycle")
     res = run_episode(env, _robust(env, box_model), seed=0)

@@ -1,4 +1,4 @@
-"""Issue 11's sim-to-sim transfer table (experiments.report.physics): from a small synthetic
+"""The sim-to-sim transfer table (experiments.report.physics): from a small synthetic
 ``compare`` document, one row per policy x task, the medians, p90s and ratios of its episodes,
 and the reading's verdicts."""
 

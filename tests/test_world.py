@@ -38,7 +38,7 @@ def test_push_through_centre_translates_without_rotation():
 
 @pytest.mark.parametrize("offset, exact_deg", [(0.1, -6.5), (0.2, -11.14)])
 def test_off_centre_sticking_push_rotates_like_coulomb_friction(offset, exact_deg):
-    # Exact quasi-static Coulomb solutions of a sticking 0.18 m push (issue 2, mechanics.md):
+    # Exact quasi-static Coulomb solutions of a sticking 0.18 m push:
     # -6.5 deg at 0.1 m off centre, -11.14 deg at 0.2 m. The joint grid rotates ~8-9 % more than
     # exact Coulomb, and the box slides ~5 mm after the pusher stops: allow 15 % more, 3 % less.
     world = PushWorld(BOX, WorldParams(contact_friction=5.0))  # sticking contact

@@ -1,5 +1,5 @@
-# PPO for the hybrid robust+residual (issue 13): ppo.yml with the changes that keep early
-# training near the planner (agents/logs/residual_ppo_all2/README.md says why):
+# PPO for the hybrid robust+residual: ppo.yml with the changes that keep early
+# training near the planner (studies/residual_diagnosis/README.md says why):
 # - zero_init_action: the policy's mean starts at exactly zero, i.e. at the planner, bit for bit
 #   (train.py then evaluates the untrained model too: the planner is a model-selection candidate);
 # - log_std_init -2: exploration std e^-2 = 0.14 of the residual's bounds (ppo.yml's 1.0 is the
@@ -9,7 +9,7 @@
 # - 512 steps per env per update (2 envs: 1024), so an 8192-push chunk is 8 updates, not 4;
 # - learning rate 5e-5 (ppo.yml: 3e-4): Adam moves the zero-initialized mean by about the
 #   learning rate per gradient step whatever the signal, and every residual run drifted off the
-#   planner within 2048 pushes. Chosen from five 8192-push pilots (agents/logs/residual_diagnosis):
+#   planner within 2048 pushes. Chosen from five 8192-push pilots (studies/residual_diagnosis):
 #   on 30 validation episodes, IQM 0.038 m against robust's 0.039 (3e-4: 0.060).
 # Not tuned beyond that: one setting, chosen before the run (there was no time for a search).
 SensorlessPush-v0:

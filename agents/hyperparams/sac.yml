@@ -1,6 +1,6 @@
 # SAC for SensorlessPush-v0 (continuous contact). rl-baselines3-zoo format (see ppo.yml).
-# The base of the SAC search (issue 13; keys not searched keep these values): its pick is
-# agents/logs/sac_search_calibrated_all/best.yml, trained in agents/logs/sac_tuned_all.
+# The base of the SAC search (keys not searched keep these values): its pick is
+# studies/sac_search_calibrated_all/best.yml, trained in studies/sac_tuned_all.
 SensorlessPush-v0:
   n_timesteps: 100000
   policy: MlpPolicy

@@ -85,7 +85,7 @@ training:
     steps_per_s: 245.5
     interrupted: false
 command: python train.py --algo dqn --timesteps 200000 --start-xy 0.1 --start-theta
-  10 --out /tmp/agents_runs/dqn_box_rs --no-progress
+  10 --out runs/dqn_box_rs --no-progress
 shipped_model: best_model.zip
 evaluations:
 - timesteps: 0

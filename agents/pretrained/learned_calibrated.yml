@@ -115,7 +115,7 @@ training:
     interrupted: false
 command: python train.py --algo dqn --observation calibrated --timesteps 200000 --eval-freq
   10000 --eval-episodes 20 --checkpoint-freq 10000 --vec-env dummy --torch-threads
-  1 --no-progress --resume --seed 2 --out /tmp/lead/runs/dqn_calibrated/seed2
+  1 --no-progress --resume --seed 2 --out runs/dqn_calibrated/seed2
 shipped_model: best_model.zip
 evaluations:
 - timesteps: 0

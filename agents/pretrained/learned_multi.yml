@@ -89,7 +89,7 @@ training:
     steps_per_s: 336.5
     interrupted: false
 command: python train.py --algo dqn --timesteps 300000 --shape box triangle z_shape
-  --start-xy 0.1 --start-theta 10 --out /tmp/agents_runs/dqn_multi_rs --no-progress
+  --start-xy 0.1 --start-theta 10 --out runs/dqn_multi_rs --no-progress
 shipped_model: best_model.zip
 evaluations:
 - timesteps: 0

@@ -85,7 +85,7 @@ training:
     steps_per_s: 334.2
     interrupted: false
 command: python train.py --algo dqn --timesteps 200000 --observation true --start-xy
-  0.1 --start-theta 10 --out /tmp/agents_runs/dqn_box_true_rs --no-progress
+  0.1 --start-theta 10 --out runs/dqn_box_true_rs --no-progress
 shipped_model: best_model.zip
 evaluations:
 - timesteps: 0

@@ -34,7 +34,7 @@ def spread_anchors(anchors: np.ndarray, weights: np.ndarray, mean_distance: floa
 
     A point cell at its piece's centroid under-counts the piece's mean distance from any
     instantaneous centre of rotation (the distance is convex), so point cells resist rotation
-    too little; this makes rotation about the centroid exact and, on issue 11's table, halves
+    too little; this makes rotation about the centroid exact and, on the fidelity table, halves
     the worst error of 36 cells (benchmarks/fidelity.py). The centre of the weights stays put.
     """
     return anchors * (mean_distance / float(weights @ np.hypot(anchors[:, 0], anchors[:, 1])))

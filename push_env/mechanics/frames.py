@@ -72,7 +72,7 @@ def wrap_angle_atan2(theta: ArrayLike) -> np.ndarray:
 
     Kept, like :func:`wrap_angle_mod`, for its bits: the calibrated disc model's poses (and
     the calibration fit) have always been wrapped this way, and the robust planner's rollouts
-    change in the last bits with either other form (measured on seeds 0-2, issue 9).
+    change in the last bits with either other form (measured on seeds 0-2).
     """
     return np.angle(np.exp(1j * np.asarray(theta, dtype=float)))
 

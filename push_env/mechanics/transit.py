@@ -63,7 +63,7 @@ def _shortest_route(
     scipy's Dijkstra on a sparse graph (explicit zero-length edges count, e.g. a start on a
     vertex); RuntimeError if the goal is unreachable. Between routes of exactly equal length
     (mirror-symmetric start and goal) it may pick the other side than the hand-written
-    Dijkstra it replaced (issue 9: 5 of 759 random and symmetric cases, all exact ties).
+    Dijkstra it replaced (5 of 759 random and symmetric cases, all exact ties).
     """
     n = len(nodes)
     graph = csr_array((length, (i, j)), shape=(n, n))

@@ -14,7 +14,7 @@ ent_coef: {loguniform: [1.0e-8, 1.0e-2]}
 # still: its random pushes wander off the path, whose lateral term it pays every push, so it
 # shortens every push to the 1 mm minimum (3.2-3.5 m from the goal, of 3.6, after 150,000-200,000
 # pushes in the four trials of the first search, stopped). Pilots (training seed 100, ppo.yml
-# otherwise; agents/logs/ppo_pilots_calibrated_all): log_std_init -1 reached 0.88 m on the
+# otherwise; studies/ppo_pilots_calibrated_all): log_std_init -1 reached 0.88 m on the
 # validation seeds at 75,000 pushes (0.62 m at 100,000); with 0 and --reward-final 10 or 30
 # (which charges standing still) PPO wandered 6-21 m away at 20,000-60,000.
 policy_kwargs:

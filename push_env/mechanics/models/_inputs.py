@@ -1,8 +1,8 @@
 """Input checks shared by every push model: validation, broadcasting over a batch of N pushes,
 unit directions, and the write-back of body-frame results as world poses.
 
-One definition for the paper model, the limit surface and the disc models (issue 9: the disc
-models had a copy). A batch is a :class:`_Batch` of contiguous (N,) rows, or Python floats for
+One definition for the paper model, the limit surface and the disc models (the disc
+models once had a copy). A batch is a :class:`_Batch` of contiguous (N,) rows, or Python floats for
 an unbatched pose or length (numpy's per-call cost dominates length-1 arrays).
 """
 

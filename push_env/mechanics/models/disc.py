@@ -3,7 +3,7 @@
 Pure numpy (no pymunk): the model the robust planners believe, and its identification from
 recorded pushes (the pushes themselves are made in the world by ``calibrate/identify.py``).
 
-What the plain models miss, and this one has (issue 6):
+What the plain models miss, and this one has:
 
 - **The pusher is a disc** of radius ``pusher_radius``, not a point. It sweeps along its line
   until it first touches the object (a face or a vertex, whichever comes first) and then moves

@@ -1,4 +1,4 @@
-"""The paper's push model: Eq. 1/2 of shared/reference/mechanics.md section 1, vectorized.
+"""The paper's push model: Eq. 1/2 (docs/mechanics.md, the paper's kinematic model), vectorized.
 
 Conventions in :mod:`push_env.mechanics.models`. ``predict`` on a batch runs numpy over the
 candidates; an unbatched call (one push: the env's belief update) takes ``_scalar``, pure

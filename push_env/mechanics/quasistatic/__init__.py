@@ -1,5 +1,5 @@
 """Exact quasi-static push of a polygon by a disc pusher, with Coulomb friction at every cell of
-a fine floor-pressure grid: the reference the pymunk world is measured against (issue 11).
+a fine floor-pressure grid: the reference the pymunk world is measured against.
 
 The model (Mason 1986, "Mechanics and planning of manipulator pushing operations"; Goyal, Ruina
 & Papadopoulos 1991; Lynch & Mason 1996):

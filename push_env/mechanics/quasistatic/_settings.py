@@ -1,6 +1,6 @@
 """Numerical settings of the quasi-static reference (sources and convergence in comments)."""
 
-DEFAULT_GRID = 200  # [-] cells across the bounding box's longer side: issue 11's grid; a
+DEFAULT_GRID = 200  # [-] cells across the bounding box's longer side: the fidelity study's grid; a
 # 0.18 m box push moves < 2e-4 deg from 200 to 400 cells (tests/test_quasistatic.py)
 DEFAULT_SUBSTEP = 2e-3  # [m] pusher travel per substep: within 1e-4 deg of 0.5 mm (midpoint rule)
 SUPERSAMPLE = 4  # [-] point-in-polygon samples per cell side for the boundary cells' share

@@ -129,7 +129,7 @@ class _Pusher:
         first edge) may be one it moves away from while it pushes the other. Then the contact
         is the touching point pushed hardest (largest ``u . n``): (point, normal), or None if
         none is pushed. Without this the loop crept on by the sweep's ~1e-17 m to the other edge,
-        forever (a Z push, 2026-12-17)."""
+        forever (a Z push)."""
         lc = rot.T @ (centre - pose[:2])
         best, best_un = None, 0.0
         for qx, qy, d in self.outline.touching(lc[0], lc[1], self.radius + _CONTACT_TOL):
