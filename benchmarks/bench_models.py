@@ -113,7 +113,7 @@ def decision_loop(
     c0, s0, h = math.cos(th), math.sin(th), STEP_SIZE
     max_rot = math.atan(CONTACT_FRICTION)
     best, best_cost = -1, math.inf
-    for i, (rx, ry, dx, dy) in enumerate(contacts):  # Eq. 1/2 (mechanics.md section 1)
+    for i, (rx, ry, dx, dy) in enumerate(contacts):  # Eq. 1/2 (docs/mechanics.md section 1)
         l2 = rx * rx + ry * ry
         inv_l = 1.0 / math.sqrt(l2)
         du = (rx * dx + ry * dy) * inv_l * -h

@@ -23,7 +23,7 @@ from push_env.mechanics.models import (
 
 SIDE = 0.7  # [m] the paper's box
 H = SIDE / 2
-C_BOX = square_friction_radius(SIDE)  # 0.2678 m (mechanics.md section 2)
+C_BOX = square_friction_radius(SIDE)  # 0.2678 m (docs/mechanics.md section 2)
 MODELS = [PaperModel(), LimitSurfaceModel(friction_radius=C_BOX)]
 IDS = [m.name for m in MODELS]
 
@@ -306,7 +306,7 @@ def test_paper_substeps_are_sequential_pushes() -> None:
 
 # ------------------------------------------------------------------------------ limit surface
 def closed_form_twist(x: float, y: float, vp: np.ndarray, c: float) -> np.ndarray:
-    """mechanics.md section 2: sticking twist (vx, vy, w) of a push vp at contact (x, y)."""
+    """docs/mechanics.md section 2: sticking twist (vx, vy, w) of a push vp at contact (x, y)."""
     d = c * c + x * x + y * y
     vx = ((c * c + x * x) * vp[0] + x * y * vp[1]) / d
     vy = (x * y * vp[0] + (c * c + y * y) * vp[1]) / d

@@ -67,7 +67,7 @@ def test_small_offset_rotation_rate_is_the_limit_surface_linearization(name):
 
 
 def test_box_second_moment_and_ellipsoid_curvature():
-    # The grid's sum p y^2 is the square's a^2 / 12; the ellipsoidal model (mechanics.md 2)
+    # The grid's sum p y^2 is the square's a^2 / 12; the ellipsoidal model (docs/mechanics.md 2)
     # puts c^2 = (0.3826 a)^2 there instead, so it is not the small-offset limit of Coulomb
     # friction: it under-rotates a near-centre push of the box by about a quarter.
     cells = pressure_grid(BOX, 200)
@@ -77,7 +77,7 @@ def test_box_second_moment_and_ellipsoid_curvature():
     assert math.isclose(c, 0.38260 * a, rel_tol=1e-4)
     x_c, y_c = 1e-3, -0.35
     exact = solve_contact(cells, np.array([x_c, y_c]), UP, UP, 10.0).twist[2]
-    ellipsoid = x_c / (c**2 + x_c**2 + y_c**2)  # mechanics.md section 2, w = x vy / ... / c^2
+    ellipsoid = x_c / (c**2 + x_c**2 + y_c**2)  # docs/mechanics.md section 2, w = x vy / ... / c^2
     assert 0.75 < ellipsoid / exact < 0.90  # 0.84
 
 
@@ -237,7 +237,7 @@ def test_cells_are_validated():
     "offset, rot_deg, lateral, forward",
     [(0.05, 3.42, 0.0208, 0.1767), (0.10, 6.54, 0.0393, 0.1675)],
 )
-def test_issue_11_reference_numbers(offset, rot_deg, lateral, forward):
+def test_quasistatic_reference_numbers(offset, rot_deg, lateral, forward):
     # 0.7 m box, mu 0.35 floor and contact, 0.18 m push on the bottom face. Grid 100 is within
     # 2e-4 deg of grid 400 (test_grid_and_substep_convergence): a 0.005 deg / 0.05 mm band.
     # The fidelity study gives rotation and lateral; forward is ours (its 0.1763 is the

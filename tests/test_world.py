@@ -1,4 +1,4 @@
-"""Physics of the pymunk world against quasi-static theory (mechanics.md), on the 0.7 m box."""
+"""Physics of the pymunk world against quasi-static theory (docs/mechanics.md), on the 0.7 m box."""
 
 import dataclasses
 import math
@@ -27,7 +27,7 @@ def test_push_through_centre_translates_without_rotation():
     res = _push_face(world, 0.0)
     dx, dy, dth = res.pose_after
     assert res.touched and not res.missed and not res.overlap
-    # 0.18 m of push plus the slide after the pusher stops (mechanics.md: ~5-6 mm at 0.2 m/s)
+    # 0.18 m of push plus the slide after the pusher stops (about 5-6 mm at 0.2 m/s)
     assert 0.18 <= dx <= 0.19
     # the Coulomb floor's 36 cells are solved one after another (SOLVER_ITERATIONS Gauss-Seidel
     # iterations), which breaks the mirror symmetry a little: measured 1.3e-5 m and 3.3e-5 rad

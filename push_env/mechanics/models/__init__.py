@@ -1,9 +1,9 @@
 """Motion models of a push: pose of the object after pushing it (pure numpy, batched).
 
-- :mod:`.paper`: :class:`PaperModel`, the paper's kinematic Eq. 1/2 (mechanics.md section 1):
+- :mod:`.paper`: :class:`PaperModel`, the paper's kinematic Eq. 1/2 (docs/mechanics.md section 1):
   the contact sticks to the body and keeps its distance to the CoM; no floor friction.
 - :mod:`.limit_surface`: :class:`LimitSurfaceModel`, the quasi-static ellipsoidal limit surface
-  (mechanics.md section 2) with a motion cone: the contact sticks or slides along the face.
+  (docs/mechanics.md section 2) with a motion cone: the contact sticks or slides along the face.
 - :mod:`.disc`: :class:`DiscPushModel` (a disc pusher, calibrated :class:`CalibrationParams`,
   post-push slide) and :class:`NoMotion`; :mod:`.table`: :class:`TabulatedModel`, any of
   these read from a table over pusher lines.

@@ -10,7 +10,7 @@ What the plain models miss, and this one has:
   ``length`` further. At every substep the contact is the point of the outline nearest to the
   disc centre and the contact normal points from it to the centre, so the contact rolls along
   the face as the object turns (a disc on a face acts partly like a push through its centre).
-- **The ellipsoidal limit surface** (mechanics.md section 2) with an *effective* friction
+- **The ellipsoidal limit surface** (docs/mechanics.md section 2) with an *effective* friction
   radius ``c`` and contact coefficient ``mu``, both fitted, because the world's joint-grid
   friction is not the ideal ellipsoid: sticking twists in closed form, sliding on the friction
   cone edge when the sticking force leaves the cone.
@@ -344,7 +344,7 @@ def _twist(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Body twist per unit pusher travel along d, contact at r with inward normal n.
 
-    Sticking (mechanics.md section 2) when its force lies in the friction cone; otherwise the
+    Sticking (docs/mechanics.md section 2) when its force lies in the friction cone; otherwise the
     force on the cone edge, scaled so the contact's normal velocity is the pusher's. No motion
     when the pusher leaves the face (d . n <= 0).
     """

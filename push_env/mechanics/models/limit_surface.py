@@ -1,4 +1,4 @@
-"""The quasi-static ellipsoidal limit surface with a motion cone (mechanics.md section 2).
+"""The quasi-static ellipsoidal limit surface with a motion cone (docs/mechanics.md section 2).
 
 Conventions in :mod:`push_env.mechanics.models`. As for the paper model, ``_scalar`` (pure
 Python) serves unbatched calls (the belief update), the rare candidates that lose contact
@@ -32,19 +32,19 @@ _TINY = 1e-300  # keeps a ratio's sign when its denominator is <= 0 (never reach
 def square_friction_radius(side: float) -> float:
     """Mean distance from the centre over a uniform square of ``side`` (c = m_max / f_max).
 
-    Source: mechanics.md section 2, c = a/6 (sqrt(2) + ln(1 + sqrt(2))) = 0.38260 a.
+    Source: docs/mechanics.md section 2, c = a/6 (sqrt(2) + ln(1 + sqrt(2))) = 0.38260 a.
     """
     return side / 6.0 * (math.sqrt(2.0) + math.log1p(math.sqrt(2.0)))
 
 
 @dataclass(frozen=True)
 class LimitSurfaceModel:
-    """Quasi-static ellipsoidal limit surface with a motion cone (mechanics.md section 2).
+    """Quasi-static ellipsoidal limit surface with a motion cone (docs/mechanics.md section 2).
 
     Integrated in ``substeps`` equal pieces of the push. In each piece, in the frame of the face
     (inward normal n, tangent t = n rotated +90 deg) with the contact at r = a n + s t:
 
-    - the sticking force is f = A(r)^-1 vp (the closed form of mechanics.md; A maps a force to
+    - the sticking force is f = A(r)^-1 vp (the closed form of docs/mechanics.md; A maps a force to
       the contact-point velocity of its twist). ``vp`` is inside the motion cone exactly when
       f is inside the friction cone, |f_t| <= mu f_n; otherwise the force sits on the nearer
       cone edge (the sign of f_t) and the twist is scaled so its contact velocity has normal

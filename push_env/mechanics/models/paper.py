@@ -33,7 +33,7 @@ _DEGENERATE_ARM = 1e-9  # [m] |G - C| below this: contact at the CoM, the paper 
 
 @dataclass(frozen=True)
 class PaperModel:
-    """The paper's Eq. 1/2 (mechanics.md section 1), applied in ``substeps`` equal pieces.
+    """The paper's Eq. 1/2 (docs/mechanics.md section 1), applied in ``substeps`` equal pieces.
 
     ``substeps=1`` is the paper: one shot for the whole push. The contact sticks to the body;
     ``G' = C + t u`` with ``t = |d| cos(phi) + sqrt(max(L^2 - |d|^2 sin^2(phi), 0))`` and the
