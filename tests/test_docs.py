@@ -8,7 +8,13 @@ import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TEST_COMMAND = 'pip install torch==2.13.0 -e ".[all]" && python -m pytest -n 2'  # CI runs it
+
+def _ci_test_command() -> str:
+    """The line of .ci/run under its "keep the two identical" comment: what CI runs."""
+    lines = (ROOT / ".ci/run").read_text().splitlines()
+    (k,) = [i for i, line in enumerate(lines) if "keep the two identical" in line]
+    return lines[k + 1].strip()
+
 LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
 ISSUE = re.compile(r"\bissues? \d+", re.IGNORECASE)
 MACHINE = re.compile(r"(?<![\w.])/(?:work|tmp|root)/")
@@ -29,7 +35,9 @@ def _pages() -> list[Path]:
 def test_the_readme_is_short_and_has_the_two_commands() -> None:
     text = (ROOT / "README.md").read_text()
     assert len(text.splitlines()) <= 200
-    assert TEST_COMMAND in text and "sensorless-push demo" in text
+    command = _ci_test_command()
+    assert "-c constraints.txt" in command and "pytest" in command
+    assert command in text and "sensorless-push demo" in text
     assert "(docs/index.md)" in text
 
 
