@@ -205,7 +205,12 @@ def test_quick_run_writes_results_and_figures(tmp_path, capsys):
     assert "## step_sweep" in printed and "## contact_friction" in printed
     doc = json.loads((out / "results.json").read_text())
     keys = {"meta", "step_sweep", "literal_criterion", "objects", "transit", "safety_margin"}
-    assert keys | {"assumptions", "path_length_m"} == set(doc)
+    from experiments.provenance import KEYS
+
+    # + its provenance: the diff's hash only when the tree is dirty
+    provenance = set(KEYS) - ({"diff_sha256"} if doc["dirty"] is False else set())
+    assert keys | {"assumptions", "path_length_m"} | provenance == set(doc)
+    assert isinstance(doc["dirty"], bool) and doc["commit"]
     assert set(doc["assumptions"]) == {a.name for a in plan.ASSUMPTIONS}
     assert doc["meta"]["quick"] is True and doc["meta"]["episodes"] == plan.DEFAULT_EPISODES[1]
     numbers = _finite_numbers(doc)
