@@ -45,6 +45,8 @@ def world_model(task: Task, randomize: dict[str, Any]) -> tuple[TabulatedModel, 
     models = TaskModels.of_task(task)
     if not any(k in randomize for k in _WORLD_KEYS):
         return models.calibrated, None
+    if isinstance(randomize.get("com_offset"), tuple):
+        raise ValueError(f"physics='model' models a CoM disc, not a ring: {randomize!r}")
     lo, hi = _range(randomize, "floor_friction", task.floor_friction)
     if "floor_patches" in randomize:  # a patch multiplies the floor by 1 +- spread
         spread = randomize["floor_patches"][1]

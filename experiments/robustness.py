@@ -2,9 +2,13 @@
 
 Each policy of the registry runs on one task in the nominal world and in each preset of
 :data:`push_env.randomize.PRESETS` (a world the robot does not know: floor or contact friction,
-a CoM offset, actuation errors, floor patches, all of them), on the same episode seeds. Every
-episode is a sweep unit (:mod:`experiments.sweep`), so the document is the same on any backend
-and any number of workers (its ``run`` part aside: timing and how it ran).
+a CoM offset, actuation errors, floor patches, all of them, and the worlds outside ``robust``'s
+physics prior, :data:`push_env.randomize.OUT_OF_PRIOR`: materials and CoM offsets it was not
+told of), on the same episode seeds. The document records whether each world lies inside that
+prior (:func:`push_env.prior_check.prior_verdict` of ``baselines.registry.PRIOR``, the prior
+the registry builds ``robust`` with). Every episode is a sweep unit (:mod:`experiments.sweep`),
+so the document is the same on any backend and any number of workers (its ``run`` part aside:
+timing and how it ran).
 
 The document keeps every episode's final error (anyone can recompute any statistic) and, per
 (policy, preset), the median, the 90th percentile, the mean with its Student-t interval and the
@@ -30,8 +34,10 @@ from experiments.compare import SLOW
 from experiments.evaluation import SUCCESS_M, EpisodeUnit, episode_units, run_episode_unit
 from experiments.stats import CONFIDENCE, MEAN_INTERVAL, mean_ci, proportion_ci
 from experiments.sweep import SweepInterrupted, run_units
+from push_env import constants as C
 from push_env.config import OBSERVATIONS
-from push_env.randomize import PRESETS, randomize_preset
+from push_env.prior_check import prior_verdict
+from push_env.randomize import OUT_OF_PRIOR, PRESETS, randomize_preset
 
 __all__ = [
     "NOMINAL",
@@ -39,13 +45,19 @@ __all__ = [
     "RobustnessInterrupted",
     "Setup",
     "all_presets",
+    "carry_error",
     "command_line",
     "default_policies",
+    "default_presets",
+    "out_of_prior_presets",
+    "prior_of",
+    "world_prior",
     "robustness",
     "untimed",
 ]
 
 NOMINAL = "nominal"  # the world the robot's model assumes (randomize={})
+PRIOR_POLICY = "robust"  # the planner told a physics prior: whose prior each world is checked in
 DEFAULT_EPISODES = 20  # seeds per (policy, preset)
 
 
@@ -71,8 +83,14 @@ EPISODE_KEYS = (
 
 
 def all_presets() -> list[str]:
-    """``nominal`` and every preset of :data:`push_env.randomize.PRESETS`, in order."""
+    """``nominal`` and every preset of :data:`push_env.randomize.PRESETS`, in order (the
+    out-of-prior worlds last)."""
     return [NOMINAL, *PRESETS]
+
+
+def out_of_prior_presets() -> list[str]:
+    """``nominal`` (the reference) and the worlds of :data:`push_env.randomize.OUT_OF_PRIOR`."""
+    return [NOMINAL, *OUT_OF_PRIOR]
 
 
 def preset_randomize(name: str) -> dict[str, Any]:
@@ -82,6 +100,55 @@ def preset_randomize(name: str) -> dict[str, Any]:
     if name not in PRESETS:
         raise ValueError(f"unknown preset {name!r}; known: {all_presets()}")
     return randomize_preset(name)
+
+
+def prior_of() -> dict[str, Any]:
+    """The prior :data:`PRIOR_POLICY` plans with (``baselines.registry.PRIOR``), as data."""
+    prior = registry.PRIOR
+    return {
+        "policy": PRIOR_POLICY,
+        "com_offset_m": prior.com_offset,
+        "contact_friction": list(prior.contact_friction),
+        "floor_friction": list(prior.floor_friction),
+    }
+
+
+def world_prior(preset: str, task: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Whether every world preset ``preset`` draws on ``task`` (``gym.make`` keywords: its
+    nominal coefficients) lies inside ``robust``'s prior: ``{"inside": bool, "outside": [why]}``."""
+    task = task or {}
+    verdict = prior_verdict(
+        preset_randomize(preset),
+        registry.PRIOR,
+        floor_friction=task.get("floor_friction", C.FLOOR_FRICTION),
+        contact_friction=task.get("contact_friction", C.CONTACT_FRICTION),
+    )
+    return verdict.to_dict()
+
+
+def carry_error(preset: str, task: dict[str, Any]) -> str | None:
+    """Why the object of ``task`` cannot carry preset ``preset``'s CoM offset (None: it can):
+    the env refuses an offset under which part of its floor pressure would turn negative."""
+    if "com_offset" not in preset_randomize(preset):
+        return None
+    import gymnasium as gym
+
+    import push_env
+
+    try:
+        gym.make(push_env.ENV_ID, **task, randomize=preset_randomize(preset)).close()
+    except ValueError as exc:
+        return f"world {preset!r} cannot be run on shape {task.get('shape', 'box')!r}: {exc}"
+    return None
+
+
+def default_presets(
+    task: dict[str, Any] | None = None, presets: Sequence[str] | None = None
+) -> list[str]:
+    """The worlds of ``presets`` (default :func:`all_presets`) whose CoM offset the task's
+    object can carry."""
+    task = {k: v for k, v in (task or {}).items() if k != "randomize"}
+    return [q for q in presets or all_presets() if carry_error(q, task) is None]
 
 
 def _fits(name: str, shape: Any, observation: str) -> str | None:
@@ -136,6 +203,9 @@ class Setup:
             raise ValueError("robustness needs at least one policy and one preset")
         for p in self.presets:
             preset_randomize(p)
+            why = carry_error(p, dict(self.task))
+            if why is not None:
+                raise ValueError(why)
         shape = dict(self.task).get("shape", "box")
         for name in self.policies:
             why = _fits(name, shape, self.observation)
@@ -200,12 +270,13 @@ def cell_summary(final: Sequence[float]) -> dict[str, Any]:
     }
 
 
-def _row(policy: str, preset: str, results: Sequence[Any]) -> dict[str, Any]:
+def _row(policy: str, preset: str, results: Sequence[Any], task: dict[str, Any]) -> dict[str, Any]:
     episodes = [{k: r.metrics()[k] for k in EPISODE_KEYS} for r in results]
     return {
         "policy": policy,
         "preset": preset,
         "randomize": preset_randomize(preset),
+        "inside_prior": world_prior(preset, task)["inside"],
         "episodes": episodes,
         "pushes_mean": float(np.mean([e["pushes"] for e in episodes])),
         "summary": cell_summary([e["final_error_m"] for e in episodes]),
@@ -242,7 +313,7 @@ def robustness(
         for (policy, preset, _), span in zip(cells, spans, strict=True):
             if all(per_unit[i] is not None for i in span):
                 results = [r for i in span for r in per_unit[i]]
-                rows.append(_row(policy, preset, results))
+                rows.append(_row(policy, preset, results, dict(setup.task)))
                 wall.setdefault(policy, []).extend(r.wall_s for r in results)
         return _document(setup, rows, wall, backend, workers, time.perf_counter() - t0)
 
@@ -279,6 +350,9 @@ def _document(
         },
         "presets": list(setup.presets),
         "randomize": {p: preset_randomize(p) for p in setup.presets},
+        # robust's prior, and whether each world lies inside it (prior_verdict, computed)
+        "prior": prior_of(),
+        "inside_prior": {p: world_prior(p, dict(setup.task)) for p in setup.presets},
         "task": dict(setup.task),
         "start": None if setup.start is None else [setup.start.xy, setup.start.theta],
         "observation": setup.observation,

@@ -34,7 +34,8 @@ RANDOMIZE_KEYS = {
     "floor_friction": "world floor coefficient: a value or a (low, high) uniform range",
     "contact_friction": "world pusher-object coefficient: a value or a (low, high) range",
     "floor_patches": "(patch side [m], relative spread): square floor patches, mu*(1 +- spread)",
-    "com_offset": "[m] centre of mass moved from the centroid, uniform in a disc of this radius",
+    "com_offset": "[m] centre of mass moved from the centroid, uniform in a disc of this radius, "
+    "or a (low, high) pair: uniform over the ring between those radii (low = high: that far)",
     "push_angle_noise": "[rad] std of the executed push direction's error",
     "contact_noise": "[m] std of the executed contact's error along the perimeter",
 }
@@ -80,7 +81,7 @@ def _randomize_value(key: str, value: Any) -> float | tuple[float, float]:
     if key not in RANDOMIZE_KEYS:
         raise ValueError(f"unknown randomize key {key!r}; known: {sorted(RANDOMIZE_KEYS)}")
     name = f"randomize[{key!r}]"
-    if key in ("floor_friction", "contact_friction") and np.ndim(value) == 1:
+    if key in ("floor_friction", "contact_friction", "com_offset") and np.ndim(value) == 1:
         if len(value) != 2:
             raise ValueError(f"{name} must be a value or a (low, high) pair, got {value!r}")
         lo, hi = (_positive(name, v, allow_zero=True) for v in value)

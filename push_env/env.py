@@ -129,7 +129,7 @@ class SensorlessPushEnv(RenderMixin, gym.Env):
         self._render_bounds: tuple[float, float, float, float] | None = None
         self._pusher_xy: np.ndarray | None = None
         if cfg.randomize.get("com_offset"):
-            self._check_com_offset(cfg.randomize["com_offset"])
+            self._check_com_offset(float(np.max(cfg.randomize["com_offset"])))
         self._batch = None
         if cfg.physics == "model":
             from push_env.model_world import ModelBatch

@@ -18,6 +18,7 @@ from push_env.mechanics.frames import rotate_vectors
 from push_env.world_params import WorldParams
 
 __all__ = [
+    "OUT_OF_PRIOR",
     "PRESETS",
     "FloorPatches",
     "WorldDraw",
@@ -40,9 +41,29 @@ _PRESET_PARTS: dict[str, dict[str, Any]] = {
     },
     "patches": {"floor_patches": (0.5, 0.3)},  # 0.5 m floor patches, mu * (1 +- 30 %)
 }
+# Named worlds beyond those ranges (one material each: a fixed value, or a CoM at a fixed
+# distance in a direction drawn per episode), for reporting a planner on worlds it was not told
+# of. The coefficients span ordinary dry material pairs (standard engineering friction tables):
+# a polished plastic such as PTFE or acetal slides at about 0.1-0.2, rubber grips at about
+# 0.6-0.8; a payload's CoM can sit several centimetres off the footprint's centroid.
+COM_FAR = (0.05, 0.08)  # [m] CoM offsets beyond a 3 cm prior (the box carries up to ~9.7 cm)
+CONTACT_SLIPPERY, CONTACT_GRIPPY = 0.1, 0.7  # [-] pusher-object: polished plastic, rubber
+FLOOR_SLIPPERY, FLOOR_GRIPPY = 0.15, 0.6  # [-] object-floor: plastic on a smooth floor, rubber
+ACTUATION_FACTOR = 2.0  # the `actuation` preset's errors, this many times larger
+OUT_OF_PRIOR: dict[str, dict[str, Any]] = {
+    **{f"com_{round(r * 100)}cm": {"com_offset": (r, r)} for r in COM_FAR},
+    f"contact_{CONTACT_SLIPPERY:g}": {"contact_friction": CONTACT_SLIPPERY},
+    f"contact_{CONTACT_GRIPPY:g}": {"contact_friction": CONTACT_GRIPPY},
+    f"floor_{FLOOR_SLIPPERY:g}": {"floor_friction": FLOOR_SLIPPERY},
+    f"floor_{FLOOR_GRIPPY:g}": {"floor_friction": FLOOR_GRIPPY},
+    f"actuation_{ACTUATION_FACTOR:g}x": {
+        k: ACTUATION_FACTOR * v for k, v in _PRESET_PARTS["actuation"].items()
+    },
+}
 PRESETS: dict[str, dict[str, Any]] = {
     **_PRESET_PARTS,
     "all": {k: v for part in _PRESET_PARTS.values() for k, v in part.items()},
+    **OUT_OF_PRIOR,  # `all` stays the union of the broken assumptions above
 }
 
 
@@ -112,8 +133,13 @@ def draw_world(
     if changes:
         params = replace(params, **changes)
     com = None
-    if randomize.get("com_offset"):
-        r = randomize["com_offset"] * np.sqrt(rng.uniform())
+    reach = randomize.get("com_offset")
+    if reach:  # a disc of radius `reach`, or the ring between radii (low, high): equal areas
+        if isinstance(reach, tuple):
+            lo, hi = reach
+            r = np.sqrt(lo * lo + (hi * hi - lo * lo) * rng.uniform())
+        else:
+            r = reach * np.sqrt(rng.uniform())
         phi = rng.uniform(0, 2 * np.pi)
         com = np.array([r * np.cos(phi), r * np.sin(phi)])
     floor = None

@@ -67,6 +67,7 @@ SECTIONS: dict[str, Section] = {
     "robustness-median": Section(robustness.median_section),
     "robustness-cells": Section(robustness.cells_section),
     "robustness-targets": Section(robustness.targets_section),
+    "robustness-prior": Section(robustness.prior_section),
     "robustness-tasks": Section(robustness.tasks_section),
     "robustness-decisions": Section(robustness.decisions_section),
     "robustness-study": Section(studies.study_section),
@@ -119,6 +120,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     "docs/robustness/README.md": (
         "robustness-summary",
         "robustness-targets",
+        "robustness-prior",
         "robustness-tasks",
         "robustness-decisions",
         "robustness-median",

@@ -26,17 +26,45 @@ def _cell(doc: dict[str, Any], policy: str, preset: str) -> dict[str, Any] | Non
     return hits[0] if hits else None
 
 
+def prior_mark(doc: dict[str, Any], preset: str) -> str | None:
+    """``inside`` or ``outside``: whether world ``preset`` lies inside ``robust``'s prior, as
+    the document records it (None: a document from before it recorded that)."""
+    verdict = doc.get("inside_prior", {}).get(preset)
+    if verdict is None:
+        return None
+    return "inside" if verdict["inside"] else "outside"
+
+
+def prior_text(doc: dict[str, Any]) -> str | None:
+    """The prior the worlds are checked against, as the document records it."""
+    prior = doc.get("prior")
+    if prior is None:
+        return None
+    (c0, c1), (f0, f1) = prior["contact_friction"], prior["floor_friction"]
+    return (
+        f"`{prior['policy']}`'s physics prior (an input it is told, `baselines.registry.PRIOR`): "
+        f"the CoM within {prior['com_offset_m']:g} m of the centroid, the contact coefficient in "
+        f"{c0:g}-{c1:g}, the floor coefficient in {f0:g}-{f1:g}; no actuation error, one uniform "
+        "floor. A world lies inside it when every value it can draw does"
+    )
+
+
 def preset_list(doc: dict[str, Any]) -> str:
     """Each preset: the ``randomize`` it means, each key with what it draws
-    (:data:`push_env.config.RANDOMIZE_KEYS`)."""
+    (:data:`push_env.config.RANDOMIZE_KEYS`), and whether it lies inside ``robust``'s prior."""
     lines = []
     for name in doc["presets"]:
         value = doc["randomize"][name]
+        mark = prior_mark(doc, name)
+        where = ""
+        if mark is not None:
+            why = doc["inside_prior"][name]["outside"]
+            where = f" — **{mark} prior**" + (f" ({'; '.join(why)})" if why else "")
         if not value:
-            lines.append(f"- `{name}`: nothing drawn, the planners' own world")
+            lines.append(f"- `{name}`: nothing drawn, the planners' own world{where}")
             continue
         parts = [f"`{k}` = {_value(v)} ({RANDOMIZE_KEYS[k]})" for k, v in value.items()]
-        lines.append(f"- `{name}`: " + "; ".join(parts))
+        lines.append(f"- `{name}`: " + "; ".join(parts) + where)
     return "\n".join(lines)
 
 
@@ -48,13 +76,16 @@ def _value(v: Any) -> str:
 
 def median_table(doc: dict[str, Any]) -> str:
     """Median final error [m] per policy (rows) and preset (columns); the best of each
-    preset in bold."""
+    preset in bold; a first row marks each world inside or outside ``robust``'s prior."""
     presets = doc["presets"]
     best = {}
     for q in presets:
         values = [c["summary"]["final_error_median_m"] for c in doc["rows"] if c["preset"] == q]
         best[q] = min(values) if values else None
     rows = []
+    marks = [prior_mark(doc, q) for q in presets]
+    if any(mk is not None for mk in marks):
+        rows.append(["*robust's prior*", *(f"*{mk or '–'}*" for mk in marks)])
     for p in doc["policies"]:
         line = [f"`{p}`"]
         for q in presets:
@@ -69,7 +100,9 @@ def median_table(doc: dict[str, Any]) -> str:
 
 
 def full_table(doc: dict[str, Any]) -> str:
-    """Every (policy, preset): median, p90, mean [95 % interval], success [95 % interval]."""
+    """Every (policy, preset): median, p90, mean [95 % interval], success [95 % interval]
+    (and, when the document records it, whether the world lies inside ``robust``'s prior)."""
+    marked = "inside_prior" in doc
     rows = []
     for c in doc["rows"]:
         s = c["summary"]
@@ -79,6 +112,7 @@ def full_table(doc: dict[str, Any]) -> str:
             [
                 f"`{c['policy']}`",
                 c["preset"],
+                *([prior_mark(doc, c["preset"]) or "–"] if marked else []),
                 m(s["final_error_median_m"]),
                 m(s["final_error_p90_m"]),
                 f"{m(s['final_error_mean_m'])} [{m(lo)}, {m(hi)}]",
@@ -86,7 +120,8 @@ def full_table(doc: dict[str, Any]) -> str:
                 f"{c['pushes_mean']:.1f}",
             ]
         )
-    head = ["policy", "preset", "median [m]", "p90 [m]", "mean [95 % CI] [m]"]
+    head = ["policy", "preset", *(["robust's prior"] if marked else [])]
+    head += ["median [m]", "p90 [m]", "mean [95 % CI] [m]"]
     return table([*head, f"success ≤ {doc['success_m']:g} m [%]", "pushes"], rows)
 
 
@@ -100,6 +135,9 @@ def provenance(doc: dict[str, Any], full_command: str | None = None) -> str:
         f"when the episode ends; success: within {doc['success_m']:g} m. Intervals: "
         f"{doc['interval']}."
     )
+    prior = prior_text(doc)
+    if prior is not None:
+        text += f" {prior}: every table marks each world inside or outside it."
     if doc["quick"]:
         text += (
             "\n\n**This is a `--quick` run** (a placeholder: few policies and seeds), not the "
@@ -151,6 +189,40 @@ def cells_section(r: Results) -> str:
     return full_table(_doc(r))
 
 
+def prior_table(doc: dict[str, Any]) -> str:
+    """Each world outside ``robust``'s prior: why, and ``robust`` with and without its prior
+    (median / p90 [m])."""
+    rows = []
+    for q in doc["presets"]:
+        if prior_mark(doc, q) != "outside":
+            continue
+        cells = []
+        for p in (PLANNER, ABLATION):
+            c = _cell(doc, p, q)
+            s = None if c is None else c["summary"]
+            cells.append("–" if s is None else f"{m(s['final_error_median_m'])} / "
+                         f"{m(s['final_error_p90_m'])}")  # fmt: skip
+        rows.append([q, "; ".join(doc["inside_prior"][q]["outside"]), *cells])
+    head = [
+        "world",
+        "outside the prior by",
+        *(f"`{p}` median / p90 [m]" for p in (PLANNER, ABLATION)),
+    ]
+    return table(head, rows)
+
+
+def prior_section(r: Results) -> str:
+    """:func:`prior_table` of the committed robustness run (a record from before the suite
+    recorded the prior: says so)."""
+    doc = _doc(r)
+    if "inside_prior" not in doc:
+        return (
+            f"`docs/results/{RESULT}.json` does not record which worlds lie inside the prior "
+            f"yet: `sensorless-push report --run {RESULT}` writes one that does."
+        )
+    return prior_text(doc) + ".\n\n" + prior_table(doc)
+
+
 # ------------------------------------------------------------------------------ the figure
 def _boxes(ax: Any, data: list[np.ndarray], ys: list[int]) -> None:
     """Horizontal box plots (matplotlib 3.10 names it ``orientation``; before, ``vert``)."""
@@ -198,7 +270,8 @@ def figure(doc: dict[str, Any], path: str | Path) -> Path:
         ax.axvline(doc["success_m"], color="C3", ls="--", lw=1)
         ax.set_xscale("log")
         ax.set_xlim(lo * 0.5, hi * 2)
-        ax.set_title(preset)
+        mark = prior_mark(doc, preset)
+        ax.set_title(preset + ("" if mark is None else f" ({mark} prior)"))
         ax.grid(axis="x", alpha=0.3)
     for ax in axes[len(presets) :]:
         ax.axis("off")
@@ -236,7 +309,8 @@ def _bound(bound: float | None) -> str:
 
 def targets_table(doc: dict[str, Any]) -> str:
     """The accuracy targets on the default task: robust (with the prior) against them, and the
-    same planner without the prior."""
+    same planner without the prior (and whether each world lies inside that prior)."""
+    marked = "inside_prior" in doc
     rows = []
     for preset, (med_bound, p90_bound) in TARGETS.items():
         c = _cell(doc, PLANNER, preset)
@@ -250,9 +324,11 @@ def targets_table(doc: dict[str, Any]) -> str:
         if a is not None:
             sa = a["summary"]
             without = f"{m(sa['final_error_median_m'])} / {m(sa['final_error_p90_m'])}"
+        mark = prior_mark(doc, preset)
         rows.append(
             [
                 preset,
+                *([mark] if marked else []),
                 f"{_bound(med_bound)} / {_bound(p90_bound)}",
                 f"{m(med)} / {m(p90)}",
                 "yes" if ok else "**no**",
@@ -261,6 +337,7 @@ def targets_table(doc: dict[str, Any]) -> str:
         )
     head = [
         "world",
+        *([f"`{PLANNER}`'s prior"] if marked else []),
         "target median / p90 [m]",
         f"`{PLANNER}` median / p90 [m]",
         "met",

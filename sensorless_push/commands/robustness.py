@@ -19,7 +19,10 @@ from sensorless_push.commands._common import (
 )
 
 NAME = "robustness"
-HELP = "every policy in the nominal world and every randomize preset: JSON, table, figure"
+HELP = (
+    "every policy in the nominal world and every randomize preset (inside and outside robust's "
+    "prior): JSON, table, figure"
+)
 DEFAULT_OUT = "out/robustness"
 FILES = ("robustness.json", "robustness.md", "robustness.png")
 
@@ -31,7 +34,12 @@ def _list(value: str) -> list[str]:
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``robustness``."""
     from experiments.compare import TASKS
-    from experiments.robustness import DEFAULT_EPISODES, QUICK, all_presets
+    from experiments.robustness import (
+        DEFAULT_EPISODES,
+        QUICK,
+        all_presets,
+        out_of_prior_presets,
+    )
     from push_env import constants as C
     from push_env.config import OBSERVATIONS
 
@@ -44,8 +52,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--presets",
-        default=",".join(all_presets()),
-        help=f"comma list of {all_presets()} (default: all)",
+        default=None,
+        help=f"comma list of {all_presets()} (default: every one the object's floor can carry)",
+    )
+    p.add_argument(
+        "--out-of-prior",
+        action="store_true",
+        help=f"the worlds outside robust's physics prior: {','.join(out_of_prior_presets())} "
+        "(those the object's floor can carry); every table marks each world inside or outside "
+        "that prior",
     )
     p.add_argument(
         "--episodes",
@@ -108,7 +123,14 @@ def setup_of(args: argparse.Namespace) -> Any:
     import agents.pretrained  # noqa: F401  (registers the learned policies; imports no torch)
     from baselines import registry
     from experiments.compare import TASKS
-    from experiments.robustness import DEFAULT_EPISODES, QUICK, Setup, default_policies
+    from experiments.robustness import (
+        DEFAULT_EPISODES,
+        QUICK,
+        Setup,
+        default_policies,
+        default_presets,
+        out_of_prior_presets,
+    )
 
     task: dict[str, Any] = {}
     start = None
@@ -136,9 +158,16 @@ def setup_of(args: argparse.Namespace) -> Any:
         if args.episodes is not None
         else (QUICK.episodes if args.quick else DEFAULT_EPISODES)
     )
+    if args.presets is not None and args.out_of_prior:
+        raise ValueError("--presets and --out-of-prior: give one of them")
+    if args.presets is not None:
+        presets = _list(args.presets)  # a world the object cannot carry: refused, by name
+    else:
+        group = out_of_prior_presets() if args.out_of_prior else None
+        presets = default_presets(task, group)
     return Setup(
         policies=tuple(policies),
-        presets=tuple(_list(args.presets)),
+        presets=tuple(presets),
         episodes=episodes,
         seed=args.seed,
         observation=args.observation,
