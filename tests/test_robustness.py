@@ -81,6 +81,10 @@ def test_the_document_keeps_every_episode_and_its_statistics(capsys):
     assert set(doc["run"]) >= {"backend", "workers", "wall_s", "episode_wall_s"}
     assert doc["command"].startswith("sensorless-push robustness --policies analytic,random")
     assert doc["training"] == {}  # planners: no training seeds
+    # actuation errors are no part of robust's prior (computed: push_env.prior_check)
+    assert doc["inside_prior"]["nominal"] == {"inside": True, "outside": []}
+    assert not doc["inside_prior"]["actuation"]["inside"]
+    assert [r["inside_prior"] for r in doc["rows"]] == [True, False, True, False]
 
 
 def test_the_document_names_a_shipped_agents_training_seeds():
