@@ -63,7 +63,7 @@ DEFAULT_EPISODES = 20  # seeds per (policy, preset)
 
 @dataclass(frozen=True)
 class Quick:
-    """What ``--quick`` runs (under a minute on 2 free cores): these policies, every preset."""
+    """What ``--quick`` runs: these policies in every world (in and out of robust's prior)."""
 
     policies: tuple[str, ...] = ("analytic", "robust")
     episodes: int = 5

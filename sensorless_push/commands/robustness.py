@@ -73,8 +73,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--quick",
         action="store_true",
-        help=f"policies {', '.join(QUICK.policies)}, {QUICK.episodes} seeds, every world "
-        "(under a minute on 2 free cores)",
+        help=f"policies {', '.join(QUICK.policies)}, {QUICK.episodes} seeds, every world the "
+        "object's floor can carry",
     )
     p.add_argument(
         "--task", default=None, choices=list(TASKS), help="a comparison task (default: default)"
