@@ -154,3 +154,23 @@ def _json(capsys: pytest.CaptureFixture[str], *argv: str) -> dict:
 
     assert cli.main(["robustness", *argv, "--json", "--no-plot", "--no-progress"]) == 0
     return json.loads(capsys.readouterr().out)
+
+
+def test_the_readme_sections_mark_the_worlds_once_the_record_does():
+    """The committed record predates the marker; stamped as the suite now records it, every
+    section of docs/robustness/README.md that names a world marks it."""
+    from experiments.report.tables import Results
+
+    r = Results()
+    doc = r.output(report.RESULT)
+    assert "does not record which worlds lie inside the prior" in report.prior_section(r)
+    doc["prior"] = suite.prior_of()
+    doc["inside_prior"] = {q: suite.world_prior(q) for q in doc["presets"]}
+    targets = report.targets_section(r)
+    assert "| `robust`'s prior |" in targets.splitlines()[2]
+    assert "| com | inside |" in targets and "| actuation | outside |" in targets
+    assert "`all` lies outside `robust`'s prior (push_angle_noise" in report.tasks_section(r)
+    prior = report.prior_section(r)
+    outside = [line.split(" | ")[0].strip("| ") for line in prior.splitlines()[4:]]
+    assert outside == ["actuation", "patches", "all"]  # of the committed worlds
+    assert "inside prior" in report.summary_section(r)

@@ -386,11 +386,19 @@ def tasks_section(r: Results) -> str:
         "met",
     ]
     lo, hi = seeds if seeds else (HELD_OUT_SEED, HELD_OUT_SEED + EPISODES - 1)
+    mark = prior_mark(_doc(r), PRIOR_PRESET)  # as the robustness record has it
+    where = ""
+    if mark is not None:
+        why = _doc(r)["inside_prior"][PRIOR_PRESET]["outside"]
+        where = f" `{PRIOR_PRESET}` lies {mark} `{PLANNER}`'s prior" + (
+            f" ({'; '.join(why)})." if why else "."
+        )
     return (
         f"`sensorless-push evaluate --policy POLICY --randomize {PRIOR_PRESET} --seed {lo} "
         f"--episodes 20 ...` on {seeds_text(lo, hi)} (reporting seeds); every task but the "
         "shape or path named is the default one. robust's tuning (below) ran the box and the "
-        "tasks marked, on tuning seeds only; the others it never saw.\n\n" + table(head, rows)
+        f"tasks marked, on tuning seeds only; the others it never saw.{where}\n\n"
+        + table(head, rows)
     )
 
 
