@@ -118,7 +118,7 @@ def test_the_suite_records_the_marker_and_every_table_shows_it(capsys):
     cells = report.full_table(doc)
     assert "| `analytic` | contact_0.7 | outside |" in cells
     assert "| `analytic` | nominal | inside |" in cells
-    outside = report.prior_table(doc)
+    outside = report.prior_table(doc, ("analytic",))
     assert "contact_0.7" in outside and "| nominal |" not in outside
     assert "physics prior" in report.provenance(doc)
 

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from experiments.report.manifest import EPISODES, HELD_OUT_SEED, get
+from experiments.report.prior import prior_mark, prior_table, prior_text
 from experiments.report.tables import Results, bold, m, ms, seeds_phrase, seeds_text, table
 from experiments.targets import TARGETS, TASK_TARGETS
 from push_env.config import RANDOMIZE_KEYS
@@ -24,29 +25,6 @@ FLOOR_M = 1e-4  # [m] final errors below this are drawn at it (log axis)
 def _cell(doc: dict[str, Any], policy: str, preset: str) -> dict[str, Any] | None:
     hits = [r for r in doc["rows"] if (r["policy"], r["preset"]) == (policy, preset)]
     return hits[0] if hits else None
-
-
-def prior_mark(doc: dict[str, Any], preset: str) -> str | None:
-    """``inside`` or ``outside``: whether world ``preset`` lies inside ``robust``'s prior, as
-    the document records it (None: a document from before it recorded that)."""
-    verdict = doc.get("inside_prior", {}).get(preset)
-    if verdict is None:
-        return None
-    return "inside" if verdict["inside"] else "outside"
-
-
-def prior_text(doc: dict[str, Any]) -> str | None:
-    """The prior the worlds are checked against, as the document records it."""
-    prior = doc.get("prior")
-    if prior is None:
-        return None
-    (c0, c1), (f0, f1) = prior["contact_friction"], prior["floor_friction"]
-    return (
-        f"`{prior['policy']}`'s physics prior (an input it is told, `baselines.registry.PRIOR`): "
-        f"the CoM within {prior['com_offset_m']:g} m of the centroid, the contact coefficient in "
-        f"{c0:g}-{c1:g}, the floor coefficient in {f0:g}-{f1:g}; no actuation error, one uniform "
-        "floor. A world lies inside it when every value it can draw does"
-    )
 
 
 def preset_list(doc: dict[str, Any]) -> str:
@@ -189,28 +167,6 @@ def cells_section(r: Results) -> str:
     return full_table(_doc(r))
 
 
-def prior_table(doc: dict[str, Any]) -> str:
-    """Each world outside ``robust``'s prior: why, and ``robust`` with and without its prior
-    (median / p90 [m])."""
-    rows = []
-    for q in doc["presets"]:
-        if prior_mark(doc, q) != "outside":
-            continue
-        cells = []
-        for p in (PLANNER, ABLATION):
-            c = _cell(doc, p, q)
-            s = None if c is None else c["summary"]
-            cells.append("–" if s is None else f"{m(s['final_error_median_m'])} / "
-                         f"{m(s['final_error_p90_m'])}")  # fmt: skip
-        rows.append([q, "; ".join(doc["inside_prior"][q]["outside"]), *cells])
-    head = [
-        "world",
-        "outside the prior by",
-        *(f"`{p}` median / p90 [m]" for p in (PLANNER, ABLATION)),
-    ]
-    return table(head, rows)
-
-
 def prior_section(r: Results) -> str:
     """:func:`prior_table` of the committed robustness run (a record from before the suite
     recorded the prior: says so)."""
@@ -220,7 +176,7 @@ def prior_section(r: Results) -> str:
             f"`docs/results/{RESULT}.json` does not record which worlds lie inside the prior "
             f"yet: `sensorless-push report --run {RESULT}` writes one that does."
         )
-    return prior_text(doc) + ".\n\n" + prior_table(doc)
+    return prior_text(doc) + ".\n\n" + prior_table(doc, (PLANNER, ABLATION))
 
 
 # ------------------------------------------------------------------------------ the figure
