@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from experiments.report.manifest import EPISODES, HELD_OUT_SEED, get
+from experiments.report.prior import prior_mark, prior_table, prior_text
 from experiments.report.tables import Results, bold, m, ms, seeds_phrase, seeds_text, table
 from experiments.targets import TARGETS, TASK_TARGETS
 from push_env.config import RANDOMIZE_KEYS
@@ -28,15 +29,20 @@ def _cell(doc: dict[str, Any], policy: str, preset: str) -> dict[str, Any] | Non
 
 def preset_list(doc: dict[str, Any]) -> str:
     """Each preset: the ``randomize`` it means, each key with what it draws
-    (:data:`push_env.config.RANDOMIZE_KEYS`)."""
+    (:data:`push_env.config.RANDOMIZE_KEYS`), and whether it lies inside ``robust``'s prior."""
     lines = []
     for name in doc["presets"]:
         value = doc["randomize"][name]
+        mark = prior_mark(doc, name)
+        where = ""
+        if mark is not None:
+            why = doc["inside_prior"][name]["outside"]
+            where = f" — **{mark} prior**" + (f" ({'; '.join(why)})" if why else "")
         if not value:
-            lines.append(f"- `{name}`: nothing drawn, the planners' own world")
+            lines.append(f"- `{name}`: nothing drawn, the planners' own world{where}")
             continue
         parts = [f"`{k}` = {_value(v)} ({RANDOMIZE_KEYS[k]})" for k, v in value.items()]
-        lines.append(f"- `{name}`: " + "; ".join(parts))
+        lines.append(f"- `{name}`: " + "; ".join(parts) + where)
     return "\n".join(lines)
 
 
@@ -48,13 +54,16 @@ def _value(v: Any) -> str:
 
 def median_table(doc: dict[str, Any]) -> str:
     """Median final error [m] per policy (rows) and preset (columns); the best of each
-    preset in bold."""
+    preset in bold; a first row marks each world inside or outside ``robust``'s prior."""
     presets = doc["presets"]
     best = {}
     for q in presets:
         values = [c["summary"]["final_error_median_m"] for c in doc["rows"] if c["preset"] == q]
         best[q] = min(values) if values else None
     rows = []
+    marks = [prior_mark(doc, q) for q in presets]
+    if any(mk is not None for mk in marks):
+        rows.append(["*robust's prior*", *(f"*{mk or '–'}*" for mk in marks)])
     for p in doc["policies"]:
         line = [f"`{p}`"]
         for q in presets:
@@ -69,7 +78,9 @@ def median_table(doc: dict[str, Any]) -> str:
 
 
 def full_table(doc: dict[str, Any]) -> str:
-    """Every (policy, preset): median, p90, mean [95 % interval], success [95 % interval]."""
+    """Every (policy, preset): median, p90, mean [95 % interval], success [95 % interval]
+    (and, when the document records it, whether the world lies inside ``robust``'s prior)."""
+    marked = "inside_prior" in doc
     rows = []
     for c in doc["rows"]:
         s = c["summary"]
@@ -79,6 +90,7 @@ def full_table(doc: dict[str, Any]) -> str:
             [
                 f"`{c['policy']}`",
                 c["preset"],
+                *([prior_mark(doc, c["preset"]) or "–"] if marked else []),
                 m(s["final_error_median_m"]),
                 m(s["final_error_p90_m"]),
                 f"{m(s['final_error_mean_m'])} [{m(lo)}, {m(hi)}]",
@@ -86,7 +98,8 @@ def full_table(doc: dict[str, Any]) -> str:
                 f"{c['pushes_mean']:.1f}",
             ]
         )
-    head = ["policy", "preset", "median [m]", "p90 [m]", "mean [95 % CI] [m]"]
+    head = ["policy", "preset", *(["robust's prior"] if marked else [])]
+    head += ["median [m]", "p90 [m]", "mean [95 % CI] [m]"]
     return table([*head, f"success ≤ {doc['success_m']:g} m [%]", "pushes"], rows)
 
 
@@ -100,6 +113,9 @@ def provenance(doc: dict[str, Any], full_command: str | None = None) -> str:
         f"when the episode ends; success: within {doc['success_m']:g} m. Intervals: "
         f"{doc['interval']}."
     )
+    prior = prior_text(doc)
+    if prior is not None:
+        text += f" {prior}: every table marks each world inside or outside it."
     if doc["quick"]:
         text += (
             "\n\n**This is a `--quick` run** (a placeholder: few policies and seeds), not the "
@@ -151,6 +167,18 @@ def cells_section(r: Results) -> str:
     return full_table(_doc(r))
 
 
+def prior_section(r: Results) -> str:
+    """:func:`prior_table` of the committed robustness run (a record from before the suite
+    recorded the prior: says so)."""
+    doc = _doc(r)
+    if "inside_prior" not in doc:
+        return (
+            f"`docs/results/{RESULT}.json` does not record which worlds lie inside the prior "
+            f"yet: `sensorless-push report --run {RESULT}` writes one that does."
+        )
+    return prior_text(doc) + ".\n\n" + prior_table(doc, (PLANNER, ABLATION))
+
+
 # ------------------------------------------------------------------------------ the figure
 def _boxes(ax: Any, data: list[np.ndarray], ys: list[int]) -> None:
     """Horizontal box plots (matplotlib 3.10 names it ``orientation``; before, ``vert``)."""
@@ -198,7 +226,8 @@ def figure(doc: dict[str, Any], path: str | Path) -> Path:
         ax.axvline(doc["success_m"], color="C3", ls="--", lw=1)
         ax.set_xscale("log")
         ax.set_xlim(lo * 0.5, hi * 2)
-        ax.set_title(preset)
+        mark = prior_mark(doc, preset)
+        ax.set_title(preset + ("" if mark is None else f" ({mark} prior)"))
         ax.grid(axis="x", alpha=0.3)
     for ax in axes[len(presets) :]:
         ax.axis("off")
@@ -236,7 +265,8 @@ def _bound(bound: float | None) -> str:
 
 def targets_table(doc: dict[str, Any]) -> str:
     """The accuracy targets on the default task: robust (with the prior) against them, and the
-    same planner without the prior."""
+    same planner without the prior (and whether each world lies inside that prior)."""
+    marked = "inside_prior" in doc
     rows = []
     for preset, (med_bound, p90_bound) in TARGETS.items():
         c = _cell(doc, PLANNER, preset)
@@ -250,9 +280,11 @@ def targets_table(doc: dict[str, Any]) -> str:
         if a is not None:
             sa = a["summary"]
             without = f"{m(sa['final_error_median_m'])} / {m(sa['final_error_p90_m'])}"
+        mark = prior_mark(doc, preset)
         rows.append(
             [
                 preset,
+                *([mark] if marked else []),
                 f"{_bound(med_bound)} / {_bound(p90_bound)}",
                 f"{m(med)} / {m(p90)}",
                 "yes" if ok else "**no**",
@@ -261,6 +293,7 @@ def targets_table(doc: dict[str, Any]) -> str:
         )
     head = [
         "world",
+        *([f"`{PLANNER}`'s prior"] if marked else []),
         "target median / p90 [m]",
         f"`{PLANNER}` median / p90 [m]",
         "met",
@@ -309,11 +342,19 @@ def tasks_section(r: Results) -> str:
         "met",
     ]
     lo, hi = seeds if seeds else (HELD_OUT_SEED, HELD_OUT_SEED + EPISODES - 1)
+    mark = prior_mark(_doc(r), PRIOR_PRESET)  # as the robustness record has it
+    where = ""
+    if mark is not None:
+        why = _doc(r)["inside_prior"][PRIOR_PRESET]["outside"]
+        where = f" `{PRIOR_PRESET}` lies {mark} `{PLANNER}`'s prior" + (
+            f" ({'; '.join(why)})." if why else "."
+        )
     return (
         f"`sensorless-push evaluate --policy POLICY --randomize {PRIOR_PRESET} --seed {lo} "
         f"--episodes 20 ...` on {seeds_text(lo, hi)} (reporting seeds); every task but the "
         "shape or path named is the default one. robust's tuning (below) ran the box and the "
-        "tasks marked, on tuning seeds only; the others it never saw.\n\n" + table(head, rows)
+        f"tasks marked, on tuning seeds only; the others it never saw.{where}\n\n"
+        + table(head, rows)
     )
 
 
