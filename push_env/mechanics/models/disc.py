@@ -50,6 +50,8 @@ __all__ = [
 ]
 
 _EPS = 1e-12  # [-] a normal contact velocity below this cannot carry the push
+# np.clip's ufunc, without the wrapper's per-call checks (the same elementwise result)
+_clip = np._core.umath.clip
 
 
 @dataclass(frozen=True)
@@ -94,29 +96,59 @@ class _Outline:
         self.a, self.u, self.ln = a, u, ln
         self.out = np.stack([u[:, 1], -u[:, 0]], axis=1)  # outward normal of a CCW edge
         self.radius = float(pusher_radius)
+        # contiguous per-edge columns: the queries broadcast them against N lines each call
+        self._a0, self._a1 = a[:, 0].copy(), a[:, 1].copy()
+        self._u0, self._u1 = u[:, 0].copy(), u[:, 1].copy()
+        self._o0, self._o1 = self.out[:, 0].copy(), self.out[:, 1].copy()
+        b = a + u * ln[:, None]  # the edges' ends, for the crossing number of overlaps
+        self._y1 = b[:, 1].copy()
+        self._bx = b[:, 0] - a[:, 0]
+        self._by = b[:, 1] - a[:, 1]
+        self._rad2 = self.radius * self.radius
 
     def closest(
         self, cx: np.ndarray, cy: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Nearest outline point (qx, qy), unit normal (mx, my) from it to c, distance."""
-        a, u, ln, out = self.a, self.u, self.ln, self.out
-        rx = cx[:, None] - a[:, 0]
-        ry = cy[:, None] - a[:, 1]
-        t = np.clip(rx * u[:, 0] + ry * u[:, 1], 0.0, ln)
-        gx = rx - t * u[:, 0]
-        gy = ry - t * u[:, 1]
-        d2 = gx * gx + gy * gy
-        k = np.argmin(d2, axis=1)
-        rows = np.arange(len(cx))
-        gx, gy, tk = gx[rows, k], gy[rows, k], t[rows, k]
-        dist = np.sqrt(d2[rows, k])
-        qx = a[k, 0] + tk * u[k, 0]
-        qy = a[k, 1] + tk * u[k, 1]
-        safe = dist > 1e-9
-        inv = np.where(safe, 1.0 / np.where(safe, dist, 1.0), 0.0)
-        mx = np.where(safe, gx * inv, out[k, 0])
-        my = np.where(safe, gy * inv, out[k, 1])
+        gx, gy, tk, k, dist = self._nearest(cx, cy)
+        qx = self._a0[k] + tk * self._u0[k]
+        qy = self._a1[k] + tk * self._u1[k]
+        mx, my = self._normal(gx, gy, k, dist)
         return qx, qy, mx, my, dist
+
+    def _nearest(
+        self, cx: np.ndarray, cy: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The nearest edge's offset (gx, gy) from its nearest point to c, that point's
+        parameter along the edge, the edge and the distance (what :meth:`closest` builds on)."""
+        u0, u1 = self._u0, self._u1
+        rx = cx[:, None] - self._a0
+        ry = cy[:, None] - self._a1
+        t = rx * u0
+        t += ry * u1
+        _clip(t, 0.0, self.ln, out=t)
+        rx -= t * u0  # rx, ry become gx, gy: the offset from the edge's nearest point
+        ry -= t * u1
+        d2 = rx * rx
+        d2 += ry * ry
+        k = d2.argmin(axis=1)
+        flat = k + np.arange(0, d2.size, d2.shape[1])
+        gx, gy, tk = rx.ravel()[flat], ry.ravel()[flat], t.ravel()[flat]
+        dist = np.sqrt(d2.ravel()[flat])
+        return gx, gy, tk, k, dist
+
+    def _normal(
+        self, gx: np.ndarray, gy: np.ndarray, k: np.ndarray, dist: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Unit normal from the nearest point to c (the edge's outward normal at distance 0)."""
+        safe = dist > 1e-9
+        if safe.all():
+            inv = 1.0 / dist
+            return gx * inv, gy * inv
+        inv = np.where(safe, 1.0 / np.where(safe, dist, 1.0), 0.0)
+        mx = np.where(safe, gx * inv, self._o0[k])
+        my = np.where(safe, gy * inv, self._o1[k])
+        return mx, my
 
     def first_touch(
         self,
@@ -151,15 +183,15 @@ class _Outline:
 
     def overlaps(self, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
         """Whether a disc centred at c overlaps the object (closer than R, or inside)."""
-        dist = self.closest(cx, cy)[4]
-        a, b = self.a, self.a + self.u * self.ln[:, None]
+        dist = self._nearest(cx, cy)[4]
         # crossing number of a ray towards +x
-        y0, y1 = a[:, 1], b[:, 1]
+        y0, y1 = self._a1, self._y1
         py = cy[:, None]
         straddle = (y0 <= py) != (y1 <= py)
         with np.errstate(divide="ignore", invalid="ignore"):
-            xc = a[:, 0] + (py - y0) * (b[:, 0] - a[:, 0]) / (y1 - y0)
-        inside = (straddle & (xc > cx[:, None])).sum(axis=1) % 2 == 1
+            xc = self._a0 + (py - y0) * self._bx / self._by
+        straddle &= xc > cx[:, None]
+        inside = np.bitwise_xor.reduce(straddle, axis=1)  # an odd number of crossings
         return inside | (dist < self.radius - 1e-9)
 
 
