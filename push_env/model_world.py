@@ -32,6 +32,7 @@ import numpy as np
 from push_env.config import PushTaskConfig
 from push_env.constants import MIN_PUSH_LENGTH
 from push_env.mechanics.frames import compose, wrap_angle_atan2
+from push_env.mechanics.models._inputs import clip
 from push_env.mechanics.models.table import TabulatedModel
 from push_env.path_index import PathIndex
 from push_env.randomize import draw_world
@@ -229,7 +230,7 @@ class ModelBatch:
         bad = ~np.isfinite(a)
         if bad.any():
             raise ValueError(f"actions must be finite, got {a[bad][:5].tolist()}")
-        a = np.clip(a, -1.0, 1.0)
+        a = clip(a, -1.0, 1.0)
         s = ((a[:, 0] + 1.0) / 2.0) % 1.0
         length = np.full(n, codec.step_size)
         if codec.push_length_action:
@@ -288,8 +289,10 @@ class ModelBatch:
         cx, cy = ct * rx + st * ry, -st * rx + ct * ry
         dx, dy = ct * ne[:, 0] + st * ne[:, 1], -st * ne[:, 0] + ct * ne[:, 1]
         t_start = -(p.pusher_radius + p.approach_gap)
-        t0, stroke = self.model._stroke(cx, cy, dx, dy, length)
-        overlap = self.model._outline.overlaps(cx + t_start * dx, cy + t_start * dy) & reachable
+        t0, stroke, overlap = self.model._stroke_overlap(cx, cy, dx, dy, length)
+        if t_start != -(self.model.pusher_radius + self.model.approach_gap):
+            overlap = self.model._outline.overlaps(cx + t_start * dx, cy + t_start * dy)
+        overlap &= reachable
         touched = (stroke > 0) & reachable
         moved = np.flatnonzero(touched)
         rel = np.zeros((self.n, 3))
@@ -301,9 +304,13 @@ class ModelBatch:
             self.true[m] = compose(t[m], rel[m], wrap=wrap_angle_atan2)
         self.belief = np.where(reachable[:, None], predicted, b)
         self.pushes += 1
-        progress, lateral = self.index.project(self.true[:, :2])
         observed = self._observed()
-        obs_progress = progress if self.task.closed_loop else self.index.project(observed[:, :2])[0]
+        if self.task.closed_loop:
+            progress, lateral = self.index.project(self.true[:, :2])
+            obs_progress = progress
+        else:  # one projection of the true and the believed poses
+            both, side = self.index.project(np.concatenate([self.true[:, :2], observed[:, :2]]))
+            progress, lateral, obs_progress = both[: self.n], side[: self.n], both[self.n :]
         term = terminated(self.path, cfg.tolerance, observed[:, :2], obs_progress)
         trunc = ~term & (self.pushes >= cfg.max_pushes)
         done = term | trunc

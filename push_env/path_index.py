@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from push_env.mechanics.models._inputs import clip
 from push_env.mechanics.paths import Path
 
 __all__ = ["PathIndex"]
@@ -41,12 +42,12 @@ class PathIndex:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         dist, near = self._tree.query(p, k=self._k)
         dist, near = dist.reshape(len(p), -1), near.reshape(len(p), -1)
-        cand = np.sort(np.clip(np.concatenate([near - 1, near], axis=1), 0, self._last), axis=1)
+        cand = np.sort(clip(np.concatenate([near - 1, near], axis=1), 0, self._last), axis=1)
         w, s, inv = path.waypoints[cand], path._seg[cand], path._inv_len2[cand]
         sx, sy = s[..., 0], s[..., 1]
         rx = p[:, :1] - w[..., 0]
         ry = p[:, 1:] - w[..., 1]
-        t = np.clip((rx * sx + ry * sy) * inv, 0.0, 1.0)
+        t = clip((rx * sx + ry * sy) * inv, 0.0, 1.0)
         gx = rx - t * sx
         gy = ry - t * sy
         d2 = gx * gx + gy * gy

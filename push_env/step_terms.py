@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from push_env.mechanics.models._inputs import clip
 from push_env.mechanics.paths import Path
 
 __all__ = ["info_row", "observe", "reward_terms", "terminated"]
@@ -51,7 +52,7 @@ def observe(
         ],
         axis=1,
     )
-    return np.clip(obs, low, high).astype(np.float32)
+    return clip(obs, low, high).astype(np.float32)
 
 
 def reward_terms(

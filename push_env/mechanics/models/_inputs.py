@@ -17,6 +17,11 @@ from numpy.typing import ArrayLike
 from push_env.mechanics.frames import wrap_angle
 
 _PI = math.pi
+
+try:  # np.clip's ufunc, called without np.clip's per-call Python checks (the same results)
+    clip = np._core.umath.clip  # numpy >= 2
+except AttributeError:  # pragma: no cover - numpy 1.x
+    clip = np.core.umath.clip
 _MIN_NORM = 1e-12  # [-] direction / normal vectors shorter than this are rejected as zero
 
 

@@ -40,7 +40,13 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, CONTACT_FRICTION, PUSHER_RADIUS
 from push_env.mechanics.frames import compose, wrap_angle_atan2
 from push_env.mechanics.geometry import Polygon
-from push_env.mechanics.models._inputs import _prepare, check_substeps, line_inputs, pose_rows
+from push_env.mechanics.models._inputs import (
+    _prepare,
+    check_substeps,
+    line_inputs,
+    pose_rows,
+)
+from push_env.mechanics.models._inputs import clip as _clip
 
 __all__ = [
     "APPROACH_GAP",
@@ -50,8 +56,6 @@ __all__ = [
 ]
 
 _EPS = 1e-12  # [-] a normal contact velocity below this cannot carry the push
-# np.clip's ufunc, without the wrapper's per-call checks (the same elementwise result)
-_clip = np._core.umath.clip
 
 
 @dataclass(frozen=True)
@@ -104,7 +108,7 @@ class _Outline:
         self._y1 = b[:, 1].copy()
         self._bx = b[:, 0] - a[:, 0]
         self._by = b[:, 1] - a[:, 1]
-        self._rad2 = self.radius * self.radius
+        self.bound_radius = float(np.max(np.hypot(*np.asarray(polygon.vertices).T)))
 
     def closest(
         self, cx: np.ndarray, cy: np.ndarray
@@ -247,6 +251,13 @@ class _LineModel:
         """First touch t0 along each line and the stroke past it (0: no push), as the world
         does it: the disc sweeps from its start; if the start overlaps the object it backs
         off along the line until clear and strokes to the planned end."""
+        t0, stroke, _ = self._stroke_overlap(cx, cy, dx, dy, length)
+        return t0, stroke
+
+    def _stroke_overlap(
+        self, cx: np.ndarray, cy: np.ndarray, dx: np.ndarray, dy: np.ndarray, length: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`_stroke`, and whether each line's start overlaps the object."""
         o = self._outline
         t_start = -(self.pusher_radius + self.approach_gap)
         t0 = o.first_touch(cx, cy, dx, dy, t_start)
@@ -258,11 +269,11 @@ class _LineModel:
         reach = self.approach_gap + 2.0 * length
         touched = np.isfinite(t0) & (overlap | (t0 <= t_start + reach)) & (length > 0)
         stroke = np.where(overlap, t_start + self.approach_gap + length - t0, length)
-        return t0, np.where(touched, np.maximum(stroke, 0.0), 0.0)
+        return t0, np.where(touched, np.maximum(stroke, 0.0), 0.0), overlap
 
     @property
     def _bound_radius(self) -> float:
-        return float(np.max(np.hypot(*np.asarray(self.polygon.vertices).T)))
+        return self._outline.bound_radius
 
     def _after_touch(
         self, ux: np.ndarray, uy: np.ndarray, dx: np.ndarray, dy: np.ndarray, stroke: np.ndarray

@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike
 
 from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
-from push_env.mechanics.models._inputs import line_inputs
+from push_env.mechanics.models._inputs import clip, line_inputs
 from push_env.mechanics.models.disc import _LineModel, _Outline
 
 __all__ = ["TabulatedModel"]
@@ -256,7 +256,7 @@ class TabulatedModel(_LineModel):
         wf = f - i0
         i0 += first[e]
         na = self.touch.shape[1]
-        pa = np.clip(
+        pa = clip(
             (psi[rows] + self.max_angle) / (2 * self.max_angle) * (na - 1), 0.0, na - 1 - 1e-9
         )
         j0 = np.floor(pa).astype(int)
@@ -280,7 +280,7 @@ class TabulatedModel(_LineModel):
             t_start = -(self.pusher_radius + self.approach_gap)
             overlap = t0 < t_start
             stroke = np.where(overlap, t_start + self.approach_gap + length - t0, length)
-            stroke = np.clip(stroke, 0.0, None)
+            stroke = np.maximum(stroke, 0.0)  # np.clip(stroke, 0.0, None)
         else:  # a line may touch a concave outline in several places: check the touch
             exact, stroke = self._stroke(cx, cy, dx, dy, length)
             with np.errstate(invalid="ignore"):
