@@ -56,6 +56,7 @@ __all__ = [
 ]
 
 _EPS = 1e-12  # [-] a normal contact velocity below this cannot carry the push
+_MAX_CACHED_SIZES = 64  # [-] batch sizes whose (N, E) edge constants an outline keeps
 
 
 @dataclass(frozen=True)
@@ -100,59 +101,80 @@ class _Outline:
         self.a, self.u, self.ln = a, u, ln
         self.out = np.stack([u[:, 1], -u[:, 0]], axis=1)  # outward normal of a CCW edge
         self.radius = float(pusher_radius)
-        # contiguous per-edge columns: the queries broadcast them against N lines each call
+        # per-edge constants, contiguous, and as (n, E) arrays by batch size n (see _full)
         self._a0, self._a1 = a[:, 0].copy(), a[:, 1].copy()
         self._u0, self._u1 = u[:, 0].copy(), u[:, 1].copy()
-        self._o0, self._o1 = self.out[:, 0].copy(), self.out[:, 1].copy()
+        self._by_n: dict[int, tuple[np.ndarray, ...]] = {}
         b = a + u * ln[:, None]  # the edges' ends, for the crossing number of overlaps
         self._y1 = b[:, 1].copy()
         self._bx = b[:, 0] - a[:, 0]
         self._by = b[:, 1] - a[:, 1]
         self.bound_radius = float(np.max(np.hypot(*np.asarray(polygon.vertices).T)))
 
+    def _full(self, n: int) -> tuple[np.ndarray, ...]:
+        """The per-edge constants a_x, a_y, u_x, u_y, length as (n, E) arrays, and the flat
+        index of each row's first edge: same-shape operands take numpy's fastest loops."""
+        full = self._by_n.get(n)
+        if full is None:
+            if len(self._by_n) >= _MAX_CACHED_SIZES:
+                self._by_n.clear()
+            e = len(self.ln)
+            cols = (self._a0, self._a1, self._u0, self._u1, self.ln)
+            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
+            full += (np.arange(0, n * e, e),)
+            self._by_n[n] = full
+        return full
+
     def closest(
         self, cx: np.ndarray, cy: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Nearest outline point (qx, qy), unit normal (mx, my) from it to c, distance."""
-        gx, gy, tk, k, dist = self._nearest(cx, cy)
-        qx = self._a0[k] + tk * self._u0[k]
-        qy = self._a1[k] + tk * self._u1[k]
-        mx, my = self._normal(gx, gy, k, dist)
-        return qx, qy, mx, my, dist
+        q, m, dist = self.closest_rows(cx, cy)
+        return q[0], q[1], m[0], m[1], dist
+
+    def closest_rows(
+        self, cx: np.ndarray, cy: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`closest` as rows: point (2, N), unit normal (2, N), distance (N,)."""
+        a0, a1, u0, u1, _, _ = self._full(len(cx))
+        gx, gy, tk, flat, dist = self._nearest(cx, cy)
+        q = np.empty((2, len(cx)))
+        np.multiply(tk, u0.ravel()[flat], out=q[0])
+        q[0] += a0.ravel()[flat]
+        np.multiply(tk, u1.ravel()[flat], out=q[1])
+        q[1] += a1.ravel()[flat]
+        m = np.empty((2, len(cx)))
+        safe = dist > 1e-9
+        if safe.all():
+            inv = 1.0 / dist
+            np.multiply(gx, inv, out=m[0])
+            np.multiply(gy, inv, out=m[1])
+        else:
+            k = flat - self._full(len(cx))[5]
+            inv = np.where(safe, 1.0 / np.where(safe, dist, 1.0), 0.0)
+            m[0] = np.where(safe, gx * inv, self.out[k, 0])
+            m[1] = np.where(safe, gy * inv, self.out[k, 1])
+        return q, m, dist
 
     def _nearest(
         self, cx: np.ndarray, cy: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The nearest edge's offset (gx, gy) from its nearest point to c, that point's
-        parameter along the edge, the edge and the distance (what :meth:`closest` builds on)."""
-        u0, u1 = self._u0, self._u1
-        rx = cx[:, None] - self._a0
-        ry = cy[:, None] - self._a1
+        """The offsets (gx, gy) of centres c from their nearest outline points, those points'
+        parameters along their edges, their flat indices in (N, E) and the distances."""
+        a0, a1, u0, u1, ln, first = self._full(len(cx))
+        rx = cx[:, None] - a0
+        ry = cy[:, None] - a1
         t = rx * u0
         t += ry * u1
-        _clip(t, 0.0, self.ln, out=t)
-        rx -= t * u0  # rx, ry become gx, gy: the offset from the edge's nearest point
+        _clip(t, 0.0, ln, out=t)
+        rx -= t * u0  # now the offsets from each edge's nearest point
         ry -= t * u1
         d2 = rx * rx
         d2 += ry * ry
-        k = d2.argmin(axis=1)
-        flat = k + np.arange(0, d2.size, d2.shape[1])
-        gx, gy, tk = rx.ravel()[flat], ry.ravel()[flat], t.ravel()[flat]
+        flat = d2.argmin(axis=1)
+        flat += first
         dist = np.sqrt(d2.ravel()[flat])
-        return gx, gy, tk, k, dist
-
-    def _normal(
-        self, gx: np.ndarray, gy: np.ndarray, k: np.ndarray, dist: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Unit normal from the nearest point to c (the edge's outward normal at distance 0)."""
-        safe = dist > 1e-9
-        if safe.all():
-            inv = 1.0 / dist
-            return gx * inv, gy * inv
-        inv = np.where(safe, 1.0 / np.where(safe, dist, 1.0), 0.0)
-        mx = np.where(safe, gx * inv, self._o0[k])
-        my = np.where(safe, gy * inv, self._o1[k])
-        return mx, my
+        return rx.ravel()[flat], ry.ravel()[flat], t.ravel()[flat], flat, dist
 
     def first_touch(
         self,
@@ -328,40 +350,53 @@ class DiscPushModel(_LineModel):
         p = self.params
         n = len(ux)
         rad = self.pusher_radius
-        closest = self._outline.closest
-        tx, ty, tth = np.zeros(n), np.zeros(n), np.zeros(n)
+        closest = self._outline.closest_rows
         k = int(self.substeps)
         h = stroke / k
         c2 = p.friction_radius**2
         mu = p.contact_friction
+        # as rows (x, y): the disc centre u and direction d, the body's displacement tr
+        ud = np.empty((2, 2, n))
+        ud[0, 0], ud[0, 1], ud[1, 0], ud[1, 1] = ux, uy, dx, dy
+        u, d = ud[0], ud[1]
+        tr, tth, b = np.zeros((2, n)), np.zeros(n), np.empty((2, n))
         vx = vy = w = np.zeros(n)
         for _ in range(k):
-            qx, qy, mx, my, dist = closest(ux, uy)
+            q, m, dist = closest(u[0], u[1])
             gap = dist - rad  # keep the disc on the outline: move the body along the normal
-            ux = ux - gap * mx
-            uy = uy - gap * my
+            u -= gap * m
             ct, st = np.cos(tth), np.sin(tth)
-            tx += gap * (ct * mx - st * my)
-            ty += gap * (st * mx + ct * my)
-            vx, vy, w = _twist(qx, qy, -mx, -my, dx, dy, c2, mu)
-            bx, by, dth = vx * h, vy * h, w * h  # the body's motion in its frame; the disc d h
-            tx += ct * bx - st * by
-            ty += st * bx + ct * by
+            tr += gap * _rotate(m, ct, st)
+            nm = -m
+            vx, vy, w = _twist(q[0], q[1], nm[0], nm[1], d[0], d[1], c2, mu)
+            np.multiply(vx, h, out=b[0])  # the body's motion in its frame; the disc d h
+            np.multiply(vy, h, out=b[1])
+            dth = w * h
+            tr += _rotate(b, ct, st)
             tth += dth
             cth, sth = np.cos(dth), np.sin(dth)
-            px, py = ux + dx * h - bx, uy + dy * h - by
-            ux, uy = cth * px + sth * py, -sth * px + cth * py
-            dx, dy = cth * dx + sth * dy, -sth * dx + cth * dy
-        _, _, mx, my, dist = closest(ux, uy)
+            u += d * h
+            u -= b
+            ud[:] = cth * ud + (sth * ud[:, ::-1]) * _BACK  # u and d turned by -dth
+        _, m, dist = closest(u[0], u[1])
         gap = dist - rad
         ct, st = np.cos(tth), np.sin(tth)
-        tx += gap * (ct * mx - st * my)
-        ty += gap * (st * mx + ct * my)
+        tr += gap * _rotate(m, ct, st)
         # the slide after the pusher stops: along the last twist (per metre of pusher travel)
-        tx += p.slide * (ct * vx - st * vy)
-        ty += p.slide * (st * vx + ct * vy)
+        tr += p.slide * _rotate(np.stack([vx, vy]), ct, st)
         tth = tth + p.slide_rotation * w
-        return np.stack([tx, ty, tth], axis=1)
+        return np.stack([tr[0], tr[1], tth], axis=1)
+
+
+# v (2, N) turned by +theta is c v + s (-vy, vx), by -theta c v + s (vy, -vx): the signs
+_FORTH = np.array([[-1.0], [1.0]])
+_BACK = -_FORTH
+
+
+def _rotate(v: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Rows v (2, N) turned by the angles of cosines c and sines s: (c vx - s vy, s vx + c vy),
+    each element's arithmetic as written there."""
+    return c * v + (s * v[::-1]) * _FORTH
 
 
 class NoMotion:
@@ -392,9 +427,11 @@ def _twist(
     when the pusher leaves the face (d . n <= 0).
     """
     xy = rx * ry
-    den = c2 + rx * rx + ry * ry
-    vx = ((c2 + rx * rx) * dx + xy * dy) / den
-    vy = (xy * dx + (c2 + ry * ry) * dy) / den
+    cx2 = c2 + rx * rx
+    ry2 = ry * ry
+    den = cx2 + ry2
+    vx = (cx2 * dx + xy * dy) / den
+    vy = (xy * dx + (c2 + ry2) * dy) / den
     # force direction of the ellipsoid = (vx, vy); cone test in the contact frame
     fn = vx * nx + vy * ny
     ft = vy * nx - vx * ny  # along t = n rotated +90 deg
