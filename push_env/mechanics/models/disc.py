@@ -112,8 +112,9 @@ class _Outline:
         self.bound_radius = float(np.max(np.hypot(*np.asarray(polygon.vertices).T)))
 
     def _full(self, n: int) -> tuple[np.ndarray, ...]:
-        """The per-edge constants a_x, a_y, u_x, u_y, length as (n, E) arrays, and the flat
-        index of each row's first edge: same-shape operands take numpy's fastest loops."""
+        """The per-edge constants as (n, E) arrays (same-shape operands take numpy's fastest
+        loops): a_x, a_y, u_x, u_y, length, the flat index of each row's first edge, outward
+        normal x, y, end y, end - start x, y."""
         full = self._by_n.get(n)
         if full is None:
             if len(self._by_n) >= _MAX_CACHED_SIZES:
@@ -122,6 +123,8 @@ class _Outline:
             cols = (self._a0, self._a1, self._u0, self._u1, self.ln)
             full = tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
             full += (np.arange(0, n * e, e),)
+            cols = (self.out[:, 0], self.out[:, 1], self._y1, self._bx, self._by)
+            full += tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
             self._by_n[n] = full
         return full
 
@@ -136,7 +139,7 @@ class _Outline:
         self, cx: np.ndarray, cy: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`closest` as rows: point (2, N), unit normal (2, N), distance (N,)."""
-        a0, a1, u0, u1, _, _ = self._full(len(cx))
+        a0, a1, u0, u1 = self._full(len(cx))[:4]
         gx, gy, tk, flat, dist = self._nearest(cx, cy)
         q = np.empty((2, len(cx)))
         np.multiply(tk, u0.ravel()[flat], out=q[0])
@@ -161,7 +164,7 @@ class _Outline:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The offsets (gx, gy) of centres c from their nearest outline points, those points'
         parameters along their edges, their flat indices in (N, E) and the distances."""
-        a0, a1, u0, u1, ln, first = self._full(len(cx))
+        a0, a1, u0, u1, ln, first = self._full(len(cx))[:6]
         rx = cx[:, None] - a0
         ry = cy[:, None] - a1
         t = rx * u0
@@ -188,21 +191,36 @@ class _Outline:
         (inf: never): a face (the centre at distance R from the edge's line, its foot inside
         the edge, approaching from outside) or a vertex. A disc already overlapping the
         object at t_min is not detected here (see :meth:`overlaps`)."""
-        a, u, ln, out = self.a, self.u, self.ln, self.out
+        a0, a1, u0, u1, ln, _, o0, o1, _, _, _ = self._full(len(cx))
         rad = self.radius
-        rx = cx[:, None] - a[:, 0]
-        ry = cy[:, None] - a[:, 1]
-        md = dx[:, None] * out[:, 0] + dy[:, None] * out[:, 1]
-        mr = rx * out[:, 0] + ry * out[:, 1]
+        e = len(self.ln)
+        rx, ry = _spread(cx, e), _spread(cy, e)
+        rx -= a0
+        ry -= a1
+        ddx, ddy = _spread(dx, e), _spread(dy, e)
+        md = ddx * o0
+        md += ddy * o1
+        mr = rx * o0
+        mr += ry * o1
         approaching = md < -1e-12
         tf = np.where(approaching, (rad - mr) / np.where(approaching, md, -1.0), np.inf)
         tfx = np.where(approaching, tf, 0.0)
-        foot = (rx + tfx * dx[:, None]) * u[:, 0] + (ry + tfx * dy[:, None]) * u[:, 1]
-        tf = np.where(approaching & (foot >= 0.0) & (foot <= ln), tf, np.inf)
-        b = rx * dx[:, None] + ry * dy[:, None]
-        disc = b * b - (rx * rx + ry * ry - rad * rad)
+        foot = (rx + tfx * ddx) * u0
+        foot += (ry + tfx * ddy) * u1
+        approaching &= foot >= 0.0
+        approaching &= foot <= ln
+        tf = np.where(approaching, tf, np.inf)
+        b = rx * ddx
+        b += ry * ddy
+        rr = rx * rx
+        rr += ry * ry
+        rr -= rad * rad
+        disc = b * b - rr
         tv = np.where(disc >= 0.0, -b - np.sqrt(np.maximum(disc, 0.0)), np.inf)
-        t_min = np.asarray(t_min, dtype=float).reshape(-1, 1)
+        if np.ndim(t_min) == 0:
+            t_min = float(t_min)
+        else:
+            t_min = np.asarray(t_min, dtype=float).reshape(-1, 1)
         tf = np.where(tf >= t_min, tf, np.inf)
         tv = np.where(tv >= t_min, tv, np.inf)
         return np.minimum(tf.min(axis=1), tv.min(axis=1))
@@ -210,15 +228,24 @@ class _Outline:
     def overlaps(self, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
         """Whether a disc centred at c overlaps the object (closer than R, or inside)."""
         dist = self._nearest(cx, cy)[4]
+        _, y0, _, _, _, _, _, _, y1, bx, by = self._full(len(cx))
         # crossing number of a ray towards +x
-        y0, y1 = self._a1, self._y1
-        py = cy[:, None]
+        e = len(self.ln)
+        py = _spread(cy, e)
         straddle = (y0 <= py) != (y1 <= py)
         with np.errstate(divide="ignore", invalid="ignore"):
-            xc = self._a0 + (py - y0) * self._bx / self._by
-        straddle &= xc > cx[:, None]
+            py -= y0
+            py *= bx
+            py /= by
+            py += self._a0  # the crossing's x
+        straddle &= py > _spread(cx, e)
         inside = np.bitwise_xor.reduce(straddle, axis=1)  # an odd number of crossings
         return inside | (dist < self.radius - 1e-9)
+
+
+def _spread(v: np.ndarray, e: int) -> np.ndarray:
+    """(N,) values as an (N, e) array, each row one value repeated (a fresh array)."""
+    return v.repeat(e).reshape(-1, e)
 
 
 class _LineModel:
