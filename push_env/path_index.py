@@ -35,6 +35,10 @@ class PathIndex:
         self._k = min(NEAREST_WAYPOINTS, len(path.waypoints))
         self._half2 = 0.25 * float(path._seg_len.max()) ** 2
         self._last = len(path.waypoints) - 2  # index of the last segment
+        # per segment, contiguous: start, direction (end - start), 1 / length^2
+        self._wx, self._wy = path.waypoints[:, 0].copy(), path.waypoints[:, 1].copy()
+        self._sx, self._sy = path._seg[:, 0].copy(), path._seg[:, 1].copy()
+        self._inv = np.asarray(path._inv_len2, dtype=float).copy()
 
     def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(progress [m], signed lateral distance [m]) of points (N, 2): ``Path.project``'s."""
@@ -43,24 +47,30 @@ class PathIndex:
         dist, near = self._tree.query(p, k=self._k)
         dist, near = dist.reshape(len(p), -1), near.reshape(len(p), -1)
         cand = np.sort(clip(np.concatenate([near - 1, near], axis=1), 0, self._last), axis=1)
-        w, s, inv = path.waypoints[cand], path._seg[cand], path._inv_len2[cand]
-        sx, sy = s[..., 0], s[..., 1]
-        rx = p[:, :1] - w[..., 0]
-        ry = p[:, 1:] - w[..., 1]
-        t = clip((rx * sx + ry * sy) * inv, 0.0, 1.0)
+        sx, sy, inv = self._sx[cand], self._sy[cand], self._inv[cand]  # (N, 2K), contiguous
+        width = cand.shape[1]
+        rx = p[:, 0].repeat(width).reshape(-1, width)
+        rx -= self._wx[cand]
+        ry = p[:, 1].repeat(width).reshape(-1, width)
+        ry -= self._wy[cand]
+        t = rx * sx
+        t += ry * sy
+        t *= inv
+        clip(t, 0.0, 1.0, out=t)
         gx = rx - t * sx
         gy = ry - t * sy
-        d2 = gx * gx + gy * gy
-        pick = np.argmin(d2, axis=1)  # first of the smallest, candidates in path order
-        rows = np.arange(len(p))
-        b = cand[rows, pick]
-        t_b, gxb, gyb = t[rows, pick], gx[rows, pick], gy[rows, pick]
-        side = np.sign(sx[rows, pick] * gyb - sy[rows, pick] * gxb)
+        d2 = gx * gx
+        d2 += gy * gy
+        pick = d2.argmin(axis=1)  # first of the smallest, candidates in path order
+        pick += np.arange(0, d2.size, width)
+        b = cand.ravel()[pick]
+        t_b, gxb, gyb = t.ravel()[pick], gx.ravel()[pick], gy.ravel()[pick]
+        side = np.sign(sx.ravel()[pick] * gyb - sy.ravel()[pick] * gxb)
         progress = path.cumulative[b] + t_b * path._seg_len[b]
         lateral = side * np.hypot(gxb, gyb)
         if self._k < len(path.waypoints):
             bound2 = dist[:, -1] ** 2 - self._half2  # no segment outside the candidates is nearer
-            unsure = np.flatnonzero(~(d2[rows, pick] < bound2))
+            unsure = np.flatnonzero(~(d2.ravel()[pick] < bound2))
             if unsure.size:
                 progress[unsure], lateral[unsure], _ = path.project(p[unsure])
         return progress, lateral

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models._inputs import clip, line_inputs
-from push_env.mechanics.models.disc import _LineModel, _Outline
+from push_env.mechanics.models.disc import _MAX_CACHED_SIZES, _LineModel, _Outline, _spread
 
 __all__ = ["TabulatedModel"]
 
@@ -59,6 +59,7 @@ class TabulatedModel(_LineModel):
     name: ClassVar[str] = "tabulated"
     _outline: _Outline = field(init=False, repr=False)
     _flat: np.ndarray = field(init=False, repr=False)
+    _by_n: dict[int, tuple[np.ndarray, ...]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         nodes = int(sum(self.edge_nodes))
@@ -76,6 +77,7 @@ class TabulatedModel(_LineModel):
         object.__setattr__(self, "table", table)
         object.__setattr__(self, "touch", touch)
         object.__setattr__(self, "_outline", _Outline(self.polygon, self.pusher_radius))
+        object.__setattr__(self, "_by_n", {})
         flat = table.reshape(-1, 3)
         if self.layers is not None:
             layers = np.asarray(self.layers, dtype=float)
@@ -204,29 +206,57 @@ class TabulatedModel(_LineModel):
         """First extended edge each line enters within the table's angles: edge (-1: none),
         line parameter of the crossing, fractional node index along the edge, angle [rad]."""
         o = self._outline
-        counts = np.asarray(self.edge_nodes)
-        offs = np.asarray(self.edge_offset)
-        seg = (counts - 1 - 2 * offs).astype(float)  # intervals between the two vertices
-        rx = cx[:, None] - o.a[:, 0]
-        ry = cy[:, None] - o.a[:, 1]
-        md = dx[:, None] * o.out[:, 0] + dy[:, None] * o.out[:, 1]
+        n, e = len(cx), len(o.ln)
+        a0, a1, u0, u1, ln, first, o0, o1 = o._full(n)[:8]
+        seg, offs, last = self._grid_full(n)
+        rx, ry = _spread(cx, e), _spread(cy, e)
+        rx -= a0
+        ry -= a1
+        ddx, ddy = _spread(dx, e), _spread(dy, e)
+        md = ddx * o0
+        md += ddy * o1
         cos_psi = -md  # d . inward normal
-        sin_psi = -(dy[:, None] * o.out[:, 0] - dx[:, None] * o.out[:, 1])
+        sin_psi = ddy * o0
+        sin_psi -= ddx * o1
+        np.negative(sin_psi, out=sin_psi)
         ok = cos_psi > math.cos(self.max_angle) - 1e-12
-        t = -(rx * o.out[:, 0] + ry * o.out[:, 1]) / np.where(ok, md, -1.0)
-        f = (rx + t * dx[:, None]) * o.u[:, 0] + (ry + t * dy[:, None]) * o.u[:, 1]
-        fi = f / o.ln * seg + offs  # fractional node index on the edge
-        ok &= (fi >= 0.0) & (fi <= counts - 1)
+        t = rx * o0
+        t += ry * o1
+        np.negative(t, out=t)
+        t /= np.where(ok, md, -1.0)
+        f = (rx + t * ddx) * u0
+        f += (ry + t * ddy) * u1
+        f /= ln
+        f *= seg
+        f += offs  # fractional node index on the edge
+        ok &= f >= 0.0
+        ok &= f <= last
         if not self.polygon.is_convex:  # the first crossing ahead of the disc's start
             lead = self.pusher_radius / np.maximum(cos_psi, 1e-3) + NODE_LEAD
             ok &= t - lead >= -(self.pusher_radius + self.approach_gap) - NODE_LEAD
         t = np.where(ok, t, np.inf)
-        k = np.argmin(t, axis=1)
-        rows = np.arange(len(cx))
-        tk = t[rows, k]
+        flat = t.argmin(axis=1)
+        k = flat.copy()
+        flat += first
+        tk = t.ravel()[flat]
         edge = np.where(np.isfinite(tk), k, -1)
-        psi = np.arctan2(sin_psi[rows, k], cos_psi[rows, k])
-        return edge, tk, fi[rows, k], psi
+        psi = np.arctan2(sin_psi.ravel()[flat], cos_psi.ravel()[flat])
+        return edge, tk, f.ravel()[flat], psi
+
+    def _grid_full(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per edge as (n, E) arrays: node intervals between its vertices, nodes before its
+        first vertex, index of its last node (cached by n, as the outline's constants)."""
+        full = self._by_n.get(n)
+        if full is None:
+            if len(self._by_n) >= _MAX_CACHED_SIZES:
+                self._by_n.clear()
+            counts = np.asarray(self.edge_nodes)
+            offs = np.asarray(self.edge_offset)
+            cols = ((counts - 1 - 2 * offs).astype(float), offs, counts - 1)
+            e = len(counts)
+            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
+            self._by_n[n] = full
+        return full
 
     def displacement(
         self,
