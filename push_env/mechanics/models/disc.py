@@ -56,7 +56,6 @@ __all__ = [
 ]
 
 _EPS = 1e-12  # [-] a normal contact velocity below this cannot carry the push
-_MAX_CACHED_SIZES = 64  # [-] batch sizes whose (N, E) edge constants an outline keeps
 
 
 @dataclass(frozen=True)
@@ -101,7 +100,7 @@ class _Outline:
         self.a, self.u, self.ln = a, u, ln
         self.out = np.stack([u[:, 1], -u[:, 0]], axis=1)  # outward normal of a CCW edge
         self.radius = float(pusher_radius)
-        # per-edge constants, contiguous, and as (n, E) arrays by batch size n (see _full)
+        # per-edge constants, contiguous, and as (n, E) arrays by batch size (see _full)
         self._a0, self._a1 = a[:, 0].copy(), a[:, 1].copy()
         self._u0, self._u1 = u[:, 0].copy(), u[:, 1].copy()
         self._by_n: dict[int, tuple[np.ndarray, ...]] = {}
@@ -115,18 +114,17 @@ class _Outline:
         """The per-edge constants as (n, E) arrays (same-shape operands take numpy's fastest
         loops): a_x, a_y, u_x, u_y, length, the flat index of each row's first edge, outward
         normal x, y, end y, end - start x, y."""
-        full = self._by_n.get(n)
+        size = 1 << max(n - 1, 0).bit_length()  # kept for powers of two, their first n rows
+        full = self._by_n.get(size)
         if full is None:
-            if len(self._by_n) >= _MAX_CACHED_SIZES:
-                self._by_n.clear()
             e = len(self.ln)
             cols = (self._a0, self._a1, self._u0, self._u1, self.ln)
-            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
-            full += (np.arange(0, n * e, e),)
+            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
+            full += (np.arange(0, size * e, e),)
             cols = (self.out[:, 0], self.out[:, 1], self._y1, self._bx, self._by)
-            full += tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
-            self._by_n[n] = full
-        return full
+            full += tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
+            self._by_n[size] = full
+        return tuple(v[:n] for v in full)
 
     def closest(
         self, cx: np.ndarray, cy: np.ndarray

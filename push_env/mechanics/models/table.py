@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models._inputs import clip, line_inputs
-from push_env.mechanics.models.disc import _MAX_CACHED_SIZES, _LineModel, _Outline, _spread
+from push_env.mechanics.models.disc import _LineModel, _Outline, _spread
 
 __all__ = ["TabulatedModel"]
 
@@ -246,17 +246,16 @@ class TabulatedModel(_LineModel):
     def _grid_full(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per edge as (n, E) arrays: node intervals between its vertices, nodes before its
         first vertex, index of its last node (cached by n, as the outline's constants)."""
-        full = self._by_n.get(n)
+        size = 1 << max(n - 1, 0).bit_length()  # kept for powers of two, their first n rows
+        full = self._by_n.get(size)
         if full is None:
-            if len(self._by_n) >= _MAX_CACHED_SIZES:
-                self._by_n.clear()
             counts = np.asarray(self.edge_nodes)
             offs = np.asarray(self.edge_offset)
             cols = ((counts - 1 - 2 * offs).astype(float), offs, counts - 1)
             e = len(counts)
-            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (n, e))) for v in cols)
-            self._by_n[n] = full
-        return full
+            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
+            self._by_n[size] = full
+        return tuple(v[:n] for v in full)
 
     def displacement(
         self,
