@@ -209,3 +209,33 @@ def test_train_py_refuses_what_the_model_world_cannot_train(extra, capsys):
     assert main(["--algo", "ppo", "--physics", "model", *extra]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "--physics model" in err and extra[0].split("/")[0] in err
+
+
+def test_path_index_projects_as_path_project_bit_for_bit():
+    from push_env.path_index import PathIndex
+
+    path = Task.make(path="s_curve").path
+    rng = np.random.default_rng(5)
+    lo, hi = path.waypoints.min(axis=0) - 0.5, path.waypoints.max(axis=0) + 0.5
+    near = path.waypoints + rng.normal(scale=0.01, size=path.waypoints.shape)
+    points = np.concatenate([rng.uniform(lo, hi, size=(600, 2)), near, path.waypoints])
+    got = PathIndex(path).project(points)
+    want = path.project(points)[:2]
+    for g, w in zip(got, want, strict=True):
+        assert g.tobytes() == w.tobytes()
+
+
+def test_disc_model_lines_do_not_depend_on_the_batch_around_them():
+    """The outline keeps its edge constants by batch size: every size gives the same bits."""
+    model = make_vec(1).batch.model.fallback
+    rng = np.random.default_rng(2)
+    n = 37
+    cx, cy = rng.uniform(-0.6, 0.6, size=(2, n))
+    ang = rng.uniform(-np.pi, np.pi, size=n)
+    dx, dy = np.cos(ang), np.sin(ang)
+    length = rng.uniform(0.0, 0.25, size=n)
+    whole = model.displacement(cx, cy, dx, dy, length)
+    assert np.abs(whole).max() > 0  # some lines push the object
+    parts = [slice(0, 1), slice(1, 6), slice(6, n)]
+    pieces = [model.displacement(cx[s], cy[s], dx[s], dy[s], length[s]) for s in parts]
+    assert np.concatenate(pieces).tobytes() == whole.tobytes()
