@@ -104,6 +104,7 @@ class _Outline:
         self._a0, self._a1 = a[:, 0].copy(), a[:, 1].copy()
         self._u0, self._u1 = u[:, 0].copy(), u[:, 1].copy()
         self._by_n: dict[int, tuple[np.ndarray, ...]] = {}
+        self._last: tuple[int, tuple[np.ndarray, ...]] = (-1, ())
         b = a + u * ln[:, None]  # the edges' ends, for the crossing number of overlaps
         self._y1 = b[:, 1].copy()
         self._bx = b[:, 0] - a[:, 0]
@@ -114,6 +115,8 @@ class _Outline:
         """The per-edge constants as (n, E) arrays (same-shape operands take numpy's fastest
         loops): a_x, a_y, u_x, u_y, length, the flat index of each row's first edge, outward
         normal x, y, end y, end - start x, y."""
+        if n == self._last[0]:  # the substeps of a push ask for one size again and again
+            return self._last[1]
         size = 1 << max(n - 1, 0).bit_length()  # kept for powers of two, their first n rows
         full = self._by_n.get(size)
         if full is None:
@@ -124,7 +127,8 @@ class _Outline:
             cols = (self.out[:, 0], self.out[:, 1], self._y1, self._bx, self._by)
             full += tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
             self._by_n[size] = full
-        return tuple(v[:n] for v in full)
+        self._last = (n, tuple(v[:n] for v in full))
+        return self._last[1]
 
     def closest(
         self, cx: np.ndarray, cy: np.ndarray
