@@ -60,6 +60,9 @@ class TabulatedModel(_LineModel):
     _outline: _Outline = field(init=False, repr=False)
     _flat: np.ndarray = field(init=False, repr=False)
     _by_n: dict[int, tuple[np.ndarray, ...]] = field(init=False, repr=False)
+    _counts: np.ndarray = field(init=False, repr=False)  # nodes per edge
+    _first: np.ndarray = field(init=False, repr=False)  # each edge's first node
+    _touch_flat: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         nodes = int(sum(self.edge_nodes))
@@ -78,6 +81,10 @@ class TabulatedModel(_LineModel):
         object.__setattr__(self, "touch", touch)
         object.__setattr__(self, "_outline", _Outline(self.polygon, self.pusher_radius))
         object.__setattr__(self, "_by_n", {})
+        counts = np.asarray(self.edge_nodes)
+        object.__setattr__(self, "_counts", counts)
+        object.__setattr__(self, "_first", np.concatenate([[0], np.cumsum(counts)[:-1]]))
+        object.__setattr__(self, "_touch_flat", touch.ravel())
         flat = table.reshape(-1, 3)
         if self.layers is not None:
             layers = np.asarray(self.layers, dtype=float)
@@ -278,8 +285,7 @@ class TabulatedModel(_LineModel):
         ok = edge >= 0
         rows = np.flatnonzero(ok)
         e = edge[rows]
-        counts = np.asarray(self.edge_nodes)
-        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        counts, first = self._counts, self._first
         f = np.minimum(fi[rows], counts[e] - 1 - 1e-9)
         i0 = np.floor(f).astype(int)
         wf = f - i0
@@ -297,10 +303,13 @@ class TabulatedModel(_LineModel):
             (1, 1, wf * wp),
         ]
         tau = np.zeros(len(rows))
+        cell = i0 * na + j0  # flat index of each line's cell in touch
+        touch = self._touch_flat
         for a, b, wgt in corners:
-            node = self.touch[i0 + a, j0 + b]
-            tau += np.where(wgt > 0, wgt * np.where(np.isfinite(node), node, 0.0), 0.0)
-            tau[(wgt > 0) & ~np.isfinite(node)] = np.inf
+            node = touch[cell + (a * na + b)]
+            finite = np.isfinite(node)
+            tau += np.where(wgt > 0, wgt * np.where(finite, node, 0.0), 0.0)
+            tau[(wgt > 0) & ~finite] = np.inf
         good = np.isfinite(tau)  # a corner node that never touches: leave it to the fallback
         t0 = np.full(n, np.inf)
         t0[rows] = np.where(good, t_cross[rows] + tau, np.inf)
@@ -325,7 +334,7 @@ class TabulatedModel(_LineModel):
             wl = li - k0
             base = (i0[keep] * na + j0[keep]) * nl + k0
             if layer is not None:
-                base = base + layer[sel] * self.table[..., 0].size
+                base = base + layer[sel] * (self._flat.shape[0] // self.n_layers)
             out = np.zeros((sel.size, 3))
             flat = self._flat
             for a, b, wgt in corners:
