@@ -115,8 +115,9 @@ class _Outline:
         """The per-edge constants as (n, E) arrays (same-shape operands take numpy's fastest
         loops): a_x, a_y, u_x, u_y, length, the flat index of each row's first edge, outward
         normal x, y, end y, end - start x, y."""
-        if n == self._last[0]:  # the substeps of a push ask for one size again and again
-            return self._last[1]
+        last = self._last  # one read: a pair that belongs together, even across threads
+        if n == last[0]:  # the substeps of a push ask for one size again and again
+            return last[1]
         size = 1 << max(n - 1, 0).bit_length()  # kept for powers of two, their first n rows
         full = self._by_n.get(size)
         if full is None:
@@ -127,8 +128,9 @@ class _Outline:
             cols = (self.out[:, 0], self.out[:, 1], self._y1, self._bx, self._by)
             full += tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
             self._by_n[size] = full
-        self._last = (n, tuple(v[:n] for v in full))
-        return self._last[1]
+        sliced = tuple(v[:n] for v in full)
+        self._last = (n, sliced)
+        return sliced
 
     def closest(
         self, cx: np.ndarray, cy: np.ndarray
