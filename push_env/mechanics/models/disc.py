@@ -40,7 +40,13 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, CONTACT_FRICTION, PUSHER_RADIUS
 from push_env.mechanics.frames import compose, wrap_angle_atan2
 from push_env.mechanics.geometry import Polygon
-from push_env.mechanics.models._inputs import _prepare, check_substeps, line_inputs, pose_rows
+from push_env.mechanics.models._inputs import (
+    _prepare,
+    check_substeps,
+    line_inputs,
+    pose_rows,
+)
+from push_env.mechanics.models._inputs import clip as _clip
 
 __all__ = [
     "APPROACH_GAP",
@@ -94,29 +100,88 @@ class _Outline:
         self.a, self.u, self.ln = a, u, ln
         self.out = np.stack([u[:, 1], -u[:, 0]], axis=1)  # outward normal of a CCW edge
         self.radius = float(pusher_radius)
+        # per-edge constants, contiguous, and as (n, E) arrays by batch size (see _full)
+        self._a0, self._a1 = a[:, 0].copy(), a[:, 1].copy()
+        self._u0, self._u1 = u[:, 0].copy(), u[:, 1].copy()
+        self._by_n: dict[int, tuple[np.ndarray, ...]] = {}
+        self._last: tuple[int, tuple[np.ndarray, ...]] = (-1, ())
+        b = a + u * ln[:, None]  # the edges' ends, for the crossing number of overlaps
+        self._y1 = b[:, 1].copy()
+        self._bx = b[:, 0] - a[:, 0]
+        self._by = b[:, 1] - a[:, 1]
+        self.bound_radius = float(np.max(np.hypot(*np.asarray(polygon.vertices).T)))
+
+    def _full(self, n: int) -> tuple[np.ndarray, ...]:
+        """The per-edge constants as (n, E) arrays (same-shape operands take numpy's fastest
+        loops): a_x, a_y, u_x, u_y, length, the flat index of each row's first edge, outward
+        normal x, y, end y, end - start x, y."""
+        last = self._last  # one read: a pair that belongs together, even across threads
+        if n == last[0]:  # the substeps of a push ask for one size again and again
+            return last[1]
+        size = 1 << max(n - 1, 0).bit_length()  # kept for powers of two, their first n rows
+        full = self._by_n.get(size)
+        if full is None:
+            e = len(self.ln)
+            cols = (self._a0, self._a1, self._u0, self._u1, self.ln)
+            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
+            full += (np.arange(0, size * e, e),)
+            cols = (self.out[:, 0], self.out[:, 1], self._y1, self._bx, self._by)
+            full += tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
+            self._by_n[size] = full
+        sliced = tuple(v[:n] for v in full)
+        self._last = (n, sliced)
+        return sliced
 
     def closest(
         self, cx: np.ndarray, cy: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Nearest outline point (qx, qy), unit normal (mx, my) from it to c, distance."""
-        a, u, ln, out = self.a, self.u, self.ln, self.out
-        rx = cx[:, None] - a[:, 0]
-        ry = cy[:, None] - a[:, 1]
-        t = np.clip(rx * u[:, 0] + ry * u[:, 1], 0.0, ln)
-        gx = rx - t * u[:, 0]
-        gy = ry - t * u[:, 1]
-        d2 = gx * gx + gy * gy
-        k = np.argmin(d2, axis=1)
-        rows = np.arange(len(cx))
-        gx, gy, tk = gx[rows, k], gy[rows, k], t[rows, k]
-        dist = np.sqrt(d2[rows, k])
-        qx = a[k, 0] + tk * u[k, 0]
-        qy = a[k, 1] + tk * u[k, 1]
+        q, m, dist = self.closest_rows(cx, cy)
+        return q[0], q[1], m[0], m[1], dist
+
+    def closest_rows(
+        self, cx: np.ndarray, cy: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`closest` as rows: point (2, N), unit normal (2, N), distance (N,)."""
+        a0, a1, u0, u1 = self._full(len(cx))[:4]
+        gx, gy, tk, flat, dist = self._nearest(cx, cy)
+        q = np.empty((2, len(cx)))
+        np.multiply(tk, u0.ravel()[flat], out=q[0])
+        q[0] += a0.ravel()[flat]
+        np.multiply(tk, u1.ravel()[flat], out=q[1])
+        q[1] += a1.ravel()[flat]
+        m = np.empty((2, len(cx)))
         safe = dist > 1e-9
-        inv = np.where(safe, 1.0 / np.where(safe, dist, 1.0), 0.0)
-        mx = np.where(safe, gx * inv, out[k, 0])
-        my = np.where(safe, gy * inv, out[k, 1])
-        return qx, qy, mx, my, dist
+        if safe.all():
+            inv = 1.0 / dist
+            np.multiply(gx, inv, out=m[0])
+            np.multiply(gy, inv, out=m[1])
+        else:
+            k = flat - self._full(len(cx))[5]
+            inv = np.where(safe, 1.0 / np.where(safe, dist, 1.0), 0.0)
+            m[0] = np.where(safe, gx * inv, self.out[k, 0])
+            m[1] = np.where(safe, gy * inv, self.out[k, 1])
+        return q, m, dist
+
+    def _nearest(
+        self, cx: np.ndarray, cy: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The offsets (gx, gy) of centres c from their nearest outline points, those points'
+        parameters along their edges, their flat indices in (N, E) and the distances."""
+        a0, a1, u0, u1, ln, first = self._full(len(cx))[:6]
+        rx = cx[:, None] - a0
+        ry = cy[:, None] - a1
+        t = rx * u0
+        t += ry * u1
+        _clip(t, 0.0, ln, out=t)
+        rx -= t * u0  # now the offsets from each edge's nearest point
+        ry -= t * u1
+        d2 = rx * rx
+        d2 += ry * ry
+        flat = d2.argmin(axis=1)
+        flat += first
+        dist = np.sqrt(d2.ravel()[flat])
+        return rx.ravel()[flat], ry.ravel()[flat], t.ravel()[flat], flat, dist
 
     def first_touch(
         self,
@@ -130,37 +195,61 @@ class _Outline:
         (inf: never): a face (the centre at distance R from the edge's line, its foot inside
         the edge, approaching from outside) or a vertex. A disc already overlapping the
         object at t_min is not detected here (see :meth:`overlaps`)."""
-        a, u, ln, out = self.a, self.u, self.ln, self.out
+        a0, a1, u0, u1, ln, _, o0, o1, _, _, _ = self._full(len(cx))
         rad = self.radius
-        rx = cx[:, None] - a[:, 0]
-        ry = cy[:, None] - a[:, 1]
-        md = dx[:, None] * out[:, 0] + dy[:, None] * out[:, 1]
-        mr = rx * out[:, 0] + ry * out[:, 1]
+        e = len(self.ln)
+        rx, ry = _spread(cx, e), _spread(cy, e)
+        rx -= a0
+        ry -= a1
+        ddx, ddy = _spread(dx, e), _spread(dy, e)
+        md = ddx * o0
+        md += ddy * o1
+        mr = rx * o0
+        mr += ry * o1
         approaching = md < -1e-12
         tf = np.where(approaching, (rad - mr) / np.where(approaching, md, -1.0), np.inf)
         tfx = np.where(approaching, tf, 0.0)
-        foot = (rx + tfx * dx[:, None]) * u[:, 0] + (ry + tfx * dy[:, None]) * u[:, 1]
-        tf = np.where(approaching & (foot >= 0.0) & (foot <= ln), tf, np.inf)
-        b = rx * dx[:, None] + ry * dy[:, None]
-        disc = b * b - (rx * rx + ry * ry - rad * rad)
+        foot = (rx + tfx * ddx) * u0
+        foot += (ry + tfx * ddy) * u1
+        approaching &= foot >= 0.0
+        approaching &= foot <= ln
+        tf = np.where(approaching, tf, np.inf)
+        b = rx * ddx
+        b += ry * ddy
+        rr = rx * rx
+        rr += ry * ry
+        rr -= rad * rad
+        disc = b * b - rr
         tv = np.where(disc >= 0.0, -b - np.sqrt(np.maximum(disc, 0.0)), np.inf)
-        t_min = np.asarray(t_min, dtype=float).reshape(-1, 1)
+        if np.ndim(t_min) == 0:
+            t_min = float(t_min)
+        else:
+            t_min = np.asarray(t_min, dtype=float).reshape(-1, 1)
         tf = np.where(tf >= t_min, tf, np.inf)
         tv = np.where(tv >= t_min, tv, np.inf)
         return np.minimum(tf.min(axis=1), tv.min(axis=1))
 
     def overlaps(self, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
         """Whether a disc centred at c overlaps the object (closer than R, or inside)."""
-        dist = self.closest(cx, cy)[4]
-        a, b = self.a, self.a + self.u * self.ln[:, None]
+        dist = self._nearest(cx, cy)[4]
+        _, y0, _, _, _, _, _, _, y1, bx, by = self._full(len(cx))
         # crossing number of a ray towards +x
-        y0, y1 = a[:, 1], b[:, 1]
-        py = cy[:, None]
+        e = len(self.ln)
+        py = _spread(cy, e)
         straddle = (y0 <= py) != (y1 <= py)
         with np.errstate(divide="ignore", invalid="ignore"):
-            xc = a[:, 0] + (py - y0) * (b[:, 0] - a[:, 0]) / (y1 - y0)
-        inside = (straddle & (xc > cx[:, None])).sum(axis=1) % 2 == 1
+            py -= y0
+            py *= bx
+            py /= by
+            py += self._a0  # the crossing's x
+        straddle &= py > _spread(cx, e)
+        inside = np.bitwise_xor.reduce(straddle, axis=1)  # an odd number of crossings
         return inside | (dist < self.radius - 1e-9)
+
+
+def _spread(v: np.ndarray, e: int) -> np.ndarray:
+    """(N,) values as an (N, e) array, each row one value repeated (a fresh array)."""
+    return v.repeat(e).reshape(-1, e)
 
 
 class _LineModel:
@@ -215,6 +304,13 @@ class _LineModel:
         """First touch t0 along each line and the stroke past it (0: no push), as the world
         does it: the disc sweeps from its start; if the start overlaps the object it backs
         off along the line until clear and strokes to the planned end."""
+        t0, stroke, _ = self._stroke_overlap(cx, cy, dx, dy, length)
+        return t0, stroke
+
+    def _stroke_overlap(
+        self, cx: np.ndarray, cy: np.ndarray, dx: np.ndarray, dy: np.ndarray, length: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`_stroke`, and whether each line's start overlaps the object."""
         o = self._outline
         t_start = -(self.pusher_radius + self.approach_gap)
         t0 = o.first_touch(cx, cy, dx, dy, t_start)
@@ -226,11 +322,11 @@ class _LineModel:
         reach = self.approach_gap + 2.0 * length
         touched = np.isfinite(t0) & (overlap | (t0 <= t_start + reach)) & (length > 0)
         stroke = np.where(overlap, t_start + self.approach_gap + length - t0, length)
-        return t0, np.where(touched, np.maximum(stroke, 0.0), 0.0)
+        return t0, np.where(touched, np.maximum(stroke, 0.0), 0.0), overlap
 
     @property
     def _bound_radius(self) -> float:
-        return float(np.max(np.hypot(*np.asarray(self.polygon.vertices).T)))
+        return self._outline.bound_radius
 
     def _after_touch(
         self, ux: np.ndarray, uy: np.ndarray, dx: np.ndarray, dy: np.ndarray, stroke: np.ndarray
@@ -285,40 +381,53 @@ class DiscPushModel(_LineModel):
         p = self.params
         n = len(ux)
         rad = self.pusher_radius
-        closest = self._outline.closest
-        tx, ty, tth = np.zeros(n), np.zeros(n), np.zeros(n)
+        closest = self._outline.closest_rows
         k = int(self.substeps)
         h = stroke / k
         c2 = p.friction_radius**2
         mu = p.contact_friction
+        # as rows (x, y): the disc centre u and direction d, the body's displacement tr
+        ud = np.empty((2, 2, n))
+        ud[0, 0], ud[0, 1], ud[1, 0], ud[1, 1] = ux, uy, dx, dy
+        u, d = ud[0], ud[1]
+        tr, tth, b = np.zeros((2, n)), np.zeros(n), np.empty((2, n))
         vx = vy = w = np.zeros(n)
         for _ in range(k):
-            qx, qy, mx, my, dist = closest(ux, uy)
+            q, m, dist = closest(u[0], u[1])
             gap = dist - rad  # keep the disc on the outline: move the body along the normal
-            ux = ux - gap * mx
-            uy = uy - gap * my
+            u -= gap * m
             ct, st = np.cos(tth), np.sin(tth)
-            tx += gap * (ct * mx - st * my)
-            ty += gap * (st * mx + ct * my)
-            vx, vy, w = _twist(qx, qy, -mx, -my, dx, dy, c2, mu)
-            bx, by, dth = vx * h, vy * h, w * h  # the body's motion in its frame; the disc d h
-            tx += ct * bx - st * by
-            ty += st * bx + ct * by
+            tr += gap * _rotate(m, ct, st)
+            nm = -m
+            vx, vy, w = _twist(q[0], q[1], nm[0], nm[1], d[0], d[1], c2, mu)
+            np.multiply(vx, h, out=b[0])  # the body's motion in its frame; the disc d h
+            np.multiply(vy, h, out=b[1])
+            dth = w * h
+            tr += _rotate(b, ct, st)
             tth += dth
             cth, sth = np.cos(dth), np.sin(dth)
-            px, py = ux + dx * h - bx, uy + dy * h - by
-            ux, uy = cth * px + sth * py, -sth * px + cth * py
-            dx, dy = cth * dx + sth * dy, -sth * dx + cth * dy
-        _, _, mx, my, dist = closest(ux, uy)
+            u += d * h
+            u -= b
+            ud[:] = cth * ud + (sth * ud[:, ::-1]) * _BACK  # u and d turned by -dth
+        _, m, dist = closest(u[0], u[1])
         gap = dist - rad
         ct, st = np.cos(tth), np.sin(tth)
-        tx += gap * (ct * mx - st * my)
-        ty += gap * (st * mx + ct * my)
+        tr += gap * _rotate(m, ct, st)
         # the slide after the pusher stops: along the last twist (per metre of pusher travel)
-        tx += p.slide * (ct * vx - st * vy)
-        ty += p.slide * (st * vx + ct * vy)
+        tr += p.slide * _rotate(np.stack([vx, vy]), ct, st)
         tth = tth + p.slide_rotation * w
-        return np.stack([tx, ty, tth], axis=1)
+        return np.stack([tr[0], tr[1], tth], axis=1)
+
+
+# v (2, N) turned by +theta is c v + s (-vy, vx), by -theta c v + s (vy, -vx): the signs
+_FORTH = np.array([[-1.0], [1.0]])
+_BACK = -_FORTH
+
+
+def _rotate(v: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Rows v (2, N) turned by the angles of cosines c and sines s: (c vx - s vy, s vx + c vy),
+    each element's arithmetic as written there."""
+    return c * v + (s * v[::-1]) * _FORTH
 
 
 class NoMotion:
@@ -349,9 +458,11 @@ def _twist(
     when the pusher leaves the face (d . n <= 0).
     """
     xy = rx * ry
-    den = c2 + rx * rx + ry * ry
-    vx = ((c2 + rx * rx) * dx + xy * dy) / den
-    vy = (xy * dx + (c2 + ry * ry) * dy) / den
+    cx2 = c2 + rx * rx
+    ry2 = ry * ry
+    den = cx2 + ry2
+    vx = (cx2 * dx + xy * dy) / den
+    vy = (xy * dx + (c2 + ry2) * dy) / den
     # force direction of the ellipsoid = (vx, vy); cone test in the contact frame
     fn = vx * nx + vy * ny
     ft = vy * nx - vx * ny  # along t = n rotated +90 deg

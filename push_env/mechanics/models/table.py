@@ -15,8 +15,8 @@ from numpy.typing import ArrayLike
 
 from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
-from push_env.mechanics.models._inputs import line_inputs
-from push_env.mechanics.models.disc import _LineModel, _Outline
+from push_env.mechanics.models._inputs import clip, line_inputs
+from push_env.mechanics.models.disc import _LineModel, _Outline, _spread
 
 __all__ = ["TabulatedModel"]
 
@@ -59,6 +59,10 @@ class TabulatedModel(_LineModel):
     name: ClassVar[str] = "tabulated"
     _outline: _Outline = field(init=False, repr=False)
     _flat: np.ndarray = field(init=False, repr=False)
+    _by_n: dict[int, tuple[np.ndarray, ...]] = field(init=False, repr=False)
+    _counts: np.ndarray = field(init=False, repr=False)  # nodes per edge
+    _first: np.ndarray = field(init=False, repr=False)  # each edge's first node
+    _touch_flat: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         nodes = int(sum(self.edge_nodes))
@@ -76,6 +80,11 @@ class TabulatedModel(_LineModel):
         object.__setattr__(self, "table", table)
         object.__setattr__(self, "touch", touch)
         object.__setattr__(self, "_outline", _Outline(self.polygon, self.pusher_radius))
+        object.__setattr__(self, "_by_n", {})
+        counts = np.asarray(self.edge_nodes)
+        object.__setattr__(self, "_counts", counts)
+        object.__setattr__(self, "_first", np.concatenate([[0], np.cumsum(counts)[:-1]]))
+        object.__setattr__(self, "_touch_flat", touch.ravel())
         flat = table.reshape(-1, 3)
         if self.layers is not None:
             layers = np.asarray(self.layers, dtype=float)
@@ -204,29 +213,56 @@ class TabulatedModel(_LineModel):
         """First extended edge each line enters within the table's angles: edge (-1: none),
         line parameter of the crossing, fractional node index along the edge, angle [rad]."""
         o = self._outline
-        counts = np.asarray(self.edge_nodes)
-        offs = np.asarray(self.edge_offset)
-        seg = (counts - 1 - 2 * offs).astype(float)  # intervals between the two vertices
-        rx = cx[:, None] - o.a[:, 0]
-        ry = cy[:, None] - o.a[:, 1]
-        md = dx[:, None] * o.out[:, 0] + dy[:, None] * o.out[:, 1]
+        n, e = len(cx), len(o.ln)
+        a0, a1, u0, u1, ln, first, o0, o1 = o._full(n)[:8]
+        seg, offs, last = self._grid_full(n)
+        rx, ry = _spread(cx, e), _spread(cy, e)
+        rx -= a0
+        ry -= a1
+        ddx, ddy = _spread(dx, e), _spread(dy, e)
+        md = ddx * o0
+        md += ddy * o1
         cos_psi = -md  # d . inward normal
-        sin_psi = -(dy[:, None] * o.out[:, 0] - dx[:, None] * o.out[:, 1])
+        sin_psi = ddy * o0
+        sin_psi -= ddx * o1
+        np.negative(sin_psi, out=sin_psi)
         ok = cos_psi > math.cos(self.max_angle) - 1e-12
-        t = -(rx * o.out[:, 0] + ry * o.out[:, 1]) / np.where(ok, md, -1.0)
-        f = (rx + t * dx[:, None]) * o.u[:, 0] + (ry + t * dy[:, None]) * o.u[:, 1]
-        fi = f / o.ln * seg + offs  # fractional node index on the edge
-        ok &= (fi >= 0.0) & (fi <= counts - 1)
+        t = rx * o0
+        t += ry * o1
+        np.negative(t, out=t)
+        t /= np.where(ok, md, -1.0)
+        f = (rx + t * ddx) * u0
+        f += (ry + t * ddy) * u1
+        f /= ln
+        f *= seg
+        f += offs  # fractional node index on the edge
+        ok &= f >= 0.0
+        ok &= f <= last
         if not self.polygon.is_convex:  # the first crossing ahead of the disc's start
             lead = self.pusher_radius / np.maximum(cos_psi, 1e-3) + NODE_LEAD
             ok &= t - lead >= -(self.pusher_radius + self.approach_gap) - NODE_LEAD
         t = np.where(ok, t, np.inf)
-        k = np.argmin(t, axis=1)
-        rows = np.arange(len(cx))
-        tk = t[rows, k]
+        flat = t.argmin(axis=1)
+        k = flat.copy()
+        flat += first
+        tk = t.ravel()[flat]
         edge = np.where(np.isfinite(tk), k, -1)
-        psi = np.arctan2(sin_psi[rows, k], cos_psi[rows, k])
-        return edge, tk, fi[rows, k], psi
+        psi = np.arctan2(sin_psi.ravel()[flat], cos_psi.ravel()[flat])
+        return edge, tk, f.ravel()[flat], psi
+
+    def _grid_full(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per edge as (n, E) arrays: node intervals between its vertices, nodes before its
+        first vertex, index of its last node (cached by n, as the outline's constants)."""
+        size = 1 << max(n - 1, 0).bit_length()  # kept for powers of two, their first n rows
+        full = self._by_n.get(size)
+        if full is None:
+            counts = np.asarray(self.edge_nodes)
+            offs = np.asarray(self.edge_offset)
+            cols = ((counts - 1 - 2 * offs).astype(float), offs, counts - 1)
+            e = len(counts)
+            full = tuple(np.ascontiguousarray(np.broadcast_to(v, (size, e))) for v in cols)
+            self._by_n[size] = full
+        return tuple(v[:n] for v in full)
 
     def displacement(
         self,
@@ -249,14 +285,13 @@ class TabulatedModel(_LineModel):
         ok = edge >= 0
         rows = np.flatnonzero(ok)
         e = edge[rows]
-        counts = np.asarray(self.edge_nodes)
-        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        counts, first = self._counts, self._first
         f = np.minimum(fi[rows], counts[e] - 1 - 1e-9)
         i0 = np.floor(f).astype(int)
         wf = f - i0
         i0 += first[e]
         na = self.touch.shape[1]
-        pa = np.clip(
+        pa = clip(
             (psi[rows] + self.max_angle) / (2 * self.max_angle) * (na - 1), 0.0, na - 1 - 1e-9
         )
         j0 = np.floor(pa).astype(int)
@@ -268,10 +303,13 @@ class TabulatedModel(_LineModel):
             (1, 1, wf * wp),
         ]
         tau = np.zeros(len(rows))
+        cell = i0 * na + j0  # flat index of each line's cell in touch
+        touch = self._touch_flat
         for a, b, wgt in corners:
-            node = self.touch[i0 + a, j0 + b]
-            tau += np.where(wgt > 0, wgt * np.where(np.isfinite(node), node, 0.0), 0.0)
-            tau[(wgt > 0) & ~np.isfinite(node)] = np.inf
+            node = touch[cell + (a * na + b)]
+            finite = np.isfinite(node)
+            tau += np.where(wgt > 0, wgt * np.where(finite, node, 0.0), 0.0)
+            tau[(wgt > 0) & ~finite] = np.inf
         good = np.isfinite(tau)  # a corner node that never touches: leave it to the fallback
         t0 = np.full(n, np.inf)
         t0[rows] = np.where(good, t_cross[rows] + tau, np.inf)
@@ -280,7 +318,7 @@ class TabulatedModel(_LineModel):
             t_start = -(self.pusher_radius + self.approach_gap)
             overlap = t0 < t_start
             stroke = np.where(overlap, t_start + self.approach_gap + length - t0, length)
-            stroke = np.clip(stroke, 0.0, None)
+            stroke = np.maximum(stroke, 0.0)  # np.clip(stroke, 0.0, None)
         else:  # a line may touch a concave outline in several places: check the touch
             exact, stroke = self._stroke(cx, cy, dx, dy, length)
             with np.errstate(invalid="ignore"):
@@ -296,7 +334,7 @@ class TabulatedModel(_LineModel):
             wl = li - k0
             base = (i0[keep] * na + j0[keep]) * nl + k0
             if layer is not None:
-                base = base + layer[sel] * self.table[..., 0].size
+                base = base + layer[sel] * (self._flat.shape[0] // self.n_layers)
             out = np.zeros((sel.size, 3))
             flat = self._flat
             for a, b, wgt in corners:
