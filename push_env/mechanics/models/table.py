@@ -1,7 +1,5 @@
-"""A disc-pusher model read from a table over pusher lines: fast planning with any model.
-
-Conventions as in :mod:`push_env.mechanics.models.disc` (whose line logic it shares).
-"""
+"""A disc-pusher model read from a table over pusher lines: fast planning with any model
+(conventions as in :mod:`push_env.mechanics.models.disc`, whose line logic it shares)."""
 
 from __future__ import annotations
 
@@ -16,7 +14,8 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models._inputs import clip, line_inputs
-from push_env.mechanics.models.disc import _LineModel, _Outline, _spread
+from push_env.mechanics.models.disc import _LineModel
+from push_env.mechanics.models.outline import Outline, spread
 
 __all__ = ["TabulatedModel"]
 
@@ -57,7 +56,7 @@ class TabulatedModel(_LineModel):
     approach_gap: float = APPROACH_GAP
     layers: np.ndarray | None = None  # (K, nodes, angles, lengths, 3): stacked tables
     name: ClassVar[str] = "tabulated"
-    _outline: _Outline = field(init=False, repr=False)
+    _outline: Outline = field(init=False, repr=False)
     _flat: np.ndarray = field(init=False, repr=False)
     _by_n: dict[int, tuple[np.ndarray, ...]] = field(init=False, repr=False)
     _counts: np.ndarray = field(init=False, repr=False)  # nodes per edge
@@ -79,7 +78,7 @@ class TabulatedModel(_LineModel):
             raise ValueError(f"edge_nodes must give one count per edge, got {self.edge_nodes}")
         object.__setattr__(self, "table", table)
         object.__setattr__(self, "touch", touch)
-        object.__setattr__(self, "_outline", _Outline(self.polygon, self.pusher_radius))
+        object.__setattr__(self, "_outline", Outline(self.polygon, self.pusher_radius))
         object.__setattr__(self, "_by_n", {})
         counts = np.asarray(self.edge_nodes)
         object.__setattr__(self, "_counts", counts)
@@ -157,7 +156,7 @@ class TabulatedModel(_LineModel):
         ext = 1.1 * pusher_radius if extension is None else float(extension)
         if not (math.isfinite(ext) and ext >= 0):
             raise ValueError(f"extension must be finite and >= 0, got {extension!r}")
-        outline = _Outline(polygon, pusher_radius)
+        outline = Outline(polygon, pusher_radius)
         counts, offsets, pts, nin = [], [], [], []
         for k, ln in enumerate(outline.ln):
             m = max(1, int(math.ceil(ln / spacing)))
@@ -216,10 +215,10 @@ class TabulatedModel(_LineModel):
         n, e = len(cx), len(o.ln)
         a0, a1, u0, u1, ln, first, o0, o1 = o._full(n)[:8]
         seg, offs, last = self._grid_full(n)
-        rx, ry = _spread(cx, e), _spread(cy, e)
+        rx, ry = spread(cx, e), spread(cy, e)
         rx -= a0
         ry -= a1
-        ddx, ddy = _spread(dx, e), _spread(dy, e)
+        ddx, ddy = spread(dx, e), spread(dy, e)
         md = ddx * o0
         md += ddy * o1
         cos_psi = -md  # d . inward normal
