@@ -135,6 +135,7 @@ def _curves(folder: str, seeds: int) -> Callable[[Path, Path], None]:
 
 _SEARCHES = ("dqn", "ppo", "sac")
 _HYBRID = "studies/residual_ppo_all_v3"
+_MODEL_TRUE = "studies/ppo_model_true"  # PPO trained in the model world, closed loop
 REPRODUCTION = "docs/reproduction"
 REPRODUCE = "sensorless-push report --run reproduction"
 #: the reproduction's figures, drawn by ``reproduce`` beside its results.json
@@ -173,6 +174,15 @@ FIGURES: tuple[Figure, ...] = (
             f"{_HYBRID}/seed{s}/{f}" for s in range(3) for f in ("evaluations.csv", "config.yml")
         ),
         _curves(_HYBRID, 3),
+    ),
+    Figure(
+        f"{_MODEL_TRUE}/curve.png",
+        tuple(
+            f"{_MODEL_TRUE}/seed{s}/{f}"
+            for s in range(3)
+            for f in ("evaluations.csv", "config.yml")
+        ),
+        _curves(_MODEL_TRUE, 3),
     ),
     *(
         Figure(f"{REPRODUCTION}/{name}", (f"{REPRODUCTION}/results.json",), None, REPRODUCE)

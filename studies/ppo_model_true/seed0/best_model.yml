@@ -1,0 +1,2 @@
+final_error_m: 0.001347023218815976
+timesteps: 3000064
