@@ -9,11 +9,13 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
+
 def _ci_test_command() -> str:
     """The line of .ci/run under its "keep the two identical" comment: what CI runs."""
     lines = (ROOT / ".ci/run").read_text().splitlines()
     (k,) = [i for i, line in enumerate(lines) if "keep the two identical" in line]
     return lines[k + 1].strip()
+
 
 LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
 ISSUE = re.compile(r"\bissues? \d+", re.IGNORECASE)
