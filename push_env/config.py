@@ -25,9 +25,10 @@ TRANSITS = ("teleport", "unicycle")
 PHYSICS = ("pymunk", "quasistatic", "model")
 ACTION_TYPES = ("continuous", "discrete")
 # the per-push reward (push_env.step_terms.reward_terms): "shaped", potential-based progress
-# and lateral error plus the final error at the episode's end, or "progress", the reward
-# before it (progress minus the lateral error's level every push)
-REWARD_MODES = ("shaped", "progress")
+# and lateral error plus the final error at the episode's end; "progress", the reward
+# before it (progress minus the lateral error's level every push); or "path", the shaped
+# reward with the lateral error integrated over the progress (the area off the path)
+REWARD_MODES = ("shaped", "progress", "path")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
 # The world parameters `randomize` can draw at each reset (the robot's model does not know them):
 RANDOMIZE_KEYS = {
@@ -125,9 +126,10 @@ class PushTaskConfig:
     # discrete only: strokes per contact, action k = contact k // L with stroke (k % L + 1) / L
     # of step_size (1: every push a full step, the paper's); Discrete(n_actions * n_push_lengths)
     n_push_lengths: int = 1
-    lateral_weight: float = 1.0  # reward penalty per metre of lateral error (change, if shaped)
+    # reward penalty per metre of lateral error (its change if shaped; per m^2 of area if path)
+    lateral_weight: float = 1.0
     reward_mode: str = "shaped"  # one of REWARD_MODES
-    final_weight: float = 1.0  # [1/m] shaped: penalty per metre of true final error at the end
+    final_weight: float = 1.0  # [1/m] shaped, path: penalty per metre of final error at the end
     unreachable_penalty: float = 0.5  # reward penalty for a contact the pusher cannot reach
     goal_tolerance: float | None = None  # [m] default: half a step
     lookahead: tuple[float, ...] = LOOKAHEAD

@@ -73,14 +73,22 @@ def reward_terms(
     "progress"). ``lateral``: minus ``lateral_weight`` times the change of the true CoM's
     distance from the path (``mode="shaped"``: potential-based, so a push that keeps a lateral
     error is not charged again for it; ``lateral_before`` is the distance before the push), or
-    times the distance itself (``mode="progress"``, the reward before shaping). ``unreachable``:
-    minus ``unreachable_penalty`` for a contact the pusher cannot reach. Shaped only,
-    ``final_error``: minus ``final_weight`` [1/m] times the true CoM's distance from the path's
-    end [m] where the episode ends (``final_error`` is NaN where it goes on)."""
+    times the distance itself (``mode="progress"``, the reward before shaping), or
+    (``mode="path"``, ``lateral_weight`` in 1/m) times the lateral error integrated over the
+    path length the push covered (the trapezoid of the distances before and after, times the
+    progress made, either way): an episode's sum is the area between the path and the
+    object's track, whatever the number of pushes, so cutting a corner costs and a short
+    push costs in proportion. ``unreachable``: minus ``unreachable_penalty`` for a contact the
+    pusher cannot reach. Shaped and path only, ``final_error``: minus ``final_weight`` [1/m]
+    times the true CoM's distance from the path's end [m] where the episode ends
+    (``final_error`` is NaN where it goes on)."""
     lateral = np.abs(np.asarray(lateral, dtype=float))
-    shaped = mode == "shaped"
-    if shaped:
-        lateral = lateral - np.abs(np.asarray(lateral_before, dtype=float))
+    before = np.abs(np.asarray(lateral_before, dtype=float))
+    shaped = mode in ("shaped", "path")
+    if mode == "shaped":
+        lateral = lateral - before
+    elif mode == "path":
+        lateral = 0.5 * (lateral + before) * np.abs(np.asarray(progress_gain, dtype=float))
     terms = {
         "progress": np.asarray(progress_gain, dtype=float),
         "lateral": -lateral_weight * lateral,
