@@ -27,7 +27,7 @@ ACTION_TYPES = ("continuous", "discrete")
 # the per-push reward (push_env.step_terms.reward_terms): "shaped", potential-based progress
 # and lateral error plus the final error at the episode's end; "progress", the reward
 # before it (progress minus the lateral error's level every push); or "path", the shaped
-# reward with the lateral error integrated over the progress (the area off the path)
+# reward plus the lateral error integrated over the progress (the area off the path)
 REWARD_MODES = ("shaped", "progress", "path")
 LOOKAHEAD = (0.0, 0.25, 0.5, 1.0, 2.0)  # [m] path points ahead of the projection, observed
 # The world parameters `randomize` can draw at each reset (the robot's model does not know them):
@@ -126,7 +126,7 @@ class PushTaskConfig:
     # discrete only: strokes per contact, action k = contact k // L with stroke (k % L + 1) / L
     # of step_size (1: every push a full step, the paper's); Discrete(n_actions * n_push_lengths)
     n_push_lengths: int = 1
-    # reward penalty per metre of lateral error (its change if shaped; per m^2 of area if path)
+    # reward penalty per metre of lateral error (its change if shaped; + per m^2 of area if path)
     lateral_weight: float = 1.0
     reward_mode: str = "shaped"  # one of REWARD_MODES
     final_weight: float = 1.0  # [1/m] shaped, path: penalty per metre of final error at the end

@@ -74,21 +74,23 @@ def reward_terms(
     distance from the path (``mode="shaped"``: potential-based, so a push that keeps a lateral
     error is not charged again for it; ``lateral_before`` is the distance before the push), or
     times the distance itself (``mode="progress"``, the reward before shaping), or
-    (``mode="path"``, ``lateral_weight`` in 1/m) times the lateral error integrated over the
-    path length the push covered (the trapezoid of the distances before and after, times the
-    progress made, either way): an episode's sum is the area between the path and the
-    object's track, whatever the number of pushes, so cutting a corner costs and a short
-    push costs in proportion. ``unreachable``: minus ``unreachable_penalty`` for a contact the
-    pusher cannot reach. Shaped and path only, ``final_error``: minus ``final_weight`` [1/m]
-    times the true CoM's distance from the path's end [m] where the episode ends
-    (``final_error`` is NaN where it goes on)."""
+    (``mode="path"``) the shaped change plus the lateral error integrated over the path length
+    the push covered (the trapezoid of the distances before and after, times the progress
+    made, either way; ``lateral_weight`` per metre of it): an episode's sum is the last push's
+    lateral error plus the area between the path and the object's track, whatever the number
+    of pushes, so cutting a corner costs, a short push costs in proportion, and a push away
+    from the path (which makes no progress) is charged by the change. ``unreachable``: minus
+    ``unreachable_penalty`` for a contact the pusher cannot reach. Shaped and path only,
+    ``final_error``: minus ``final_weight`` [1/m] times the true CoM's distance from the path's
+    end [m] where the episode ends (``final_error`` is NaN where it goes on)."""
     lateral = np.abs(np.asarray(lateral, dtype=float))
     before = np.abs(np.asarray(lateral_before, dtype=float))
     shaped = mode in ("shaped", "path")
-    if mode == "shaped":
+    if mode == "path":
+        area = 0.5 * (lateral + before) * np.abs(np.asarray(progress_gain, dtype=float))
+        lateral = lateral - before + area
+    elif shaped:
         lateral = lateral - before
-    elif mode == "path":
-        lateral = 0.5 * (lateral + before) * np.abs(np.asarray(progress_gain, dtype=float))
     terms = {
         "progress": np.asarray(progress_gain, dtype=float),
         "lateral": -lateral_weight * lateral,

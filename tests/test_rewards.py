@@ -32,7 +32,8 @@ def _corner(n: int) -> np.ndarray:
 
 
 def test_the_path_reward_charges_the_area_off_the_path_whatever_the_pushes():
-    """Mode "path": the lateral error integrated over the progress; a detour of 0.2 m held over
+    """Mode "path": the shaped change plus the lateral error integrated over the progress; a
+    detour of 0.2 m (which comes back, so the change sums to nothing) held over
     half a metre costs W * 0.1 m^2 whether it took 10 or 1000 pushes (the two flanks'
     trapezoids make up the plateau's missing push); the shaped (potential) mode charges nothing
     for a detour that comes back."""
@@ -50,7 +51,8 @@ def test_the_path_reward_charges_a_push_by_its_progress_and_both_distances():
         gain, after, before, np.array([True, True, False]), np.array([np.nan, np.nan, 0.4]),
         mode="path", lateral_weight=W, unreachable_penalty=0.5, final_weight=2.0,
     )  # fmt: skip
-    expected = -W * np.array([0.075 * 0.18, 0.2 * 0.05, 0.2 * 0.001])  # trapezoid x |progress|
+    area = np.array([0.075 * 0.18, 0.2 * 0.05, 0.2 * 0.001])  # trapezoid x |progress|
+    expected = -W * (after - before + area)
     np.testing.assert_allclose(terms["lateral"], expected, rtol=1e-12)
     np.testing.assert_array_equal(terms["final_error"], [0.0, 0.0, -0.8])
     np.testing.assert_array_equal(terms["unreachable"], [0.0, 0.0, -0.5])
@@ -66,7 +68,7 @@ def test_the_env_takes_the_path_reward():
         _, r, _, _, info = env.step(np.array([0.75], np.float32))
         t = info["reward_terms"]
         gain = info["progress"] - progress
-        assert t["lateral"] == pytest.approx(
-            -W * 0.5 * (info["lateral_error"] + before) * abs(gain), rel=1e-12, abs=1e-15
-        )
+        area = 0.5 * (info["lateral_error"] + before) * abs(gain)
+        change = info["lateral_error"] - before
+        assert t["lateral"] == pytest.approx(-W * (change + area), rel=1e-12, abs=1e-15)
         assert r == pytest.approx(sum(t.values()), rel=1e-12)
