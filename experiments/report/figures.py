@@ -184,6 +184,15 @@ FIGURES: tuple[Figure, ...] = (
         ),
         _curves(_MODEL_TRUE, 3),
     ),
+    Figure(  # the same with the path reward, two seeds
+        f"{_MODEL_TRUE}/path/curve.png",
+        tuple(
+            f"{_MODEL_TRUE}/path/seed{s}/{f}"
+            for s in range(2)
+            for f in ("evaluations.csv", "config.yml")
+        ),
+        _curves(f"{_MODEL_TRUE}/path", 2),
+    ),
     *(
         Figure(f"{REPRODUCTION}/{name}", (f"{REPRODUCTION}/results.json",), None, REPRODUCE)
         for name in REPRODUCTION_FIGURES

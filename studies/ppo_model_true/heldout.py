@@ -2,6 +2,8 @@
 
     python -m studies.ppo_model_true.heldout --runs runs/ppo_model_true --out \
         studies/ppo_model_true/heldout.json
+    python -m studies.ppo_model_true.heldout --runs runs/ppo_model_path_true --out \
+        studies/ppo_model_true/heldout_path.json
 
 Each training seed's ``best_model.zip`` (picked by its periodic evaluation on the validation
 seeds 10000-10009) and the planners ``robust`` and ``analytic``, all with the true pose
@@ -49,7 +51,6 @@ def main(argv: list[str] | None = None) -> int:
     seeds = sorted(Path(args.runs).glob("seed*/best_model.zip"))
     rows = [evaluate(str(z)) for z in seeds] + [evaluate(name) for name in PLANNERS]
     for r in rows:
-        r["policy"] = r["policy"].replace(str(Path(args.runs)), "runs/ppo_model_true")
         s = r["summary"]
         print(
             f"{r['policy']}: final error {s['final_error_m']:.4f} m (median "

@@ -1,0 +1,2 @@
+final_error_m: 0.00848268730775746
+timesteps: 2500096

@@ -1,0 +1,2 @@
+final_error_m: 0.00990572879411701
+timesteps: 5000192

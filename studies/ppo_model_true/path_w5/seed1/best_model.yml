@@ -1,0 +1,2 @@
+final_error_m: 2.633698000250628
+timesteps: 250112
