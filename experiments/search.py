@@ -32,36 +32,15 @@ from typing import Any
 
 import yaml
 
-from experiments.search_ranges import (
-    KINDS,
-    check_keys,
-    check_range,
-    check_ranges,
-    contains,
-    decode,
-    default_file,
-    define,
-    load_ranges,
-    param_text,
-)
+from experiments.search_ranges import decode, define, param_text
 from experiments.sweep import run_units
 from experiments.training_runs import init_ray, train_unit, trial_argv, write_table
 from push_env.seeds import check_not_reporting
 
 __all__ = [
-    "KINDS",
     "TPE_STARTUP",
     "best_trial",
-    "check_keys",
-    "check_range",
-    "check_ranges",
-    "contains",
-    "decode",
-    "default_file",
-    "define",
-    "load_ranges",
     "objective",
-    "param_text",
     "plot",
     "run_search",
     "sampler",

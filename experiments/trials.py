@@ -192,12 +192,12 @@ def _load_search(args: argparse.Namespace, rest: list[str], out: Path) -> dict[s
     training that would end without an evaluation (a trial's result)."""
     from agents.models import load_hyperparams
     from agents.training import build_parser, parse_set
-    from experiments import search
+    from experiments import search_ranges
 
     train, _ = build_parser().parse_known_args(rest)
-    path = Path(args.search) if args.search else search.default_file(args.algo)
-    ranges = search.load_ranges(path)
-    search.check_keys(ranges, args.algo, train.hyperparams)
+    path = Path(args.search) if args.search else search_ranges.default_file(args.algo)
+    ranges = search_ranges.load_ranges(path)
+    search_ranges.check_keys(ranges, args.algo, train.hyperparams)
     trial_argv(rest, 0, out, {k: "" for k in ranges})  # a key also in -params: an error now
     if "reward_final" in ranges and train.reward_final is not None:
         raise ValueError("--reward-final and the searched reward_final both set the reward")

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from experiments import search, trials
+from experiments import search, search_ranges, trials
 from experiments.report import search as report_search
 
 pytest.importorskip("optuna")
@@ -65,22 +65,22 @@ def _configs(seed: int, n: int = 12, batch: int = 1) -> list[dict]:
 )
 def test_bad_ranges_are_named(table, match):
     with pytest.raises(ValueError, match=match):
-        search.check_ranges(table)
+        search_ranges.check_ranges(table)
 
 
 def test_range_files_load_and_name_what_is_wrong(tmp_path):
     for algo in ("dqn", "ppo", "sac"):  # the shipped files are valid, every key a hyperparameter
-        ranges = search.load_ranges(search.default_file(algo))
-        search.check_keys(ranges, algo)
+        ranges = search_ranges.load_ranges(search_ranges.default_file(algo))
+        search_ranges.check_keys(ranges, algo)
     path = tmp_path / "r.yml"
     path.write_text("learning_rate: {loguniform: [1e-5, 1e-3]}\n")  # YAML reads 1e-5 as a string
-    assert search.load_ranges(path) == {"learning_rate": {"loguniform": [1e-5, 1e-3]}}
+    assert search_ranges.load_ranges(path) == {"learning_rate": {"loguniform": [1e-5, 1e-3]}}
     with pytest.raises(ValueError, match="no search range file"):
-        search.load_ranges(tmp_path / "missing.yml")
+        search_ranges.load_ranges(tmp_path / "missing.yml")
     with pytest.raises(ValueError, match="not dqn hyperparameters: gama"):
-        search.check_keys({"gama": {"uniform": [0.9, 0.99]}}, "dqn")
+        search_ranges.check_keys({"gama": {"uniform": [0.9, 0.99]}}, "dqn")
     with pytest.raises(ValueError, match="not dqn hyperparameters: env"):
-        search.check_keys({"env": {"choice": [1, 2]}}, "dqn")
+        search_ranges.check_keys({"env": {"choice": [1, 2]}}, "dqn")
 
 
 def test_search_options_and_one_line_errors(tmp_path, capsys):
@@ -172,7 +172,7 @@ def test_same_seed_same_configs_inside_the_ranges():
     assert len({json.dumps(c, sort_keys=True) for c in first}) == len(first)
     for config in first + other:
         assert list(config) == list(RANGES)
-        assert all(search.contains(RANGES[k], v) for k, v in config.items()), config
+        assert all(search_ranges.contains(RANGES[k], v) for k, v in config.items()), config
     assert {json.dumps(c["policy_kwargs"]) for c in first} == {
         '{"net_arch": [16]}',
         '{"net_arch": [32, 32]}',
@@ -186,7 +186,7 @@ def test_suggested_values_reach_training_exactly():
     from agents.training import parse_set
 
     for config in _configs(2, n=5):
-        items = [f"{k}:{search.param_text(v)}" for k, v in config.items()]
+        items = [f"{k}:{search_ranges.param_text(v)}" for k, v in config.items()]
         assert parse_set(items) == config
 
 
@@ -207,7 +207,7 @@ def test_a_tiny_search_writes_the_table_and_the_best_config(tmp_path, capsys):
     assert rows[0]["params"] != rows[1]["params"]
     assert [r["params"] for r in rows] == _configs(0, n=2)  # the suggestions of the seed
     for r in rows:
-        assert all(search.contains(RANGES[k], v) for k, v in r["params"].items())
+        assert all(search_ranges.contains(RANGES[k], v) for k, v in r["params"].items())
         assert Path(r["run"]) == out / f"trial{r['trial']:03d}_seed0"
         trained = yaml.safe_load((Path(r["run"]) / "config.yml").read_text())["hyperparams"]
         assert {k: trained[k] for k in RANGES} == r["params"]  # what the run trained with

@@ -204,7 +204,7 @@ def test_train_py_records_the_reward_and_evaluates_without_it(capsys):
 def test_reward_final_is_a_hyperparameter_a_search_can_draw():
     from agents.models import algo_kwargs
     from agents.training import parse_args, reward_from_hyperparams, run_config
-    from experiments.search import check_keys
+    from experiments.search_ranges import check_keys
 
     hp = {"n_timesteps": 64, "env_kwargs": {}, "reward_final": 20, "gamma": 0.9}
     args = parse_args(["--algo", "sac", "--observation", "calibrated"])
