@@ -111,6 +111,22 @@ class Outline:
         dist = np.sqrt(d2.ravel()[flat])
         return rx.ravel()[flat], ry.ravel()[flat], t.ravel()[flat], flat, dist
 
+    def lines_on_edges(
+        self, cx: np.ndarray, cy: np.ndarray, dx: np.ndarray, dy: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Each line (N,) against each edge, (N, E) arrays: its start relative to the edge's
+        first vertex (rx, ry), its direction (ddx, ddy), and the direction's component along
+        the edge's outward normal (md: negative when the line approaches the face)."""
+        a0, a1, _, _, _, _, o0, o1 = self._full(len(cx))[:8]
+        e = len(self.ln)
+        rx, ry = spread(cx, e), spread(cy, e)
+        rx -= a0
+        ry -= a1
+        ddx, ddy = spread(dx, e), spread(dy, e)
+        md = ddx * o0
+        md += ddy * o1
+        return rx, ry, ddx, ddy, md
+
     def first_touch(
         self,
         cx: np.ndarray,
@@ -125,13 +141,7 @@ class Outline:
         object at t_min is not detected here (see :meth:`overlaps`)."""
         a0, a1, u0, u1, ln, _, o0, o1, _, _, _ = self._full(len(cx))
         rad = self.radius
-        e = len(self.ln)
-        rx, ry = spread(cx, e), spread(cy, e)
-        rx -= a0
-        ry -= a1
-        ddx, ddy = spread(dx, e), spread(dy, e)
-        md = ddx * o0
-        md += ddy * o1
+        rx, ry, ddx, ddy, md = self.lines_on_edges(cx, cy, dx, dy)
         mr = rx * o0
         mr += ry * o1
         approaching = md < -1e-12

@@ -15,7 +15,7 @@ from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
 from push_env.mechanics.models._inputs import clip, line_inputs
 from push_env.mechanics.models.disc import _LineModel
-from push_env.mechanics.models.outline import Outline, spread
+from push_env.mechanics.models.outline import Outline
 
 __all__ = ["TabulatedModel"]
 
@@ -212,15 +212,10 @@ class TabulatedModel(_LineModel):
         """First extended edge each line enters within the table's angles: edge (-1: none),
         line parameter of the crossing, fractional node index along the edge, angle [rad]."""
         o = self._outline
-        n, e = len(cx), len(o.ln)
+        n = len(cx)
         a0, a1, u0, u1, ln, first, o0, o1 = o._full(n)[:8]
         seg, offs, last = self._grid_full(n)
-        rx, ry = spread(cx, e), spread(cy, e)
-        rx -= a0
-        ry -= a1
-        ddx, ddy = spread(dx, e), spread(dy, e)
-        md = ddx * o0
-        md += ddy * o1
+        rx, ry, ddx, ddy, md = o.lines_on_edges(cx, cy, dx, dy)
         cos_psi = -md  # d . inward normal
         sin_psi = ddy * o0
         sin_psi -= ddx * o1
