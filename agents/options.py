@@ -81,7 +81,8 @@ def build_parser() -> argparse.ArgumentParser:
         choices=PHYSICS,
         default="pymunk",
         help="the training world: pymunk, or the batched model world (every --n-envs env in "
-        "one numpy call; one shape, the env's own belief); the evaluations always run in pymunk",
+        "one numpy call; one shape, the env's belief or --observation calibrated); the "
+        "evaluations always run in pymunk",
     )
     p.add_argument("--eval-freq", type=int, default=20_000, help="steps between evaluations")
     p.add_argument("--eval-episodes", type=int, default=10, help="episodes per eval and task")
@@ -138,7 +139,9 @@ def check_args(args: argparse.Namespace) -> None:
 
 def check_physics(args: argparse.Namespace) -> None:
     """ValueError naming what ``--physics model`` cannot train: the model world is one shape
-    with the env's own belief, so no shape distribution, random start or planner wrapper."""
+    from a fixed start with the env's own belief (the planner's calibrated belief included)
+    and the env's own reward, so no shape distribution, random start, particle wrapper or
+    training-reward wrapper."""
     if args.physics != "model":
         return
     given = {
@@ -147,10 +150,12 @@ def check_physics(args: argparse.Namespace) -> None:
         "--start-theta": args.start_theta and args.start_theta,
     }
     info = runs.information_of(args)
-    if info:  # the planner's information comes with its own wrapper around the env
+    if info in ("spread", "residual"):  # the planner's particles live in a wrapper of one env
         given["--residual" if info == "residual" else "--observation"] = (
             "(a planner wrapper)" if info == "residual" else args.observation
         )
+    if info and (runs.reward_final(args) or float(getattr(args, "reward_env", 1.0)) != 1.0):
+        given["--reward-final/--reward-env"] = "(use the env's reward_mode and final_weight)"
     bad = [f"{k} {v}" for k, v in given.items() if v]
     if bad:
         raise ValueError(f"--physics model trains one shape from a fixed start: not {bad[0]}")

@@ -189,7 +189,16 @@ def check_resumed_planner(
         if not path.exists():
             return  # nothing to resume there: training says so
         config = yaml.safe_load(path.read_text())
-    if config.get("env_kwargs", {}).get("information") is None:
+    info = config.get("env_kwargs", {}).get("information")
+    if info is None:
+        return
+    if info == "belief":  # of the planner only its belief model reaches the agent
+        was, now = config["task"].get("belief_model"), belief_name(config["task"]["shape"])
+        if was != now:
+            raise ValueError(
+                f"{run} trained on the belief of {was!r}, the planner's belief is now {now!r}: "
+                "it will not continue on another belief; start a new run"
+            )
         return
     from agents.base_planner import check_resume
 

@@ -39,6 +39,7 @@ from agents.options import (  # noqa: F401  (train.py's parser, imported from he
     reward_from_hyperparams,
 )
 from agents.tasks import TASKS_ENV_ID, StartPoses, register
+from agents.wrappers import PLANNER_ENV_ID
 from agents.wrappers import register as wrappers_register
 from push_env.seeds import resumed_seeds
 
@@ -66,8 +67,6 @@ def run_config(args: argparse.Namespace, hyperparams: dict[str, Any]) -> dict[st
         train_kwargs["physics"] = args.physics
     env_id = TASKS_ENV_ID if multi else push_env.ENV_ID
     if info:  # robust's belief model and action space, its information (agents.wrappers)
-        from agents.wrappers import PLANNER_ENV_ID
-
         env_id = PLANNER_ENV_ID
         train_kwargs.update(runs.planner_kwargs(args, train_kwargs.get("max_episode_steps")))
         if "reward" in train_kwargs:  # the reward's wrapper keeps the time limit (final term)
@@ -131,6 +130,22 @@ def make_env(env_id: str, **kwargs: Any) -> gym.Env:
     return gym.make(env_id, **kwargs)
 
 
+def model_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
+    """The model world's ``gym.make`` keywords of a run: its ``env_kwargs``, and for a run on
+    the planner's belief (``--observation calibrated``) the keywords its wrapper would pass to
+    the env (:func:`agents.wrappers.information_env_kwargs`); the model world has no wrapper."""
+    kw = dict(config["env_kwargs"])
+    if config["env_id"] != PLANNER_ENV_ID:
+        return kw
+    from agents.base_planner import PLANNER_KEYS, recorded
+    from agents.wrappers import information_env_kwargs
+
+    task = {k: v for k, v in kw.items() if k not in PLANNER_KEYS}
+    limit = task.pop("max_episode_steps", None)
+    out = information_env_kwargs(kw["information"], recorded(kw), **task)
+    return out if limit is None else {**out, "max_episode_steps": limit}
+
+
 def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> Any:
     """The training VecEnv (Monitor-wrapped, seeded, reward-normalized if configured): in the
     model world one batched env (:func:`agents.vecenv.make_model_vec_env`), else one
@@ -141,7 +156,7 @@ def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> An
     if config["env_kwargs"].get("physics") == "model":
         from agents.vecenv import make_model_vec_env
 
-        venv = make_model_vec_env(n_envs, seed=seed, **config["env_kwargs"])
+        venv = make_model_vec_env(n_envs, seed=seed, **model_env_kwargs(config))
     else:
         cls = SubprocVecEnv if vec_env == "subproc" and n_envs > 1 else DummyVecEnv
         venv = make_vec_env(
@@ -168,7 +183,8 @@ def eval_tasks(config: dict[str, Any]) -> list[Any]:
     if config["env_id"] != TASKS_ENV_ID and config["env_id"] != push_env.ENV_ID:  # wrapped
         from agents.rewards import REWARD_KEY
 
-        drop = ("max_episode_steps", REWARD_KEY)  # evaluated on the full task, its own reward
+        # evaluated on the full task, its own reward, in pymunk (the truth)
+        drop = ("max_episode_steps", REWARD_KEY, "physics")
         kw = {k: v for k, v in config["env_kwargs"].items() if k not in drop}
         return [EvalTask(name=kw["shape"], env_kwargs=kw, env_id=config["env_id"])]
     task = {k: config["task"][k] for k in ("path", "observation", "action_type", "n_actions")}

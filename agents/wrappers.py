@@ -286,6 +286,23 @@ def belief_env_kwargs(planner_kwargs: dict[str, Any], task: dict[str, Any]) -> d
     return planner_kwargs
 
 
+def information_env_kwargs(
+    information: str, base: BasePlanner | None = None, **task: Any
+) -> dict[str, Any]:
+    """The ``SensorlessPush-v0`` keywords under the wrapper of ``information``: the task's with
+    the planner's belief model and action space (``"belief"``: the task's own action space
+    where it names one, :data:`ACTION_KEYS`). ValueError naming an unknown information or a
+    keyword that is the planner's."""
+    if information not in INFORMATION:
+        raise ValueError(f"information must be one of {list(INFORMATION)}, got {information!r}")
+    own = ACTION_KEYS if information == "belief" else ()
+    for key in ("push_length_action", "action_type", "belief_model"):
+        if key in task and key not in own:
+            raise ValueError(f"{key} is the planner's, do not pass {key}=")
+    kwargs = (base or BasePlanner.current(PLANNER)).env_kwargs(**task)
+    return belief_env_kwargs(kwargs, task) if information == "belief" else kwargs
+
+
 def make_planner_env(
     information: str = "spread",
     residual_contact: float = ResidualBounds.contact,
@@ -302,17 +319,9 @@ def make_planner_env(
     ``planner`` is the base planner's record (:meth:`BasePlanner.to_dict`; None: ``robust`` as
     the code defines it now); ``reward`` the training reward's weights (:class:`RewardWeights`;
     None: the env's reward). Every keyword is plain data (a run's config)."""
-    if information not in INFORMATION:
-        raise ValueError(f"information must be one of {list(INFORMATION)}, got {information!r}")
-    own = ACTION_KEYS if information == "belief" else ()
-    for key in ("push_length_action", "action_type", "belief_model"):
-        if key in task and key not in own:
-            raise ValueError(f"{key} is the planner's, do not pass {key}=")
     base = recorded({"planner": planner})
     weights = RewardWeights.of(reward)
-    kwargs = base.env_kwargs(**task)
-    if information == "belief":
-        kwargs = belief_env_kwargs(kwargs, task)
+    kwargs = information_env_kwargs(information, base, **task)
     env: gym.Env = push_env.SensorlessPushEnv(render_mode=render_mode, **kwargs)
     if weights is not None:
         env = TrainingReward(env, weights)

@@ -177,9 +177,12 @@ def test_bad_batches_are_one_line_errors_naming_the_value():
         make_vec(0)
 
 
-def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path):
+@pytest.mark.parametrize("observation", ["belief", "calibrated"])
+def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path, observation):
     """``train.py --physics model``: the batched model world trains, the config records it, and
-    the periodic evaluation runs in the pymunk world (the truth), not in the model world."""
+    the periodic evaluation runs in the pymunk world (the truth), not in the model world. On
+    the planner's calibrated belief the model world believes with that model and takes its
+    action space, as the planner's env does."""
     import yaml
 
     from agents.training import eval_tasks, main, make_vec
@@ -187,12 +190,20 @@ def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path):
 
     out = tmp_path / "run"
     argv = ["--algo", "ppo", "--physics", "model", "--n-envs", "8", "--timesteps", "64"]
+    argv += ["--observation", observation]
     argv += ["-params", "n_steps:8", "batch_size:32", "--eval-freq", "64", "--eval-episodes", "1"]
     assert main([*argv, "--no-analytic", "--no-progress", "--out", str(out)]) == 0
     config = yaml.safe_load((out / "config.yml").read_text())
     assert config["env_kwargs"]["physics"] == "model"
     venv = make_vec(config, 8, "dummy", 0)
     assert isinstance(venv.unwrapped, GymnasiumVecEnv) and venv.num_envs == 8
+    model = venv.unwrapped.venv.batch.task.belief_model
+    name = model if isinstance(model, str) else getattr(model, "name", type(model).__name__)
+    if observation == "calibrated":  # the planner's belief model and stroke action
+        assert name == config["task"]["belief_model"] != "paper"
+        assert venv.action_space.shape == (2,)
+    else:
+        assert name == "paper" and venv.action_space.shape == (1,)
     venv.close()
     (task,) = eval_tasks(config)
     assert "physics" not in task.env_kwargs  # evaluated in pymunk
@@ -201,7 +212,7 @@ def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path):
 
 @pytest.mark.parametrize(
     "extra",
-    [["--shape", "box", "triangle"], ["--start-xy", "0.1"], ["--observation", "calibrated"]],
+    [["--shape", "box", "triangle"], ["--start-xy", "0.1"], ["--observation", "belief+spread"]],
 )
 def test_train_py_refuses_what_the_model_world_cannot_train(extra, capsys):
     from agents.training import main
@@ -239,3 +250,19 @@ def test_disc_model_lines_do_not_depend_on_the_batch_around_them():
     parts = [slice(0, 1), slice(1, 6), slice(6, n)]
     pieces = [model.displacement(cx[s], cy[s], dx[s], dy[s], length[s]) for s in parts]
     assert np.concatenate(pieces).tobytes() == whole.tobytes()
+
+
+def test_a_calibrated_belief_run_resumes_only_on_the_same_belief(tmp_path):
+    """A run on the planner's belief continues whatever the planner's other settings, but not
+    on another belief model."""
+    import argparse
+
+    from agents.runs import belief_name, check_resumed_planner
+
+    config = {"env_kwargs": {"information": "belief"}, "task": {"shape": "box"}}
+    args = argparse.Namespace(residual=None)
+    config["task"]["belief_model"] = belief_name("box")
+    check_resumed_planner(tmp_path, args, config)
+    config["task"]["belief_model"] = "paper"
+    with pytest.raises(ValueError, match="belief of 'paper'"):
+        check_resumed_planner(tmp_path, args, config)
