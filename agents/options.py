@@ -84,6 +84,20 @@ def build_parser() -> argparse.ArgumentParser:
         "one numpy call; one shape, the env's belief or --observation calibrated); the "
         "evaluations always run in pymunk",
     )
+    p.add_argument(
+        "--finetune-pymunk",
+        type=int,
+        default=None,
+        metavar="N",
+        help="with --physics model: after --timesteps in the model world, train N more pushes "
+        "in pymunk (agents.finetune; default: 0, or a resumed run's)",
+    )
+    p.add_argument(
+        "--finetune-n-envs",
+        type=int,
+        default=None,
+        help="pymunk envs (one process each) of the --finetune-pymunk phase (default: 8)",
+    )
     p.add_argument("--eval-freq", type=int, default=20_000, help="steps between evaluations")
     p.add_argument("--eval-episodes", type=int, default=10, help="episodes per eval and task")
     p.add_argument("--no-analytic", action="store_true", help="skip the analytic reference")
@@ -127,6 +141,7 @@ def check_args(args: argparse.Namespace) -> None:
 
     ResidualBounds(args.residual_contact, args.residual_stroke)
     runs.auto_resume(args)
+    _check_finetune(args)
     if args.resume and args.resume != runs.AUTO:
         runs.check_resumed_planner(runs.run_dir_of(args.resume), args)
     if args.resume and args.randomize is not None:
@@ -184,3 +199,15 @@ def reward_from_hyperparams(args: argparse.Namespace, hp: dict[str, Any]) -> Non
         )
     args.reward_final = value
     _check_reward(args)
+
+
+def _check_finetune(args: argparse.Namespace) -> None:
+    """ValueError naming ``--finetune-pymunk`` or ``--finetune-n-envs`` where they cannot
+    apply (:func:`agents.finetune.check_finetune`, against a resumed run's config)."""
+    from agents.finetune import check_finetune
+
+    config = None
+    if args.resume:
+        path = runs.run_dir_of(args.resume) / "config.yml"
+        config = yaml.safe_load(path.read_text()) if path.exists() else None
+    check_finetune(args, config)

@@ -205,12 +205,16 @@ def check_resumed_planner(
     check_resume(run, config, getattr(args, "residual", None))
 
 
-def is_done(run: Path, timesteps: int | None) -> bool:
-    """Whether ``run`` finished its training (to ``timesteps`` if given)."""
+def is_done(run: Path, timesteps: int | None, finetune: int | None = None) -> bool:
+    """Whether ``run`` finished its training (to ``timesteps`` if given, plus its pymunk
+    phase: ``finetune`` pushes if given, else the run's own)."""
     config = yaml.safe_load((run / "config.yml").read_text())
     done = config.get("training", {}).get("num_timesteps")
     sessions = config.get("training", {}).get("sessions", [])
     target = timesteps if timesteps is not None else config["timesteps"]
+    if finetune is None:
+        finetune = config.get("finetune", {}).get("timesteps", 0)
+    target += finetune
     return done is not None and done >= target and not (sessions and sessions[-1]["interrupted"])
 
 

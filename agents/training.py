@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import multiprocessing
 import platform
 import shlex
 import signal
@@ -29,7 +28,8 @@ import gymnasium as gym
 import yaml
 
 import push_env
-from agents import runs
+from agents import finetune, runs
+from agents.finetune import FINETUNE_KEY, Finetune, check_finetune
 from agents.models import algo_kwargs, check_algo, dump_yaml, load_hyperparams
 from agents.options import (  # noqa: F401  (train.py's parser, imported from here too)
     build_parser,
@@ -38,9 +38,9 @@ from agents.options import (  # noqa: F401  (train.py's parser, imported from he
     randomize_option,
     reward_from_hyperparams,
 )
-from agents.tasks import TASKS_ENV_ID, StartPoses, register
+from agents.tasks import TASKS_ENV_ID, StartPoses
+from agents.training_envs import make_env, make_vec, model_env_kwargs  # noqa: F401
 from agents.wrappers import PLANNER_ENV_ID
-from agents.wrappers import register as wrappers_register
 from push_env.seeds import resumed_seeds
 
 TASK_KEYS = ("shape", "path", "observation")
@@ -120,60 +120,6 @@ def _versions() -> dict[str, str]:
     }
 
 
-def make_env(env_id: str, **kwargs: Any) -> gym.Env:
-    """``gym.make(env_id, **kwargs)``; in a worker process Ctrl-C is left to the trainer, which
-    saves the model (so the worker must outlive the interrupt)."""
-    if multiprocessing.parent_process() is not None:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-    register()
-    wrappers_register()
-    return gym.make(env_id, **kwargs)
-
-
-def model_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
-    """The model world's ``gym.make`` keywords of a run: its ``env_kwargs``, and for a run on
-    the planner's belief (``--observation calibrated``) the keywords its wrapper would pass to
-    the env (:func:`agents.wrappers.information_env_kwargs`); the model world has no wrapper."""
-    kw = dict(config["env_kwargs"])
-    if config["env_id"] != PLANNER_ENV_ID:
-        return kw
-    from agents.base_planner import PLANNER_KEYS, recorded
-    from agents.wrappers import information_env_kwargs
-
-    task = {k: v for k, v in kw.items() if k not in PLANNER_KEYS}
-    limit = task.pop("max_episode_steps", None)
-    out = information_env_kwargs(kw["information"], recorded(kw), **task)
-    return out if limit is None else {**out, "max_episode_steps": limit}
-
-
-def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> Any:
-    """The training VecEnv (Monitor-wrapped, seeded, reward-normalized if configured): in the
-    model world one batched env (:func:`agents.vecenv.make_model_vec_env`), else one
-    ``gym.make`` per env in a Dummy or Subproc VecEnv."""
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
-
-    if config["env_kwargs"].get("physics") == "model":
-        from agents.vecenv import make_model_vec_env
-
-        venv = make_model_vec_env(n_envs, seed=seed, **model_env_kwargs(config))
-    else:
-        cls = SubprocVecEnv if vec_env == "subproc" and n_envs > 1 else DummyVecEnv
-        venv = make_vec_env(
-            make_env,
-            n_envs=n_envs,
-            seed=seed,
-            env_kwargs={"env_id": config["env_id"], **config["env_kwargs"]},
-            vec_env_cls=cls,
-        )
-    norm = config["hyperparams"].get("normalize")
-    if norm:
-        kw = dict(norm) if isinstance(norm, dict) else {}
-        kw.setdefault("gamma", config["hyperparams"].get("gamma", 0.99))
-        venv = VecNormalize(venv, **kw)
-    return venv
-
-
 def eval_tasks(config: dict[str, Any]) -> list[Any]:
     """One evaluation task per training shape, on the full task (no training time limit)."""
     from agents.callbacks import EvalTask
@@ -245,7 +191,7 @@ def train(argv: list[str] | None = None, callbacks: list[Any] | None = None) -> 
     if (
         args.resume
         and Path(args.resume).is_dir()
-        and runs.is_done(Path(args.resume), args.timesteps)
+        and runs.is_done(Path(args.resume), args.timesteps, args.finetune_pymunk)
     ):
         print(f"{args.resume}: already trained to {args.timesteps or 'its'} timesteps")
         return Path(args.resume)
@@ -288,6 +234,9 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
         _write_yaml(out / "args.yml", vars(args))
     with open(out / "command.txt", "a") as f:
         f.write(command + "\n")
+    ft = check_finetune(args, config if args.resume else None)
+    if ft is not None:
+        config[FINETUNE_KEY] = ft.to_dict()
     _write_yaml(out / "config.yml", config)
 
     algo = config["algo"]
@@ -347,17 +296,21 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
     total = -(-asked // rollout) * rollout  # SB3 collects whole rollouts: N rounded up to one
     if total != asked:
         print(f"--timesteps {asked}: training {total}, whole rollouts of {rollout} steps")
-    remaining = max(total - start_steps, 0)
+    ft = Finetune.of(config)
+    learn = {"callback": callbacks, "progress_bar": not args.no_progress}
+    learn["tb_log_name"] = algo.upper()
     t0 = time.perf_counter()
     interrupted = False
     try:
-        model.learn(
-            remaining,
-            callback=callbacks,
-            progress_bar=not args.no_progress,
-            reset_num_timesteps=resume_zip is None,
-            tb_log_name=algo.upper(),
-        )
+        if start_steps < total:
+            model.learn(total - start_steps, reset_num_timesteps=resume_zip is None, **learn)
+        if ft.timesteps and model.num_timesteps < total + ft.timesteps:
+            venv.close()  # on to the pymunk world (agents.finetune)
+            model, venv = finetune.switch(
+                model, config, out, env_seed, device=args.device, tensorboard_log=str(out / "tb")
+            )
+            model.learn(total + ft.timesteps - model.num_timesteps, **learn,
+                        reset_num_timesteps=False)  # fmt: skip
     except KeyboardInterrupt:
         interrupted = True
         print(f"\ninterrupted at {model.num_timesteps} steps: saving {out / 'model.zip'}")
