@@ -33,9 +33,10 @@ def _worlds():
 
 
 def test_the_model_world_budget_then_pymunk_and_a_resume_stays_in_pymunk(tmp_path):
+    from stable_baselines3 import PPO
+
     from agents.finetune import SWITCH_MODEL
     from agents.training import main
-    from stable_baselines3 import PPO
 
     out = tmp_path / "run"
     worlds = _worlds()
