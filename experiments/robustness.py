@@ -11,7 +11,7 @@ so the document is the same on any backend and any number of workers (its ``run`
 timing and how it ran).
 
 The document keeps every episode's final error (anyone can recompute any statistic) and, per
-(policy, preset), the median, the 90th percentile, the mean with its Student-t interval and the
+(policy, preset), the median, the 90th percentile, the mean with its bootstrap interval and the
 success rate with its Wilson interval (:mod:`experiments.stats`).
 """
 

@@ -13,6 +13,7 @@ from experiments.report.tables import (
     SUCCESS_M,
     Results,
     bold,
+    compare_cells,
     interval,
     m,
     minutes,
@@ -37,7 +38,7 @@ def _cell(r: Results, task: str, observation: str, policy: str) -> dict[str, Any
             return None
         return r.ev(BEST, observation, ROBUST_VARIANTS[task]).cells()
     hits = [
-        row["summary"]
+        compare_cells(row)
         for row in _rows(r)
         if (row["task"], row["observation"], row["policy"]) == (task, observation, policy)
     ]

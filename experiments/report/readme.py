@@ -12,7 +12,15 @@ from experiments.report import arena
 from experiments.report.learned import COLUMNS, COMPARE, ROBUST_VARIANTS
 from experiments.report.manifest import MissingResult
 from experiments.report.robust import BEST, MODEL_BOUND
-from experiments.report.tables import Results, bold, m, minutes, seeds_text, table
+from experiments.report.tables import (
+    Results,
+    bold,
+    compare_cells,
+    m,
+    minutes,
+    seeds_text,
+    table,
+)
 
 REPRODUCTION = "docs/reproduction/results.json"
 PLANNER_STEP = 0.18  # [m] the step of the reproduction row the README quotes (the default)
@@ -117,7 +125,7 @@ def comparison(r: Results) -> str:
     each row in bold, robust included), then the IQM table and the profile figure of
     ``compare_arena``."""
     rows = [x for x in r.output(COMPARE)["rows"] if x.get("randomize", "nominal") == "nominal"]
-    cells = {(x["task"], x["observation"], x["policy"]): x["summary"] for x in rows}
+    cells = {(x["task"], x["observation"], x["policy"]): compare_cells(x) for x in rows}
     groups = list(dict.fromkeys((x["task"], x["observation"]) for x in rows))
     ran_robust = any(x["policy"] == BEST for x in rows)
     if not ran_robust:  # a compare.json from before the arena: robust from evaluate, said so

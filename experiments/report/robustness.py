@@ -14,12 +14,25 @@ import numpy as np
 
 from experiments.report.manifest import EPISODES, HELD_OUT_SEED, get
 from experiments.report.prior import prior_mark, prior_table, prior_text
-from experiments.report.tables import Results, bold, m, ms, seeds_phrase, seeds_text, table
+from experiments.report.tables import (
+    MEAN_INTERVAL,
+    Results,
+    bold,
+    final_error_cells,
+    m,
+    ms,
+    seeds_phrase,
+    seeds_text,
+    table,
+)
+from experiments.stats import CONFIDENCE
 from experiments.targets import TARGETS, TASK_TARGETS
 from push_env.config import RANDOMIZE_KEYS
 
 RESULT = "robustness"  # its name in the manifest
 FLOOR_M = 1e-4  # [m] final errors below this are drawn at it (log axis)
+#: How the tables' intervals are made (from the episodes, whatever the document stored).
+INTERVALS = f"{MEAN_INTERVAL} (mean), Wilson (success rate), {CONFIDENCE:.0%}"
 
 
 def _cell(doc: dict[str, Any], policy: str, preset: str) -> dict[str, Any] | None:
@@ -79,11 +92,15 @@ def median_table(doc: dict[str, Any]) -> str:
 
 def full_table(doc: dict[str, Any]) -> str:
     """Every (policy, preset): median, p90, mean [95 % interval], success [95 % interval]
-    (and, when the document records it, whether the world lies inside ``robust``'s prior)."""
+    (and, when the document records it, whether the world lies inside ``robust``'s prior).
+    The means, rates and intervals are computed anew from the episodes (:data:`INTERVALS`),
+    whatever interval the document stored."""
     marked = "inside_prior" in doc
     rows = []
     for c in doc["rows"]:
-        s = c["summary"]
+        s = c["summary"] | final_error_cells(
+            [e["final_error_m"] for e in c["episodes"]], doc["success_m"]
+        )
         lo, hi = s["final_error_ci95_m"]
         slo, shi = s["success_ci95"]
         rows.append(
@@ -111,7 +128,7 @@ def provenance(doc: dict[str, Any], full_command: str | None = None) -> str:
         f"{doc['episodes']} episodes each on {seeds_phrase(*doc['seeds'])}; {task}, observation "
         f"`{doc['observation']}`. Final error: distance of the true CoM from the path's end "
         f"when the episode ends; success: within {doc['success_m']:g} m. Intervals: "
-        f"{doc['interval']}."
+        f"{INTERVALS}."
     )
     prior = prior_text(doc)
     if prior is not None:

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import json
 import textwrap
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -114,6 +115,46 @@ class Evaluation:
         return out
 
 
+#: The per-episode metrics of a ``compare`` row whose mean and interval the tables print.
+COMPARE_METRICS = ("final_error_m", "mean_lateral_error_m", "max_lateral_error_m", "pushes")
+
+
+@lru_cache(maxsize=4096)
+def _mean_cell(values: tuple[float, ...]) -> tuple[float, float, float]:
+    return mean_ci(values)
+
+
+def compare_cells(row: Mapping[str, Any]) -> dict[str, dict[str, float]]:
+    """Mean and interval of each metric of a ``compare`` row, computed anew from its
+    per-episode values (:func:`experiments.stats.mean_ci`; Wilson for the success rate), not
+    read from the row's stored summary: a record made before the intervals were bootstrap
+    ones holds Student-t intervals, which can leave [0, inf)."""
+    per = row["per_episode"]
+    out = {
+        k: dict(zip(("mean", "lo", "hi"), _mean_cell(tuple(map(float, per[k]))), strict=True))
+        for k in COMPARE_METRICS
+    }
+    success = (np.asarray(per["final_error_m"], dtype=float) <= SUCCESS_M).astype(float)
+    out["success"] = dict(zip(("mean", "lo", "hi"), proportion_ci(success), strict=True))
+    return out
+
+
+def final_error_cells(final: Sequence[float], success_m: float = SUCCESS_M) -> dict[str, Any]:
+    """A robustness cell's statistics of its final errors, computed anew from them: mean and
+    its :func:`experiments.stats.mean_ci` interval, success rate and its Wilson interval
+    (success: within ``success_m``; ``final_error_ci95_m``, ``success_ci95`` as ``robustness``
+    stores them)."""
+    v = tuple(map(float, final))
+    mean, lo, hi = _mean_cell(v)
+    rate, slo, shi = proportion_ci((np.asarray(v) <= success_m).astype(float))
+    return {
+        "final_error_mean_m": mean,
+        "final_error_ci95_m": [lo, hi],
+        "success_rate": rate,
+        "success_ci95": [slo, shi],
+    }
+
+
 def m(value: float, digits: int = 3) -> str:
     """A length in metres, as the tables print it."""
     return f"{value:.{digits}f}"
@@ -193,11 +234,14 @@ def minutes(seconds: float) -> str:
 
 
 __all__ = [
+    "COMPARE_METRICS",
     "MEAN_INTERVAL",
     "SUCCESS_M",
     "Evaluation",
     "Results",
     "bold",
+    "compare_cells",
+    "final_error_cells",
     "interval",
     "m",
     "minutes",
