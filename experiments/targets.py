@@ -17,3 +17,13 @@ TARGETS: dict[str, tuple[float, float | None]] = {
 }
 #: robust on the other shapes under ``--randomize all``: shape -> median bound [m]
 TASK_TARGETS: dict[str, float] = {"triangle": 0.08, "z_shape": 0.08}
+#: The first targets of the sensorless planners (docs/robust.md), set before ``robust`` existed:
+#: on the default task, the final error's median and p90 [m], the mean lateral error [m] and the
+#: time of one decision [ms]; on the other shapes, the median [m].
+PLANNER_TARGETS: dict[str, float] = {
+    "median_m": 0.10,
+    "p90_m": 0.20,
+    "mean_lateral_m": 0.05,
+    "decision_ms": 50.0,
+}
+PLANNER_SHAPE_MEDIAN_M = 0.15

@@ -18,7 +18,9 @@ from pathlib import Path
 
 from experiments.report import (
     arena,
+    ensemble,
     figures,
+    floor,
     learned,
     observations,
     physics,
@@ -51,6 +53,8 @@ SECTIONS: dict[str, Section] = {
     "overview-learned": Section(readme.comparison),
     "robust-summary": Section(robust.summary),
     "robust-default": Section(robust.default_table),
+    "robust-targets": Section(robust.targets, inline=True),
+    "robust-shape-target": Section(robust.shape_target, inline=True),
     "robust-tasks": Section(robust.tasks_table),
     "robust-tail": Section(robust.tail_table),
     "robust-levers": Section(robust.levers_table),
@@ -74,6 +78,11 @@ SECTIONS: dict[str, Section] = {
     "robustness-end": Section(studies.end_section),
     "robustness-tuning": Section(studies.tuning_section),
     "physics-fidelity": Section(physics.fidelity_summary),
+    "physics-fidelity-bounds": Section(floor.fidelity_bounds),
+    "physics-quadrature": Section(floor.quadrature_table),
+    "physics-fuzz": Section(floor.fuzz_sentence, inline=True),
+    "physics-ensemble": Section(ensemble.ensemble_table),
+    "physics-ensemble-changes": Section(ensemble.changes),
     "physics-transfer": Section(physics.transfer_table),
     "physics-transfer-reading": Section(physics.transfer_reading),
     "provenance-records": Section(records.records_section),
@@ -92,6 +101,8 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     "docs/robust.md": (
         "robust-summary",
         "robust-default",
+        "robust-targets",
+        "robust-shape-target",
         "robust-tasks",
         "robust-tail",
         "robust-levers",
@@ -129,13 +140,25 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     "studies/tune_robust/README.md": ("robustness-tuning",),
     "studies/contact_study/README.md": ("robustness-study",),
     "studies/end_bias/README.md": ("robustness-end",),
-    "docs/physics/README.md": ("physics-fidelity", "physics-transfer", "physics-transfer-reading"),
+    "docs/physics/README.md": (
+        "physics-fidelity",
+        "physics-fidelity-bounds",
+        "physics-quadrature",
+        "physics-fuzz",
+        "physics-transfer",
+        "physics-transfer-reading",
+        "physics-ensemble",
+        "physics-ensemble-changes",
+    ),
     "docs/provenance.md": ("provenance-records",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
 #: Files outside docs/results that sections read (benchmarks' committed output).
 SOURCES = (
     physics.FIDELITY,
+    floor.QUADRATURE,
+    floor.FUZZ,
+    *ensemble.STUDIES,
     robustness.DECISIONS,
     studies.STUDY,
     studies.END_BIAS,

@@ -19,6 +19,7 @@ from experiments.report.tables import (
     table,
     wrap,
 )
+from experiments.targets import PLANNER_SHAPE_MEDIAN_M, PLANNER_TARGETS
 
 BEST = "robust"  # the best sensorless planner of the registry (bold in every table)
 MODEL_BOUND = "world-model"  # the modelling bound: best, but ~0.5 s per decision
@@ -48,6 +49,20 @@ README_ROWS = {  # the README's short table: policy -> label
     "robust": "robust (+ a prior over the physics it cannot measure)",
     "world-model": "world-model (cloned pymunk worlds, the modelling bound)",
 }
+
+
+def targets(r: Results) -> str:
+    """The planners' first targets on the default task (:data:`PLANNER_TARGETS`), inline."""
+    t = PLANNER_TARGETS
+    return (
+        f"median <= {t['median_m']:.2f} m, p90 <= {t['p90_m']:.2f} m, mean lateral <= "
+        f"{t['mean_lateral_m']:.2f} m, decision < {t['decision_ms']:g} ms"
+    )
+
+
+def shape_target(r: Results) -> str:
+    """The planners' first median target on the other shapes [m], inline."""
+    return f"{PLANNER_SHAPE_MEDIAN_M:.2f}"
 
 
 def _held_out(r: Results) -> Evaluation:
