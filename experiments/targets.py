@@ -27,3 +27,9 @@ PLANNER_TARGETS: dict[str, float] = {
     "decision_ms": 50.0,
 }
 PLANNER_SHAPE_MEDIAN_M = 0.15
+#: The learned agents' targets (docs/learned.md), set before training: the best pure learned
+#: agent's IQM final error on the default task, nominal world [m], and its IQM under
+#: ``--randomize all`` as a multiple of ``robust``'s [-].
+LEARNED_TARGETS: dict[str, float] = {"iqm_nominal_m": 0.05, "ratio_to_robust_all": 1.5}
+#: The planner-plus-residual hybrid's target: its nominal IQM as a multiple of ``robust``'s [-].
+HYBRID_NOMINAL_RATIO = 1.2
