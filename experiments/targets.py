@@ -17,3 +17,19 @@ TARGETS: dict[str, tuple[float, float | None]] = {
 }
 #: robust on the other shapes under ``--randomize all``: shape -> median bound [m]
 TASK_TARGETS: dict[str, float] = {"triangle": 0.08, "z_shape": 0.08}
+#: The first targets of the sensorless planners (docs/robust.md), set before ``robust`` existed:
+#: on the default task, the final error's median and p90 [m], the mean lateral error [m] and the
+#: time of one decision [ms]; on the other shapes, the median [m].
+PLANNER_TARGETS: dict[str, float] = {
+    "median_m": 0.10,
+    "p90_m": 0.20,
+    "mean_lateral_m": 0.05,
+    "decision_ms": 50.0,
+}
+PLANNER_SHAPE_MEDIAN_M = 0.15
+#: The learned agents' targets (docs/learned.md), set before training: the best pure learned
+#: agent's IQM final error on the default task, nominal world [m], and its IQM under
+#: ``--randomize all`` as a multiple of ``robust``'s [-].
+LEARNED_TARGETS: dict[str, float] = {"iqm_nominal_m": 0.05, "ratio_to_robust_all": 1.5}
+#: The planner-plus-residual hybrid's target: its nominal IQM as a multiple of ``robust``'s [-].
+HYBRID_NOMINAL_RATIO = 1.2
