@@ -24,6 +24,7 @@ from agents.tasks import RANDOM_START, StartPoses
 from baselines import registry
 from baselines.registry import PolicySpec
 from experiments import arena_stats
+from experiments.compare_world import check_world
 from experiments.evaluation import (
     SUCCESS_M,
     EpisodeResult,
@@ -177,7 +178,8 @@ def check_names(
     physics: Sequence[str] = ("pymunk",),
 ) -> None:
     """ValueError naming a comparison observation, policy, randomize preset or physics that
-    does not exist, or a model file that is missing or fails its manifest."""
+    does not exist, a model file that is missing or fails its manifest, or a policy that
+    cannot run in a world (:func:`experiments.compare_world.check_world`)."""
     for what, given, known in (
         ("observations", observations, OBSERVATIONS),
         ("randomize", randomize, RANDOMIZE),
@@ -191,6 +193,11 @@ def check_names(
             registry.make(p)  # ValueError naming the known policies
             for _, name in training_runs(p) or [(None, p)]:  # a seeds folder: each seed's
                 pretrained.check_model_file(name)  # a model path with no file, a changed one
+    shipped = [n for n in pretrained.available() if n not in pretrained.PLANNER_INFORMATION]
+    for ph, p in ((ph, p) for ph in physics if ph != "pymunk" for p in policies):
+        for name in shipped if p == LEARNED else [p]:  # learned: any agent it may stand for
+            runs = training_runs(name)
+            check_world(name, registry.make(runs[0][1] if runs else name).env, ph)
 
 
 def interval(values: Sequence[float], proportion: bool = False) -> dict[str, float]:

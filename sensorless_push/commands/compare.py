@@ -57,7 +57,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--randomize", default=NOMINAL, help=f"comma list of worlds: {', '.join(RANDOMIZE)}"
     )
-    p.add_argument("--physics", default="pymunk", help="comma list of worlds: pymunk, quasistatic")
+    p.add_argument(
+        "--physics", default="pymunk", help="comma list of worlds: pymunk, quasistatic, model"
+    )
     p.add_argument(
         "--reps",
         type=positive_int,
