@@ -20,6 +20,7 @@ from experiments.report import (
     arena,
     figures,
     learned,
+    model_world,
     observations,
     physics,
     readme,
@@ -76,6 +77,10 @@ SECTIONS: dict[str, Section] = {
     "physics-fidelity": Section(physics.fidelity_summary),
     "physics-transfer": Section(physics.transfer_table),
     "physics-transfer-reading": Section(physics.transfer_reading),
+    "model-world-noise": Section(model_world.noise_sentence, inline=True),
+    "model-world-one-push": Section(model_world.one_push_table),
+    "model-world-transfer": Section(model_world.transfer_table),
+    "model-world-transfer-reading": Section(model_world.transfer_reading),
     "provenance-records": Section(records.records_section),
 }
 #: Document -> the generated sections it must hold (in any order).
@@ -130,6 +135,12 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     "studies/contact_study/README.md": ("robustness-study",),
     "studies/end_bias/README.md": ("robustness-end",),
     "docs/physics/README.md": ("physics-fidelity", "physics-transfer", "physics-transfer-reading"),
+    "docs/model-world.md": (
+        "model-world-noise",
+        "model-world-one-push",
+        "model-world-transfer",
+        "model-world-transfer-reading",
+    ),
     "docs/provenance.md": ("provenance-records",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
@@ -144,6 +155,7 @@ SOURCES = (
     *(s.trials for s in search.SEARCHES.values()),
     *(a.trials for a in observations.SPREAD),
     robust.CALIBRATION,
+    model_world.ONE_PUSH,
 )
 #: Figure -> its module: ``write_figure(results, path)``, ``digest(results)``, ``figure_digest``.
 FIGURES = {arena.FIGURE: arena}

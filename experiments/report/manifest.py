@@ -17,6 +17,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from push_env.seeds import VALIDATION
+
 ROOT = Path(__file__).resolve().parents[2]  # the repository (docs/ and README.md live here)
 RESULTS_DIR = "docs/results"
 EPISODES = 20  # seeds per reported row, 0..19 (the tuning seeds of the planners)
@@ -113,6 +115,26 @@ def _transfer(name: str, task: str, policies: Sequence[str], workers: int = 1) -
     )
 
 
+#: The model world's transfer (docs/model-world.md): the same policies in pymunk and in the
+#: model world (``physics="model"``: the object moved by the calibrated push model) on the
+#: validation seeds, which tune nothing of the planners and are not the reporting seeds.
+MODEL_TRANSFER = "transfer_model/"  # prefix of its results, one per task (and the ablations)
+MODEL_TRANSFER_SEED = VALIDATION.start
+
+
+def _transfer_model(name: str, task: str, policies: Sequence[str]) -> Result:
+    """``compare`` of ``policies`` on ``task`` over pymunk and the model world, on the
+    validation seeds, as ``transfer_model/<name>`` (one worker)."""
+    return Result(
+        f"{MODEL_TRANSFER}{name}",
+        ("compare", "--tasks", task, "--observations", "belief")
+        + ("--physics", "pymunk,model", "--policies", ",".join(policies))
+        + ("--episodes", str(EPISODES), "--seed", str(MODEL_TRANSFER_SEED))
+        + ("--workers", "1", "--json", "--no-plot"),
+        slow=True,
+    )
+
+
 #: robust's other tasks (docs/robustness/README.md), under --randomize all on the reporting
 #: seeds. robust's tuning (studies/tune_robust) ran the triangle and the Z on its tuning
 #: seeds; the L-shape, the pentagon, the straight path and the arc it never saw
@@ -185,6 +207,8 @@ MANIFEST: tuple[Result, ...] = (
     # on two workers: its quasi-static episodes are the longest of the transfer runs
     _transfer("z_shape", "z_shape", TRANSFER_POLICIES, workers=2),
     _transfer("ablations", "default,triangle", TRANSFER_ABLATIONS, workers=2),
+    *(_transfer_model(t, t, TRANSFER_POLICIES) for t in ("default", "triangle", "z_shape")),
+    _transfer_model("ablations", "default,triangle", TRANSFER_ABLATIONS),
     _evaluate("world-model", slow=True),  # ~0.5 s per decision: about 8 minutes
     # the paper's experiments in simulation: results.json, results.md and the figures beside them
     Result(
