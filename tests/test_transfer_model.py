@@ -118,3 +118,23 @@ def test_the_table_refuses_worlds_that_ran_other_seeds(bad: dict) -> None:
     rows = [bad if (r["agent"], r["physics"]) == ("robust", "model") else r for r in ROWS]
     with pytest.raises(ValueError, match="robust on default ran seeds .* in pymunk but"):
         MW.transfer_table(_Results(rows), ["transfer_model/default"])
+
+
+class _Source:
+    """The one-push record as :meth:`experiments.report.tables.Results.source` gives it."""
+
+    def __init__(self, std: list[float]) -> None:
+        self.doc = {"noise_refit": {"seed": 1, "pushes": 400, "std": std}}
+
+    def source(self, path: str) -> dict[str, Any]:
+        assert path == MW.ONE_PUSH
+        return self.doc
+
+
+def test_the_noise_sentence_says_when_the_constant_is_no_longer_what_the_model_measures() -> None:
+    from push_env.model_world import MODEL_ERROR_STD
+
+    same = MW.noise_sentence(_Source([float(x) for x in MODEL_ERROR_STD]))
+    assert "gives again" in same and "stale" not in same
+    moved = MW.noise_sentence(_Source([float(x) * 1.1 for x in MODEL_ERROR_STD]))
+    assert moved.endswith("the constant is stale")

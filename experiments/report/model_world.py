@@ -239,7 +239,7 @@ def transfer_reading(r: Results, names: list[str] | None = None) -> str:
     k = f"{RATIO_BOUND:g}x"
     return (
         f"The model world orders the policies as pymunk does to a Spearman rank correlation of "
-        f"{rho:.2f} over the {n} policy x task cells run in both ({seed_block(rows)}).\n\n"
+        f"{rho:.2f} over the {n} policy x task cells run in both, on {seed_block(rows)}.\n\n"
         f"Medians within {k} of each other (or both beyond {SUCCESS_M:g} m): "
         f"{_pairs(v['agrees'])}.\n\n"
         f"The model world more than {k} kinder than pymunk (a policy could learn to exploit "
