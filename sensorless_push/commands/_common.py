@@ -124,7 +124,8 @@ def add_task_options(p: argparse.ArgumentParser) -> None:
         "--physics",
         default=None,
         choices=list(PHYSICS),
-        help=f"the world: pymunk or the exact quasi-static reference (default: {PHYSICS[0]})",
+        help="the world: pymunk, the exact quasi-static reference, or the model world (the "
+        f"identified push model, docs/model-world.md) (default: {PHYSICS[0]})",
     )
     p.add_argument(
         "--randomize",
