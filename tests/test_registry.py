@@ -34,6 +34,7 @@ LEARNED = (
     "learned-multi",
     "learned-multi-true",
     "learned-calibrated",
+    "learned-model-true",
 )
 RESOLVED = ("learned-calibrated@seed0",)  # a training seed of a shipped agent: resolved, not listed
 

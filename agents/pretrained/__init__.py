@@ -38,6 +38,8 @@ AGENTS: dict[str, tuple[str, dict[str, Any]]] = {
     "learned-multi": ("learned_multi", {}),
     "learned-multi-true": ("learned_multi_true", {"observation": "true"}),
     "learned-calibrated": ("learned_calibrated", {}),  # robust's calibrated belief, DQN's contact
+    # PPO on the true pose, trained in the batched model world (studies/ppo_model_true)
+    "learned-model-true": ("learned_model_true", {"observation": "true"}),
     "learned-spread": ("learned_spread", {}),  # observation belief+spread, robust's actions
     "robust+residual": ("robust_residual", {}),  # the hybrid: a residual on robust's push
 }
