@@ -120,3 +120,30 @@ def record_provenance(path: Path | str) -> dict[str, Any] | None:
     if not isinstance(doc, dict) or "dirty" not in doc or "commit" not in doc:
         return None
     return {k: doc[k] for k in KEYS if k in doc}
+
+
+#: What a record's numbers can depend on: the packages (shipped models and calibration
+#: included), the training script and the pinned versions. Docs, tests, studies and
+#: benchmarks cannot change a record.
+RESULT_INPUTS = (
+    "push_env",
+    "baselines",
+    "calibrate",
+    "agents",
+    "experiments",
+    "sensorless_push",
+    "train.py",
+    "pyproject.toml",
+    "constraints.txt",
+)
+
+
+def is_current(path: Path | str, root: Path | str = REPO) -> bool:
+    """Whether the record at ``path`` was made by a clean tree whose :data:`RESULT_INPUTS`
+    equal HEAD's (so running its command again at HEAD would only restate it)."""
+    path = Path(path)
+    found = record_provenance(path) if path.is_file() else None
+    if not found or found.get("dirty") is not False or not found.get("commit"):
+        return False
+    args = ["git", "diff", "--quiet", found["commit"], "HEAD", "--", *RESULT_INPUTS]
+    return subprocess.run(args, cwd=root, capture_output=True).returncode == 0

@@ -109,3 +109,38 @@ def test_a_command_run_by_report_inherits_its_provenance(
     assert reproduction.path.as_posix() in documents.RENDERED.values()
     drawn_by_it = [f for f in figures.FIGURES if f.draw is None]
     assert drawn_by_it and all(f.by.endswith("report --run reproduction") for f in drawn_by_it)
+
+
+def test_a_record_is_current_until_the_code_it_ran_changes(tmp_path):
+    """``report --run --stale`` skips a record made by a clean tree with HEAD's code: a change
+    to docs keeps it current, a change to a package does not, nor does a dirty record."""
+    import json
+    import subprocess
+
+    from experiments.provenance import is_current
+
+    def git(*args: str) -> str:
+        out = subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
+        return out.stdout.decode().strip()
+
+    git("init", "-q")
+    git("config", "user.email", "t@example.org")
+    git("config", "user.name", "t")
+    (tmp_path / "push_env").mkdir()
+    (tmp_path / "push_env" / "a.py").write_text("A = 1\n")
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "page.md").write_text("page\n")
+    git("add", "-A")
+    git("commit", "-qm", "one")
+    record = tmp_path / "docs" / "r.json"
+    record.write_text(json.dumps({"commit": git("rev-parse", "HEAD"), "dirty": False}))
+    assert is_current(record, tmp_path)
+    (tmp_path / "docs" / "page.md").write_text("other page\n")
+    git("commit", "-qam", "docs")
+    assert is_current(record, tmp_path)
+    (tmp_path / "push_env" / "a.py").write_text("A = 2\n")
+    git("commit", "-qam", "code")
+    assert not is_current(record, tmp_path)
+    record.write_text(json.dumps({"commit": git("rev-parse", "HEAD"), "dirty": True}))
+    assert not is_current(record, tmp_path)
+    assert not is_current(tmp_path / "docs" / "missing.json", tmp_path)

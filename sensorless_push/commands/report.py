@@ -46,6 +46,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="--run on a tree with uncommitted changes (the records say so, with the diff's hash)",
     )
     p.add_argument(
+        "--stale",
+        action="store_true",
+        help="with --run: skip the results whose record a clean tree made from the code HEAD "
+        "has (so an interrupted regeneration continues where it stopped)",
+    )
+    p.add_argument(
         "--root", default=None, help="the repository whose documents to render (default: this one)"
     )
     p.set_defaults(func=run)
@@ -61,11 +67,22 @@ def run(args: argparse.Namespace) -> int:
         for r in manifest.MANIFEST:
             print(f"{r.name}: {r.command}")
         return 0
+    if args.stale and args.run is None:
+        print("sensorless-push report: error: --stale selects among --run's results: give --run",
+              file=sys.stderr)  # fmt: skip
+        return 2
     if args.run is not None:
         from experiments.provenance import DirtyTree
         from experiments.report.run import run_all
 
         chosen = manifest.select(args.run)
+        if args.stale:
+            from experiments.provenance import is_current
+
+            kept = [r for r in chosen if not is_current(root / r.path, root)]
+            print(f"{len(chosen) - len(kept)} of {len(chosen)} records are current: running "
+                  f"{len(kept)}", file=sys.stderr)  # fmt: skip
+            chosen = kept
         try:
             failed = run_all(
                 chosen,
