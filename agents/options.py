@@ -81,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=PHYSICS,
         default="pymunk",
         help="the training world: pymunk, or the batched model world (every --n-envs env in "
-        "one numpy call; one shape, the env's belief or --observation calibrated); the "
+        "one numpy call; one shape, the env's belief, --observation calibrated or belief+spread); "
         "evaluations always run in pymunk",
     )
     p.add_argument(
@@ -154,9 +154,9 @@ def check_args(args: argparse.Namespace) -> None:
 
 def check_physics(args: argparse.Namespace) -> None:
     """ValueError naming what ``--physics model`` cannot train: the model world is one shape
-    from a fixed start with the env's own belief (the planner's calibrated belief included)
-    and the env's own reward, so no shape distribution, random start, particle wrapper or
-    training-reward wrapper."""
+    from a fixed start with the env's own belief (the planner's calibrated belief and its
+    particles' spread included) and the env's own reward, so no shape distribution, random
+    start, hybrid or training-reward wrapper."""
     if args.physics != "model":
         return
     given = {
@@ -165,10 +165,8 @@ def check_physics(args: argparse.Namespace) -> None:
         "--start-theta": args.start_theta and args.start_theta,
     }
     info = runs.information_of(args)
-    if info in ("spread", "residual"):  # the planner's particles live in a wrapper of one env
-        given["--residual" if info == "residual" else "--observation"] = (
-            "(a planner wrapper)" if info == "residual" else args.observation
-        )
+    if info == "residual":  # the planner's proposals: a decision per env and push
+        given["--residual"] = "(a planner wrapper)"
     if info and (runs.reward_final(args) or float(getattr(args, "reward_env", 1.0)) != 1.0):
         given["--reward-final/--reward-env"] = "(use the env's reward_mode and final_weight)"
     bad = [f"{k} {v}" for k, v in given.items() if v]

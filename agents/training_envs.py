@@ -13,7 +13,7 @@ from agents.tasks import register
 from agents.wrappers import PLANNER_ENV_ID
 from agents.wrappers import register as wrappers_register
 
-__all__ = ["make_env", "make_vec", "model_env_kwargs"]
+__all__ = ["make_env", "make_vec", "model_env_kwargs", "model_wrapper"]
 
 
 def make_env(env_id: str, **kwargs: Any) -> gym.Env:
@@ -42,6 +42,20 @@ def model_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
     return out if limit is None else {**out, "max_episode_steps": limit}
 
 
+def model_wrapper(config: dict[str, Any]) -> Any:
+    """What wraps the model world's vector env of a run: the planner's particle spread for
+    ``--observation belief+spread`` (:class:`agents.vec_information.SpreadVectorObservation`,
+    on the run's recorded planner), else nothing."""
+    kw = config["env_kwargs"]
+    if config["env_id"] != PLANNER_ENV_ID or kw.get("information") != "spread":
+        return None
+    from agents.base_planner import recorded
+    from agents.vec_information import SpreadVectorObservation
+
+    base = recorded(kw)
+    return lambda venv: SpreadVectorObservation(venv, base)
+
+
 def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> Any:
     """The training VecEnv (Monitor-wrapped, seeded, reward-normalized if configured): in the
     model world one batched env (:func:`agents.vecenv.make_model_vec_env`), else one
@@ -52,7 +66,9 @@ def make_vec(config: dict[str, Any], n_envs: int, vec_env: str, seed: int) -> An
     if config["env_kwargs"].get("physics") == "model":
         from agents.vecenv import make_model_vec_env
 
-        venv = make_model_vec_env(n_envs, seed=seed, **model_env_kwargs(config))
+        venv = make_model_vec_env(
+            n_envs, seed=seed, wrap=model_wrapper(config), **model_env_kwargs(config)
+        )
     else:
         cls = SubprocVecEnv if vec_env == "subproc" and n_envs > 1 else DummyVecEnv
         venv = make_vec_env(

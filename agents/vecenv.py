@@ -10,7 +10,7 @@ after each reset. :func:`make_model_vec_env` builds it for ``SensorlessPush-v0``
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -84,9 +84,15 @@ class GymnasiumVecEnv(VecEnv):
         return [None] * self.num_envs
 
 
-def make_model_vec_env(n_envs: int, seed: int | None = None, **env_kwargs: Any) -> VecEnv:
+def make_model_vec_env(
+    n_envs: int,
+    seed: int | None = None,
+    wrap: Callable[[gym.vector.VectorEnv], gym.vector.VectorEnv] | None = None,
+    **env_kwargs: Any,
+) -> VecEnv:
     """The SB3 VecEnv of ``n_envs`` model-world envs (``gym.make`` keywords, ``physics`` set
-    to ``"model"``; ``max_episode_steps`` truncates), seeded ``seed + i``, with ``VecMonitor``."""
+    to ``"model"``; ``max_episode_steps`` truncates), seeded ``seed + i``, with ``VecMonitor``;
+    ``wrap`` wraps the Gymnasium vector env first (the planner's spread, say)."""
     import calibrate  # noqa: F401  (registers the model world's push models)
     import push_env
 
@@ -98,7 +104,7 @@ def make_model_vec_env(n_envs: int, seed: int | None = None, **env_kwargs: Any) 
         autoreset_mode=AutoresetMode.SAME_STEP,
         **env_kwargs,
     )
-    vec = GymnasiumVecEnv(venv)
+    vec = GymnasiumVecEnv(venv if wrap is None else wrap(venv))
     if seed is not None:
         vec.seed(seed)
     return VecMonitor(vec)

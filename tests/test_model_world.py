@@ -177,7 +177,7 @@ def test_bad_batches_are_one_line_errors_naming_the_value():
         make_vec(0)
 
 
-@pytest.mark.parametrize("observation", ["belief", "calibrated"])
+@pytest.mark.parametrize("observation", ["belief", "calibrated", "belief+spread"])
 def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path, observation):
     """``train.py --physics model``: the batched model world trains, the config records it, and
     the periodic evaluation runs in the pymunk world (the truth), not in the model world. On
@@ -199,11 +199,13 @@ def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path, ob
     assert isinstance(venv.unwrapped, GymnasiumVecEnv) and venv.num_envs == 8
     model = venv.unwrapped.venv.batch.task.belief_model
     name = model if isinstance(model, str) else getattr(model, "name", type(model).__name__)
-    if observation == "calibrated":  # the planner's belief model and stroke action
+    plain = venv.unwrapped.venv.unwrapped.single_observation_space.shape[0]
+    extra = venv.observation_space.shape[0] - plain
+    if observation != "belief":  # the planner's belief model and stroke action
         assert name == config["task"]["belief_model"] != "paper"
-        assert venv.action_space.shape == (2,)
+        assert venv.action_space.shape == (2,) and extra == 3 * (observation == "belief+spread")
     else:
-        assert name == "paper" and venv.action_space.shape == (1,)
+        assert name == "paper" and venv.action_space.shape == (1,) and extra == 0
     venv.close()
     (task,) = eval_tasks(config)
     assert "physics" not in task.env_kwargs  # evaluated in pymunk
@@ -212,7 +214,7 @@ def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path, ob
 
 @pytest.mark.parametrize(
     "extra",
-    [["--shape", "box", "triangle"], ["--start-xy", "0.1"], ["--observation", "belief+spread"]],
+    [["--shape", "box", "triangle"], ["--start-xy", "0.1"], ["--residual", "robust"]],
 )
 def test_train_py_refuses_what_the_model_world_cannot_train(extra, capsys):
     from agents.training import main
