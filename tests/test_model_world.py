@@ -86,8 +86,9 @@ def test_env_i_has_the_same_trajectory_whatever_the_number_of_envs():
 
 
 def test_one_push_error_against_pymunk_stays_within_its_bound():
-    """Held-out pushes (seed 7; the noise was sized on seed 1): the model's p90 error is
-    1.3 mm and 0.11 deg on 400 pushes (docs/model-world.md); bound 2.5 mm and 0.3 deg."""
+    """Held-out pushes (seed 7; the noise was sized on seed 1): the model's p90 error on 400
+    pushes is in docs/results/transfer_model/one_push.json (docs/model-world.md); on 60 of
+    them it stays below 2.5 mm and 0.3 deg."""
     err, _ = one_push_errors(Task.make(), 60, seed=7)
     assert np.percentile(np.hypot(err[:, 0], err[:, 1]), 90) < 2.5e-3
     assert np.degrees(np.percentile(np.abs(err[:, 2]), 90)) < 0.3
