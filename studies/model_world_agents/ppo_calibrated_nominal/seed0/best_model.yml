@@ -1,0 +1,2 @@
+final_error_m: 0.03354973615454363
+timesteps: 3000064
