@@ -17,12 +17,13 @@ the simulated pose or the env's world.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import gymnasium as gym
 import numpy as np
 
+from baselines.particle_settings import ParticleSettings
+from baselines.risk import cvar
 from baselines.sampling import decode_pose
 from push_env.mechanics.actions import ActionCodec, candidate_fractions
 from push_env.mechanics.frames import wrap_angle_mod
@@ -32,47 +33,6 @@ from push_env.mechanics.paths import Path
 from push_env.tasks import Task
 
 __all__ = ["ParticlePlanner", "ParticleSettings"]
-
-END_STATISTICS = ("mean", "median")  # ParticleSettings.end_statistic
-
-
-@dataclass(frozen=True)
-class ParticleSettings:
-    """Tuning of :class:`ParticlePlanner` (SI units)."""
-
-    n_particles: int = 64
-    n_contacts: int = 200
-    lookahead_steps: float = 0.5  # target this many steps along the path (the paper: 1)
-    orientation_weight: float = 10.0  # price of orientation variance, in squared gyration radii
-    lateral_weight: float = 1.0  # price of squared error across the path, relative to along it
-    n_end_contacts: int = 24  # contacts tried with every stroke on the final approach
-    n_end_lengths: int = 18  # strokes tried on the final approach (push_length_action)
-    accept_error: float = 0.01  # [m] end with a push whose particle mean lands this close
-    end_margin: float = 0.01  # [m] pushes this close to ending the episode count as ending it
-    process_noise: tuple[float, float] = (0.0, 0.0)  # [m, rad] per push, model error
-    seed: int = 0
-    # how the last push places the particles on the goal: "mean" (least mean squared distance,
-    # the mean on the goal) or "median" (least mean distance, each axis' median on the goal)
-    end_statistic: str = "mean"
-
-    def __post_init__(self) -> None:
-        for name in ("n_particles", "n_contacts", "n_end_contacts", "n_end_lengths"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 1:
-                raise ValueError(f"{name} must be a positive integer, got {v!r}")
-        for name in ("orientation_weight", "lateral_weight", "accept_error", "end_margin"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be finite and >= 0, got {v!r}")
-        if not (math.isfinite(self.lookahead_steps) and self.lookahead_steps > 0):
-            raise ValueError(f"lookahead_steps must be positive, got {self.lookahead_steps!r}")
-        pn = self.process_noise
-        if len(pn) != 2 or not all(math.isfinite(v) and v >= 0 for v in pn):
-            raise ValueError(f"process_noise must be two values >= 0, got {pn!r}")
-        if self.end_statistic not in END_STATISTICS:
-            raise ValueError(
-                f"end_statistic must be one of {list(END_STATISTICS)}, got {self.end_statistic!r}"
-            )
 
 
 class _Candidates(NamedTuple):
@@ -142,6 +102,10 @@ class ParticlePlanner:
         self._groups = [np.arange(k, st.n_particles, len(models)) for k in range(len(models))]
         self._stacked = TabulatedModel.stack_tables(models)
         self._layer = np.arange(st.n_particles) % len(models)  # each particle's world
+        if st.end_worlds > len(models):
+            raise ValueError(f"end_worlds {st.end_worlds} > the {len(models)} worlds")
+        # the particles the last push places on the goal (None: all)
+        self._core = np.flatnonzero(self._layer < st.end_worlds) if st.end_worlds else None
         self.belief_model = models[0] if belief_model is None else belief_model
         self.step_size = float(step_size)
         self.tolerance = float(tolerance)
@@ -226,13 +190,24 @@ class ParticlePlanner:
         self._next = None
 
     # ------------------------------------------------------------------ planning
-    def _outcomes(self, belief: np.ndarray, idx: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    def follow(self, belief: np.ndarray, s: float, length: float) -> None:
+        """Move the particles along a push the env made from ``belief`` at perimeter fraction
+        ``s`` with stroke ``length`` (anyone's: a plan judged in this planner's worlds)."""
+        pt, nrm, _ = self.polygon.point_at(np.array([float(s)]))
+        out = self._outcomes(belief, np.zeros(1, dtype=int), np.array([length]), (pt, nrm))
+        self.particles = out[:, 0]
+        self.particles[:, 2] = wrap_angle_mod(self.particles[:, 2])
+
+    def _outcomes(
+        self, belief: np.ndarray, idx: np.ndarray, lengths: np.ndarray, lines: Any = None
+    ) -> np.ndarray:
         """Particle poses (P, C, 3) after candidate pushes ``idx`` with strokes ``lengths``,
-        each executed by the env from its ``belief``."""
+        each executed by the env from its ``belief`` (``lines``: the pushes' contacts and
+        normals instead, object frame)."""
         parts = self.particles
         assert parts is not None
         cb, sb = math.cos(belief[2]), math.sin(belief[2])
-        pts, nrm = self.points[idx], self.normals[idx]
+        pts, nrm = (self.points[idx], self.normals[idx]) if lines is None else lines
         cwx = belief[0] + cb * pts[:, 0] - sb * pts[:, 1]  # contact in the world
         cwy = belief[1] + sb * pts[:, 0] + cb * pts[:, 1]
         dwx = cb * nrm[:, 0] - sb * nrm[:, 1]  # push direction in the world
@@ -297,6 +272,8 @@ class ParticlePlanner:
         d2 = along * along + self.settings.lateral_weight * across * across
         var = wrap_angle_mod(out[..., 2] - out[:1, :, 2]).var(axis=0)
         cost = d2.mean(axis=0) + self.settings.orientation_weight * self.gyration2 * var
+        if self.settings.risk_weight > 0:  # the worst particles' error, priced too
+            cost = cost + self.settings.risk_weight * cvar(d2, self.settings.risk_level)
         return _Candidates(idx, lengths, out, cost, self._terminates(belief, idx, lengths))
 
     def plan(self, belief: np.ndarray) -> tuple[int, float]:
@@ -319,7 +296,8 @@ class ParticlePlanner:
         cand = [first]
         if self.push_length_action and to_end < 2.0 * self.step_size:
             # the final approach: the contacts best for the end, with every stroke
-            e2 = ((out[..., 0] - end[0]) ** 2 + (out[..., 1] - end[1]) ** 2).mean(axis=0)
+            near = out if self._core is None else out[self._core]
+            e2 = ((near[..., 0] - end[0]) ** 2 + (near[..., 1] - end[1]) ** 2).mean(axis=0)
             best = np.argsort(e2)[: st.n_end_contacts]
             if self.discrete:  # the strokes the action space has
                 ls = self.codec.lengths()
@@ -330,9 +308,15 @@ class ParticlePlanner:
         idx, lens, outs, costs, terms = _Candidates.concatenate(cand)
         choice = int(np.argmin(costs + np.where(terms, np.inf, 0.0))) if (~terms).any() else -1
         if terms.any():  # pushes after which the env stops: end with the best, if close
-            ex, ey = outs[..., 0] - end[0], outs[..., 1] - end[1]
+            core = outs if self._core is None else outs[self._core]
+            ex, ey = core[..., 0] - end[0], core[..., 1] - end[1]
             if st.end_statistic == "median":
-                score = np.where(terms, np.hypot(ex, ey).mean(axis=0), np.inf)
+                dist = np.hypot(ex, ey)
+                score = dist.mean(axis=0)
+                if st.end_risk_weight > 0:  # every world's worst, the core's or not
+                    far = np.hypot(outs[..., 0] - end[0], outs[..., 1] - end[1])
+                    score = score + st.end_risk_weight * cvar(far, st.risk_level)
+                score = np.where(terms, score, np.inf)
                 k = int(np.argmin(score))
                 bias = math.hypot(float(np.median(ex[:, k])), float(np.median(ey[:, k])))
             else:

@@ -15,9 +15,11 @@ in the variant world:
   centre of mass (the vertices shifted by ``-o``, the limit surface about the new centre),
   its twist moved back to the centroid frame;
 - **contact friction** ``mu_c``: the fitted contact coefficient scaled by ``mu_c / mu``;
-- **floor friction** ``mu_f``: the fitted post-push slides scaled by ``mu / mu_f`` (the object
+- **floor friction** ``mu_f``: the fitted post-push slide scaled by ``mu / mu_f`` (the object
   slides ``v^2 / (2 mu_f g)`` after the pusher stops; the quasi-static push itself does not
-  depend on a uniform floor coefficient).
+  depend on a uniform floor coefficient), and the rotation after it by ``(mu / mu_f)^k``
+  (:attr:`PhysicsPrior.slide_rotation_exponent`: ``k = 1`` the same law; pymunk pushes on floors
+  of 0.1-0.6 follow ``k = 0.5``, about seven times closer in angle on a floor of 0.1).
 
 The change is tabulated on the residual grid (coarse; it is smooth) and added to the fine
 planning table of the calibrated model, so a variant predicts as fast as the calibrated model.
@@ -78,6 +80,10 @@ class PhysicsPrior:
     # [-] share of the worlds that are the nominal one (the prior's centre): a prior that holds
     # the nominal values likelier than the edges of the ranges; 0 = the design's worlds only
     nominal_share: float = 0.0
+    # [-] k of the rotation after the pusher stops, scaled by (mu / mu_f)^k in a world of floor
+    # coefficient mu_f (variant_model): 1 = the translation's law; 0.5 fits pymunk pushes
+    # (tests/test_variants.py: floor 0.1, 0.85 deg a push with 1, 0.12 deg with 0.5)
+    slide_rotation_exponent: float = 1.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.com_offset) and self.com_offset >= 0):
@@ -99,6 +105,9 @@ class PhysicsPrior:
         share = self.nominal_share
         if not (isinstance(share, int | float) and 0.0 <= share < 1.0):
             raise ValueError(f"nominal_share must be in [0, 1), got {share!r}")
+        k = self.slide_rotation_exponent
+        if not (isinstance(k, int | float) and math.isfinite(k) and k >= 0):
+            raise ValueError(f"slide_rotation_exponent must be finite and >= 0, got {k!r}")
 
     def centre(self) -> Variant:
         """The prior's centre: the CoM at the centroid, each coefficient mid-range."""
@@ -165,16 +174,18 @@ def _shift_twist(rel: np.ndarray, o: np.ndarray) -> np.ndarray:
     return out
 
 
-def _variant_disc(models: TaskModels, v: Variant) -> DiscPushModel:
-    """The calibrated disc model in the variant's world, about its centre of mass."""
+def _variant_disc(models: TaskModels, v: Variant, rotation_exponent: float = 1.0) -> DiscPushModel:
+    """The calibrated disc model in the variant's world, about its centre of mass (the rotation
+    after the push scaled by the floor ratio to ``rotation_exponent``)."""
     nominal = models.parametric
     p = nominal.params
     mu_c, mu_f = models.params.contact_friction, models.params.floor_friction
+    floor = mu_f / v.floor_friction
     params = replace(
         p,
         contact_friction=p.contact_friction * v.contact_friction / mu_c,
-        slide=p.slide * mu_f / v.floor_friction,
-        slide_rotation=p.slide_rotation * mu_f / v.floor_friction,
+        slide=p.slide * floor,
+        slide_rotation=p.slide_rotation * floor**rotation_exponent,
     )
     o = np.asarray(v.com_offset, dtype=float)
     shifted = Polygon(np.asarray(models.polygon.vertices) - o)
@@ -188,15 +199,19 @@ def _coarse(models: TaskModels, fn: Any) -> TabulatedModel:
 
 
 def variant_model(
-    models: TaskModels, v: Variant, nominal: TabulatedModel | None = None
+    models: TaskModels,
+    v: Variant,
+    nominal: TabulatedModel | None = None,
+    rotation_exponent: float = 1.0,
 ) -> TabulatedModel:
     """The push model of world ``v``: the calibrated model plus the disc model's change.
 
     ``nominal``: the nominal disc model on the residual grid, if already built (it is the same
-    for every variant of a task)."""
+    for every variant of a task); ``rotation_exponent``: the floor law of the rotation after
+    the push (:attr:`PhysicsPrior.slide_rotation_exponent`)."""
     if nominal is None:
         nominal = _coarse(models, models.parametric._after_touch)
-    disc = _variant_disc(models, v)
+    disc = _variant_disc(models, v, rotation_exponent)
     o = np.asarray(v.com_offset, dtype=float)
 
     def moved(ux: np.ndarray, uy: np.ndarray, *a: np.ndarray) -> np.ndarray:
@@ -218,7 +233,8 @@ def variant_models(models: TaskModels, prior: PhysicsPrior) -> list[TabulatedMod
 
     def make() -> list[TabulatedModel]:
         nominal = _coarse(models, models.parametric._after_touch)
-        return [variant_model(models, v, nominal) for v in prior.variants()]
+        k = prior.slide_rotation_exponent
+        return [variant_model(models, v, nominal, k) for v in prior.variants()]
 
     return models._get(f"variants {prior!r}", make)
 

@@ -150,3 +150,57 @@ def test_planner_over_copies_of_one_model_plans_as_with_the_model(box):
         obs = env.step(a1)[0]
     with pytest.raises(ValueError, match="particles"):
         ParticlePlanner.from_task(task, [models.calibrated] * 65, st)
+
+
+WIDE_GAIN = 2  # the wide ends: the variant's model at least this much closer than the nominal
+
+
+@pytest.mark.parametrize(
+    "variant",
+    [
+        Variant((0.0, 0.0), 0.1, 0.35),
+        Variant((0.0, 0.0), 0.7, 0.35),
+        Variant((0.0, 0.0), 0.35, 0.1),
+        Variant((0.0, 0.0), 0.35, 0.6),
+        Variant((0.08, 0.0), 0.35, 0.35),
+        Variant((-0.056, 0.056), 0.7, 0.6),
+    ],
+    ids=["contact0.1", "contact0.7", "floor0.1", "floor0.6", "com8cm", "all-far"],
+)
+def test_a_variant_at_the_wide_ends_predicts_its_own_world(box, variant):
+    """Held out, at the ends of the wide prior (contact 0.1-0.8, floor 0.1-0.6, CoM 8 cm): the
+    variant's model, the rotation after the push on the square-root floor law, predicts pymunk
+    pushes in its world at least twice as well as the nominal model, in distance and in angle
+    (measured on these 30 pushes, nominal against variant: contact 0.1 16.7 mm / 2.62 deg
+    against 1.9 mm / 0.62 deg; floor 0.1 11.9 mm / 0.51 deg against 3.4 mm / 0.12 deg; CoM
+    8 cm 20.7 mm / 3.70 deg against 1.9 mm / 0.34 deg)."""
+    task, models = box
+    c, d, length, truth = _world_pushes(task, variant, 30)
+    errors = {}
+    for name, model in (("nominal", models.calibrated), ("variant", _wide(models, variant))):
+        e = model.predict(np.zeros(3), c, d, length) - truth
+        errors[name] = (np.hypot(e[:, 0], e[:, 1]).mean(), np.abs(e[:, 2]).mean())
+    assert errors["variant"][0] < errors["nominal"][0] / WIDE_GAIN, errors
+    assert errors["variant"][1] < errors["nominal"][1] / WIDE_GAIN, errors
+
+
+def _wide(models, variant):
+    k = PhysicsPrior(slide_rotation_exponent=0.5).slide_rotation_exponent
+    return variant_model(models, variant, rotation_exponent=k)
+
+
+def test_the_rotation_after_the_push_follows_the_square_root_floor_law(box):
+    """On a slippery floor (0.1) the rotation after the push scaled by mu / mu_f (the
+    translation's law, ``slide_rotation_exponent`` 1) overshoots: 0.85 deg a push against
+    0.12 deg with its square root (measured on these 30 pushes)."""
+    task, models = box
+    v = Variant((0.0, 0.0), 0.35, 0.1)
+    c, d, length, truth = _world_pushes(task, v, 30)
+    angle = {}
+    for k in (1.0, 0.5):
+        e = variant_model(models, v, rotation_exponent=k).predict(np.zeros(3), c, d, length)
+        angle[k] = np.abs(e[:, 2] - truth[:, 2]).mean()
+    assert angle[1.0] > 4 * angle[0.5], angle
+    with pytest.raises(ValueError, match="slide_rotation_exponent"):
+        PhysicsPrior(slide_rotation_exponent=-1.0)
+    assert PhysicsPrior().slide_rotation_exponent == 1.0  # the default: the law before
