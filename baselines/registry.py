@@ -33,7 +33,8 @@ learned ones need the ``rl`` extra) without importing torch.
 | ``calibrated`` | Algorithm 1, calibrated model | calibrated |
 | ``particles`` | particles over the start pose, one-step target | calibrated |
 | ``particles-point`` | ``particles`` with a point belief | calibrated |
-| ``robust`` | particles over pose and physics prior: the best sensorless planner | calibrated |
+| ``robust`` | the best foreseen of several particle plans over pose and priors | calibrated |
+| ``robust-narrow`` | one plan in the presets' prior (``robust`` before) | calibrated |
 | ``robust-nominal`` | ``robust`` without the prior (pose only) | calibrated |
 | ``robust-point`` | ``robust-nominal`` with a point belief | calibrated |
 | ``robust-parametric`` | ``robust-nominal`` without the residual table | fitted disc table |
@@ -44,7 +45,7 @@ from __future__ import annotations
 
 import importlib.util
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from baselines.particles import ParticlePlanner, ParticleSettings
@@ -216,6 +217,23 @@ def _prior_models(task: Task) -> Any:
     return variant_models(TaskModels.of_task(task), PRIOR)
 
 
+def _robust(task: Task) -> Any:
+    """robust: of :data:`ROBUST_PLANS`, the plan whose foreseen end in the worlds of
+    :data:`JUDGE_PRIORS` scores best (:class:`baselines.plan_selection.PlanSelector`)."""
+    from baselines.plan_selection import PlanSelector
+    from calibrate.task_models import TaskModels
+    from calibrate.variants import variant_models
+
+    models = TaskModels.of_task(task)
+
+    def worlds(priors: tuple[PhysicsPrior, ...]) -> list[Any]:
+        return [m for p in priors for m in variant_models(models, p)]
+
+    plans = [ParticlePlanner.from_task(task, worlds(p), st) for p, st in ROBUST_PLANS]
+    judge = ParticlePlanner.from_task(task, worlds(JUDGE_PRIORS), ROBUST_SETTINGS)
+    return PlanSelector(plans, task, judge=judge, **ROBUST_SELECTION)
+
+
 def _particles(
     name: str,
     description: str,
@@ -248,6 +266,38 @@ ROBUST_SETTINGS = ParticleSettings(
 #: What robust is told of the physics it cannot measure: the randomize presets' ranges (a CoM
 #: within 3 cm, contact and floor coefficients in 0.35 +- 0.1), as 16 worlds.
 PRIOR = PhysicsPrior()
+#: robust's plans beyond the prior it was tuned in (studies/robust_beyond_prior): the prior's
+#: core (the worlds above, the rotation after a push on the square-root floor law that pymunk
+#: pushes follow, calibrate.variants) and a wide prior of what ordinary materials and the box's
+#: floor span (push_env.randomize: contact 0.1-0.8 from polished plastic to rubber, floor
+#: 0.1-0.6, a CoM up to 8 cm off the centroid)
+CORE_PRIOR = replace(PRIOR, n_variants=8, slide_rotation_exponent=0.5)
+WIDE_PRIOR = replace(
+    PRIOR,
+    com_offset=0.08,
+    contact_friction=(0.1, 0.8),
+    floor_friction=(0.1, 0.6),
+    n_variants=24,
+    slide_rotation_exponent=0.5,
+)
+JUDGE_PRIORS = (CORE_PRIOR, WIDE_PRIOR)  # the worlds every plan is judged in: core first
+#: the plans robust chooses among (priors, settings): robust-narrow's, the same with the
+#: square-root floor law, and eight over the core and wide worlds (orientation price,
+#: target ahead, and whether the last push places the core's or every world's median)
+ROBUST_PLANS: tuple[tuple[tuple[PhysicsPrior, ...], ParticleSettings], ...] = (
+    ((PRIOR,), ROBUST_SETTINGS),
+    ((replace(PRIOR, slide_rotation_exponent=0.5),), ROBUST_SETTINGS),
+    *(
+        (JUDGE_PRIORS, replace(ROBUST_SETTINGS, orientation_weight=w, lookahead_steps=a, **e))
+        for w in (40.0, 80.0)
+        for a in (0.3, 0.5)
+        for e in ({"end_worlds": CORE_PRIOR.n_variants}, {})
+    ),
+)
+#: how a plan's foreseen end is scored (baselines.plan_selection): the core's median off the
+#: goal plus 0.3 x the CVaR of the worst 10 % of every world's distance (the pick of
+#: tail prices 0, 0.1, 0.3 on tuning seeds 0-19: studies/robust_beyond_prior)
+ROBUST_SELECTION = {"core_worlds": CORE_PRIOR.n_variants, "tail_weight": 0.3, "tail_level": 0.9}
 PARTICLES_SETTINGS = ParticleSettings(lookahead_steps=1.0)  # the paper's one-step target
 POINT_SETTINGS = ParticleSettings(n_particles=1)
 PARTICLES_POINT_SETTINGS = ParticleSettings(n_particles=1, lookahead_steps=1.0)
@@ -280,10 +330,18 @@ for _spec in (
         _calibrated,
         PARTICLES_SETTINGS,
     ),
-    _particles(
+    PolicySpec(
         "robust",
-        "particles over the pose and a physics prior, half-step target: the best sensorless "
-        "planner",
+        "of several particle plans over the pose and a physics prior, the one whose foreseen "
+        "end across a wide prior is best: the best sensorless planner",
+        build=_robust,
+        env={"push_length_action": True},  # the stroke of the final approach
+        belief=_calibrated,
+    ),
+    _particles(
+        "robust-narrow",
+        "ablation: robust's plan in the prior it was tuned in alone (particles over the pose "
+        "and the presets' physics, half-step target)",
         _prior_models,
         ROBUST_SETTINGS,
         belief=_calibrated,

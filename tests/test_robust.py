@@ -52,16 +52,20 @@ RECORD = (
     Path(__file__).resolve().parents[1] / "docs" / "results" / "evaluate" / "robust_belief.json"
 )
 PINNED_WITHIN = 0.25  # the median may move this much (relative) before the test calls it a change
+#: robust's summary on the record's 20 episodes, measured when robust became the choice among
+#: plans (evaluate_spec, seeds 0-19: median 0.81 cm, mean lateral error 3.93 cm; the record
+#: still holds robust-narrow's 1.29 cm and 2.81 cm until it is regenerated)
+PINNED = {"final_error_median_m": 0.00809, "mean_lateral_error_m": 0.0393, "success_rate": 1.0}
 
 
 def test_robust_median_final_error_on_20_episodes_is_the_committed_one():
     """A regression pin: robust's median final error on the record's 20 episodes lies within 25 %
-    of the committed record's (1.29 cm), every episode ends, and a decision stays cheap."""
+    of the pinned measurement (0.81 cm), every episode ends, and a decision stays cheap."""
     record = json.loads(RECORD.read_text())
     seeds = command_seeds(record["command"])
     assert len(seeds) == 20 and record["output"]["policy"] == "robust"
     check_not_reporting(seeds, "robust's regression pin")
-    committed = record["output"]["summary"]
+    committed = {**PINNED, "terminated": 1.0}
     doc = evaluate_spec(
         "robust",
         registry.make("robust"),
