@@ -139,6 +139,16 @@ class PlanSelector:
         return self.chosen.foreseen
 
     @property
+    def mean(self) -> np.ndarray:
+        """The chosen planner's mean pose (:attr:`ParticlePlanner.mean`)."""
+        return self.chosen.mean
+
+    @property
+    def particles(self) -> np.ndarray | None:
+        """The chosen planner's particles."""
+        return self.chosen.particles
+
+    @property
     def settings(self) -> Any:
         """The chosen planner's settings."""
         return self.chosen.settings

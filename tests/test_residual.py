@@ -34,7 +34,7 @@ class _Constant:
 
 
 def _robust_run(seed: int, pushes: int = PUSHES) -> tuple[list, list]:
-    spec = registry.make("robust")
+    spec = registry.make("robust-narrow")  # the base planner: robust's settings and prior
     env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
     planner = spec.build(env.unwrapped.task)
     obs, _ = env.reset(seed=seed)
@@ -90,7 +90,7 @@ def test_a_residual_moves_the_push_and_the_particles_follow_it():
     # the planner's particles are where the push made (not its proposal) takes them
     mean = planner.particles[:, :2].mean(axis=0)
     belief = env.unwrapped.belief_pose[:2]
-    spec = registry.make("robust")  # where robust's own push would have taken them
+    spec = registry.make("robust-narrow")  # where the base planner's own push would have
     plain = gym.make(push_env.ENV_ID, **spec.env_kwargs())
     robust = spec.build(plain.unwrapped.task)
     robust.predict(plain.reset(seed=0)[0], episode_start=np.array([True]))

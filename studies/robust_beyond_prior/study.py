@@ -355,9 +355,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", default="0-49", help="tuning seeds LOW-HIGH (inclusive)")
     ap.add_argument("--candidates", default=",".join(RECORD))
     args = ap.parse_args(argv)
-    doc = study(args.candidates.split(","), _seeds(args.seeds))
+    doc = stamped(study(args.candidates.split(","), _seeds(args.seeds)))  # before --out exists
     with open(args.out, "w") as f:
-        json.dump(stamped(doc), f, indent=1)
+        json.dump(doc, f, indent=1)
         f.write("\n")
 
 
