@@ -251,11 +251,12 @@ def test_calibrate_command_reports_before_and_after(capsys):
 
 
 def test_the_last_push_puts_the_median_or_the_mean_of_the_worlds_on_the_goal():
-    """robust's worlds end a plan spread unevenly along the path: with end_statistic="median"
-    its last push brings each axis' median of its particles to the goal, with "mean" the mean
-    (the default task, seed 0; each within the acceptance bar of its statistic, which rises by
-    1 cm per push declined), and the median's is the plan that ends nearer the truth here."""
-    spec = registry.make("robust")
+    """robust-narrow's worlds (robust's tuned plan) end a plan spread unevenly along the path:
+    with end_statistic="median" its last push brings each axis' median of its particles to the
+    goal, with "mean" the mean (the default task, seed 0; each within the acceptance bar of its
+    statistic, which rises by 1 cm per push declined), and the median's is the plan that ends
+    nearer the truth here."""
+    spec = registry.make("robust-narrow")
     env = gym.make(push_env.ENV_ID, **spec.env_kwargs())
     task = env.unwrapped.task
     assert spec.build(task).settings.end_statistic == "median"
