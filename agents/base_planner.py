@@ -33,7 +33,10 @@ from calibrate.variants import PhysicsPrior
 from push_env.tasks import Task
 
 #: Planners a learned agent can be built on: name -> (its settings, its physics prior) in
-#: :mod:`baselines.registry` (read when a run starts).
+#: :mod:`baselines.registry` (read when a run starts). A learned agent needs one particle
+#: planner, so its ``robust`` is robust's tuned particle plan in the prior it was tuned in
+#: (ROBUST_SETTINGS and PRIOR: the registry's ``robust-narrow``), not the registry's
+#: ``robust``, which chooses among several such plans; the name stays, as runs pin it.
 BASES = ("robust", "robust-nominal")
 DEFAULT = "robust"
 PROBE_PUSHES = 4  # pushes of the behavioural fingerprint (:meth:`BasePlanner.probe`)

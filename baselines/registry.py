@@ -281,6 +281,9 @@ WIDE_PRIOR = replace(
     slide_rotation_exponent=0.5,
 )
 JUDGE_PRIORS = (CORE_PRIOR, WIDE_PRIOR)  # the worlds every plan is judged in: core first
+#: What robust is told of the physics, as one envelope: the widest prior it judges its plans in
+#: (the suite marks each world inside or outside it, experiments.robustness)
+ROBUST_PRIOR = WIDE_PRIOR
 #: the plans robust chooses among (priors, settings): robust-narrow's, the same with the
 #: square-root floor law, and eight over the core and wide worlds (orientation price,
 #: target ahead, and whether the last push places the core's or every world's median)

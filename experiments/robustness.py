@@ -5,8 +5,8 @@ Each policy of the registry runs on one task in the nominal world and in each pr
 a CoM offset, actuation errors, floor patches, all of them, and the worlds outside ``robust``'s
 physics prior, :data:`push_env.randomize.OUT_OF_PRIOR`: materials and CoM offsets it was not
 told of), on the same episode seeds. The document records whether each world lies inside that
-prior (:func:`push_env.prior_check.prior_verdict` of ``baselines.registry.PRIOR``, the prior
-the registry builds ``robust`` with). Every episode is a sweep unit (:mod:`experiments.sweep`),
+prior (:func:`push_env.prior_check.prior_verdict` of ``baselines.registry.ROBUST_PRIOR``, the
+envelope of the worlds ``robust`` judges its plans in). Every episode is a sweep unit (:mod:`experiments.sweep`),
 so the document is the same on any backend and any number of workers (its ``run`` part aside:
 timing and how it ran).
 
@@ -103,8 +103,9 @@ def preset_randomize(name: str) -> dict[str, Any]:
 
 
 def prior_of() -> dict[str, Any]:
-    """The prior :data:`PRIOR_POLICY` plans with (``baselines.registry.PRIOR``), as data."""
-    prior = registry.PRIOR
+    """The prior :data:`PRIOR_POLICY` is told (``baselines.registry.ROBUST_PRIOR``: the envelope
+    of the worlds it judges its plans in), as data."""
+    prior = registry.ROBUST_PRIOR
     return {
         "policy": PRIOR_POLICY,
         "com_offset_m": prior.com_offset,
@@ -119,7 +120,7 @@ def world_prior(preset: str, task: dict[str, Any] | None = None) -> dict[str, An
     task = task or {}
     verdict = prior_verdict(
         preset_randomize(preset),
-        registry.PRIOR,
+        registry.ROBUST_PRIOR,
         floor_friction=task.get("floor_friction", C.FLOOR_FRICTION),
         contact_friction=task.get("contact_friction", C.CONTACT_FRICTION),
     )

@@ -46,10 +46,13 @@ def test_a_wider_prior_holds_the_new_materials_but_no_actuation_error():
 
 
 def test_the_suite_reads_the_prior_the_registry_builds_robust_with(monkeypatch):
+    # robust is told the wide prior: the friction and CoM worlds lie inside it, not actuation
+    assert suite.world_prior("com_8cm")["inside"] and suite.world_prior("contact_0.7")["inside"]
+    assert not suite.world_prior("actuation_2x")["inside"]
+    assert suite.prior_of()["com_offset_m"] == registry.ROBUST_PRIOR.com_offset
+    monkeypatch.setattr(registry, "ROBUST_PRIOR", registry.PRIOR)  # the narrow one
     assert not suite.world_prior("com_8cm")["inside"]
-    monkeypatch.setattr(registry, "PRIOR", WIDE)
-    assert suite.world_prior("com_8cm")["inside"]
-    assert suite.prior_of()["com_offset_m"] == WIDE.com_offset
+    assert suite.prior_of()["com_offset_m"] == registry.PRIOR.com_offset
 
 
 @pytest.mark.parametrize("name", sorted(OUT_OF_PRIOR))
@@ -103,8 +106,10 @@ def test_out_of_prior_and_presets_are_one_or_the_other(capsys):
     assert "--presets and --out-of-prior" in capsys.readouterr().err
 
 
-def test_the_suite_records_the_marker_and_every_table_shows_it(capsys):
-    argv = ["--policies", "analytic", "--out-of-prior", "--episodes", "2", "--seed", "1000"]
+def test_the_suite_records_the_marker_and_every_table_shows_it(capsys, monkeypatch):
+    # marked against the narrow prior, every out-of-prior world lies outside it
+    monkeypatch.setattr(registry, "ROBUST_PRIOR", registry.PRIOR)
+    argv = ["--policies", "analytic", "--out-of-prior", "--episodes", "2", "--seed", "10000"]
     doc = _json(capsys, *argv)
     assert doc["presets"] == suite.out_of_prior_presets()
     assert doc["prior"] == suite.prior_of()
@@ -133,6 +138,7 @@ def test_a_record_without_the_marker_renders_as_before():
                 "policy": "analytic",
                 "preset": "nominal",
                 "pushes_mean": 1.0,
+                "episodes": [{"final_error_m": 0.4}, {"final_error_m": 0.6}],
                 "summary": {
                     "final_error_median_m": 0.5,
                     "final_error_p90_m": 0.6,
