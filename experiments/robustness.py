@@ -6,9 +6,9 @@ a CoM offset, actuation errors, floor patches, all of them, and the worlds outsi
 physics prior, :data:`push_env.randomize.OUT_OF_PRIOR`: materials and CoM offsets it was not
 told of), on the same episode seeds. The document records whether each world lies inside that
 prior (:func:`push_env.prior_check.prior_verdict` of ``baselines.registry.ROBUST_PRIOR``, the
-envelope of the worlds ``robust`` judges its plans in). Every episode is a sweep unit (:mod:`experiments.sweep`),
-so the document is the same on any backend and any number of workers (its ``run`` part aside:
-timing and how it ran).
+envelope of the worlds ``robust`` judges its plans in). Every episode is a sweep unit
+(:mod:`experiments.sweep`), so the document is the same on any backend and any number of
+workers (its ``run`` part aside: timing and how it ran).
 
 The document keeps every episode's final error (anyone can recompute any statistic) and, per
 (policy, preset), the median, the 90th percentile, the mean with its bootstrap interval and the
