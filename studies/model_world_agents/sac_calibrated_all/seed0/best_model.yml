@@ -1,0 +1,2 @@
+final_error_m: 0.06015322153033601
+timesteps: 1800000
