@@ -28,6 +28,7 @@ from experiments.report import (
     readme,
     records,
     robust,
+    robust_prior,
     robustness,
     search,
     studies,
@@ -90,6 +91,7 @@ SECTIONS: dict[str, Section] = {
     "model-world-one-push": Section(model_world.one_push_table),
     "model-world-transfer": Section(model_world.transfer_table),
     "model-world-transfer-reading": Section(model_world.transfer_reading),
+    "robust-prior-priors": Section(robust_prior.priors_table),
     "provenance-records": Section(records.records_section),
 }
 #: Document -> the generated sections it must hold (in any order).
@@ -161,6 +163,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "model-world-transfer",
         "model-world-transfer-reading",
     ),
+    "docs/robust-prior.md": ("robust-prior-priors",),
     "docs/provenance.md": ("provenance-records",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}
