@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from experiments.report import manifest
-from experiments.report.tables import SUCCESS_M, Results, m, table
+from experiments.report.tables import SUCCESS_M, Results, m, policy_tasks, table
 from push_env.model_world import MODEL_ERROR_STD
 from push_env.seeds import block_of, describe
 
@@ -221,15 +221,6 @@ def rank_agreement(rows: list[dict[str, Any]]) -> tuple[float, int]:
     return float(spearmanr(x, y).statistic), len(pairs)
 
 
-def _pairs(pairs: list[tuple[str, str]]) -> str:
-    if not pairs:
-        return "none"
-    by: dict[str, list[str]] = {}
-    for agent, task in pairs:
-        by.setdefault(agent, []).append(task)
-    return "; ".join(f"`{a}` ({', '.join(t)})" for a, t in by.items())
-
-
 def transfer_reading(r: Results, names: list[str] | None = None) -> str:
     """How far the model world's verdicts are from pymunk's (from the JSON)."""
     names = transfer_names() if names is None else names
@@ -241,8 +232,8 @@ def transfer_reading(r: Results, names: list[str] | None = None) -> str:
         f"The model world orders the policies as pymunk does to a Spearman rank correlation of "
         f"{rho:.2f} over the {n} policy x task cells run in both, on {seed_block(rows)}.\n\n"
         f"Medians within {k} of each other (or both beyond {SUCCESS_M:g} m): "
-        f"{_pairs(v['agrees'])}.\n\n"
+        f"{policy_tasks(v['agrees'])}.\n\n"
         f"The model world more than {k} kinder than pymunk (a policy could learn to exploit "
-        f"it): {_pairs(v['optimistic'])}.\n\n"
-        f"The model world more than {k} harsher than pymunk: {_pairs(v['pessimistic'])}."
+        f"it): {policy_tasks(v['optimistic'])}.\n\n"
+        f"The model world more than {k} harsher than pymunk: {policy_tasks(v['pessimistic'])}."
     )

@@ -17,7 +17,7 @@ import numpy as np
 
 from experiments.report import manifest
 from experiments.report.manifest import HELD_OUT_SEED
-from experiments.report.tables import SUCCESS_M, Results, m, seeds_text, table
+from experiments.report.tables import SUCCESS_M, Results, m, policy_tasks, seeds_text, table
 
 FIDELITY = "docs/physics/fidelity.json"
 
@@ -164,15 +164,6 @@ def transfer_verdicts(rows: list[dict[str, Any]]) -> dict[str, list[tuple[str, s
     return out
 
 
-def _pairs(pairs: list[tuple[str, str]]) -> str:
-    if not pairs:
-        return "none"
-    by: dict[str, list[str]] = {}
-    for agent, task in pairs:
-        by.setdefault(agent, []).append(task)
-    return "; ".join(f"`{a}` ({', '.join(t)})" for a, t in by.items())
-
-
 def transfer_reading(r: Results, names: list[str] | None = None) -> str:
     """Which policies only work in the world their models were identified in (from the JSON)."""
     names = transfer_names() if names is None else names
@@ -180,9 +171,9 @@ def transfer_reading(r: Results, names: list[str] | None = None) -> str:
     ok = f"{SUCCESS_M:g} m"
     return (
         f"Only in pymunk (median within {ok} there, beyond it in the quasi-static world): "
-        f"{_pairs(v['bound'])}.\n\n"
+        f"{policy_tasks(v['bound'])}.\n\n"
         f"Within {ok} in both worlds, but more than {BOUND_RATIO:g}x the pymunk median in the "
-        f"quasi-static one: {_pairs(v['degrades'])}.\n\n"
-        f"Within {ok} in both worlds, at most {BOUND_RATIO:g}x: {_pairs(v['transfers'])}.\n\n"
-        f"Beyond {ok} in pymunk already, nothing to transfer: {_pairs(v['fails'])}."
+        f"quasi-static one: {policy_tasks(v['degrades'])}.\n\n"
+        f"Within {ok} in both worlds, at most {BOUND_RATIO:g}x: {policy_tasks(v['transfers'])}.\n\n"
+        f"Beyond {ok} in pymunk already, nothing to transfer: {policy_tasks(v['fails'])}."
     )

@@ -265,3 +265,13 @@ def sourced(
 
     section.__doc__ = doc
     return section
+
+
+def policy_tasks(pairs: list[tuple[str, str]]) -> str:
+    """``(policy, task)`` pairs as one phrase, the tasks of each policy together ("none")."""
+    if not pairs:
+        return "none"
+    by: dict[str, list[str]] = {}
+    for agent, task in pairs:
+        by.setdefault(agent, []).append(task)
+    return "; ".join(f"`{a}` ({', '.join(t)})" for a, t in by.items())
