@@ -17,7 +17,16 @@ from typing import Any
 import numpy as np
 
 from experiments.report import manifest
-from experiments.report.tables import SUCCESS_M, Results, m, policy_tasks, table
+from experiments.report.tables import (
+    SUCCESS_M,
+    Results,
+    median_p90,
+    policy_tasks,
+    row_errors,
+    row_iqm,
+    row_median,
+    table,
+)
 from push_env.model_world import MODEL_ERROR_STD
 from push_env.seeds import block_of, describe
 
@@ -84,14 +93,6 @@ def transfer_names() -> list[str]:
     return [n for n in manifest.names() if n.startswith(manifest.MODEL_TRANSFER)]
 
 
-def _final(row: dict[str, Any]) -> np.ndarray:
-    return np.asarray(row["per_episode"]["final_error_m"], dtype=float)
-
-
-def _median(row: dict[str, Any] | None) -> float | None:
-    return None if row is None else float(np.median(_final(row)))
-
-
 def transfer_cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[str], dict[tuple, Any]]:
     """Tasks and agents in the order of the runs and each (task, agent, physics) row;
     ValueError for a row of another world, one that appears twice, or a (task, agent) whose
@@ -110,11 +111,11 @@ def transfer_cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[str], di
         a, b = (by.get((task, agent, w)) for w in WORLDS)
         if a is None or b is None:
             continue
-        sa, sb = (tuple(y["seeds"]) + (len(_final(y)),) for y in (a, b))
+        sa, sb = (tuple(y["seeds"]) + (len(row_errors(y)),) for y in (a, b))
         if sa != sb:
             raise ValueError(
-                f"{agent} on {task} ran seeds {list(a['seeds'])} ({len(_final(a))} runs) in "
-                f"pymunk but {list(b['seeds'])} ({len(_final(b))} runs) in the model world: "
+                f"{agent} on {task} ran seeds {list(a['seeds'])} ({len(row_errors(a))} runs) in "
+                f"pymunk but {list(b['seeds'])} ({len(row_errors(b))} runs) in the model world: "
                 "the transfer compares the same seeds only"
             )
     tasks = list(dict.fromkeys(x["task"] for x in rows))
@@ -124,17 +125,6 @@ def transfer_cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[str], di
 
 def _rows(r: Results, names: list[str]) -> list[dict[str, Any]]:
     return [row for name in names for row in r.output(name)["rows"]]
-
-
-def _world(row: dict[str, Any] | None) -> str:
-    if row is None:
-        return "–"
-    f = _final(row)
-    return f"{m(float(np.median(f)))} / {m(float(np.percentile(f, 90)))}"
-
-
-def _iqm(row: dict[str, Any] | None) -> str:
-    return "–" if row is None else m(row["iqm"]["final_error_m"]["point"])
 
 
 def _ratio(x: float | None, y: float | None) -> float | None:
@@ -160,9 +150,11 @@ def transfer_table(r: Results, names: list[str] | None = None) -> str:
             a, b = (by.get((task, agent, w)) for w in WORLDS)
             if a is None and b is None:
                 continue  # a learned agent runs only on the shapes it was trained on
-            q = _ratio(_median(a), _median(b))
+            q = _ratio(row_median(a), row_median(b))
             ratio = "–" if q is None else f"{q:.1f}x"
-            out.append([f"`{agent}`", task, _world(a), _world(b), _iqm(a), _iqm(b), ratio])
+            out.append(
+                [f"`{agent}`", task, median_p90(a), median_p90(b), row_iqm(a), row_iqm(b), ratio]
+            )
     head = (
         "policy",
         "task",
@@ -192,7 +184,7 @@ def transfer_verdicts(rows: list[dict[str, Any]]) -> dict[str, list[tuple[str, s
     out: dict[str, list[tuple[str, str]]] = {"agrees": [], "optimistic": [], "pessimistic": []}
     for agent in agents:
         for task in tasks:
-            x, y = (_median(by.get((task, agent, w))) for w in WORLDS)
+            x, y = (row_median(by.get((task, agent, w))) for w in WORLDS)
             if x is None or y is None:
                 continue
             if min(x, y) > SUCCESS_M or max(x, y) <= RATIO_BOUND * min(x, y):
@@ -210,7 +202,7 @@ def rank_agreement(rows: list[dict[str, Any]]) -> tuple[float, int]:
 
     tasks, agents, by = transfer_cells(rows)
     pairs = [
-        (_median(by[(t, a, WORLDS[0])]), _median(by[(t, a, WORLDS[1])]))
+        (row_median(by[(t, a, WORLDS[0])]), row_median(by[(t, a, WORLDS[1])]))
         for a in agents
         for t in tasks
         if all((t, a, w) in by for w in WORLDS)

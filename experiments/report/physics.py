@@ -13,11 +13,18 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from experiments.report import manifest
 from experiments.report.manifest import HELD_OUT_SEED
-from experiments.report.tables import SUCCESS_M, Results, m, policy_tasks, seeds_text, table
+from experiments.report.tables import (
+    SUCCESS_M,
+    Results,
+    median_p90,
+    policy_tasks,
+    row_iqm,
+    row_median,
+    seeds_text,
+    table,
+)
 
 FIDELITY = "docs/physics/fidelity.json"
 
@@ -51,14 +58,6 @@ def fidelity_summary(r: Results) -> str:
 
 
 # --- Sim-to-sim transfer -------------------------------------------------------------------
-def _final(row: dict[str, Any]) -> np.ndarray:
-    return np.asarray(row["per_episode"]["final_error_m"], dtype=float)
-
-
-def _median(row: dict[str, Any] | None) -> float | None:
-    return None if row is None else float(np.median(_final(row)))
-
-
 def _cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[str], dict[tuple, Any]]:
     """Tasks and agents in the order of the run, and each (task, agent, physics) row."""
     if not rows:
@@ -69,19 +68,8 @@ def _cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[str], dict[tuple
     return tasks, agents, by
 
 
-def _world(row: dict[str, Any] | None) -> str:
-    if row is None:
-        return "–"
-    f = _final(row)
-    return f"{m(float(np.median(f)))} / {m(float(np.percentile(f, 90)))}"
-
-
-def _iqm(row: dict[str, Any] | None) -> str:
-    return "–" if row is None else m(row["iqm"]["final_error_m"]["point"])
-
-
 def _ratio(a: dict[str, Any] | None, b: dict[str, Any] | None) -> str:
-    x, y = _median(a), _median(b)
+    x, y = row_median(a), row_median(b)
     if x is None or y is None or x <= 0:
         return "–"
     return f"{y / x:.1f}x"
@@ -108,7 +96,17 @@ def transfer_table(r: Results, names: list[str] | None = None) -> str:
             a, b = (by.get((task, agent, p)) for p in PHYSICS)
             if a is None and b is None:
                 continue  # a learned agent runs only on the task it was trained for
-            out.append([f"`{agent}`", task, _world(a), _world(b), _iqm(a), _iqm(b), _ratio(a, b)])
+            out.append(
+                [
+                    f"`{agent}`",
+                    task,
+                    median_p90(a),
+                    median_p90(b),
+                    row_iqm(a),
+                    row_iqm(b),
+                    _ratio(a, b),
+                ]
+            )
     head = (
         "policy",
         "task",
@@ -149,7 +147,7 @@ def transfer_verdicts(rows: list[dict[str, Any]]) -> dict[str, list[tuple[str, s
     }
     for agent in agents:
         for task in tasks:
-            x, y = (_median(by.get((task, agent, p))) for p in PHYSICS)
+            x, y = (row_median(by.get((task, agent, p))) for p in PHYSICS)
             if x is None or y is None:
                 continue
             if x > SUCCESS_M:

@@ -275,3 +275,27 @@ def policy_tasks(pairs: list[tuple[str, str]]) -> str:
     for agent, task in pairs:
         by.setdefault(agent, []).append(task)
     return "; ".join(f"`{a}` ({', '.join(t)})" for a, t in by.items())
+
+
+# --- a compare row's final errors (the transfer pages) ---------------------------------------
+def row_errors(row: dict[str, Any]) -> np.ndarray:
+    """The final error of every episode of a ``compare`` row [m]."""
+    return np.asarray(row["per_episode"]["final_error_m"], dtype=float)
+
+
+def row_median(row: dict[str, Any] | None) -> float | None:
+    """The median final error of a ``compare`` row [m] (None: no row)."""
+    return None if row is None else float(np.median(row_errors(row)))
+
+
+def median_p90(row: dict[str, Any] | None) -> str:
+    """ "median / p90" of a ``compare`` row's final errors ("–": no row)."""
+    if row is None:
+        return "–"
+    f = row_errors(row)
+    return f"{m(float(np.median(f)))} / {m(float(np.percentile(f, 90)))}"
+
+
+def row_iqm(row: dict[str, Any] | None) -> str:
+    """The IQM of a ``compare`` row's final errors ("–": no row)."""
+    return "–" if row is None else m(row["iqm"]["final_error_m"]["point"])
