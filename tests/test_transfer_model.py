@@ -7,8 +7,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
-import numpy as np
 import pytest
+from compare_rows import compare_row
 
 from baselines import registry
 from baselines.registry import PolicySpec
@@ -58,15 +58,7 @@ def test_a_policy_the_model_world_cannot_drive_is_refused_in_one_line() -> None:
 
 # --- the rendered table ---------------------------------------------------------------------
 def _row(task: str, agent: str, world: str, finals: list[float], seed: int = SEED) -> dict:
-    return {
-        "task": task,
-        "agent": agent,
-        "physics": world,
-        "episodes": len(finals),
-        "seeds": [seed, seed + len(finals) - 1],
-        "per_episode": {"final_error_m": finals},
-        "iqm": {"final_error_m": {"point": float(np.mean(finals))}},
-    }
+    return compare_row(task, agent, world, finals, seed)
 
 
 class _Results:

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from compare_rows import compare_row
 
 from experiments.report import physics
 
@@ -19,15 +20,7 @@ def _command(name: str) -> str:
 
 
 def _row(task: str, agent: str, world: str, finals: list[float], seed: int = 1000) -> dict:
-    return {
-        "task": task,
-        "agent": agent,
-        "physics": world,
-        "episodes": len(finals),
-        "seeds": [seed, seed + len(finals) - 1],
-        "per_episode": {"final_error_m": finals},
-        "iqm": {"final_error_m": {"point": float(np.mean(finals))}},  # any number: shown as is
-    }
+    return compare_row(task, agent, world, finals, seed)
 
 
 #: (agent, task) -> (pymunk finals, quasistatic finals); `learned` only on the default task

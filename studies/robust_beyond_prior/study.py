@@ -37,7 +37,7 @@ from push_env.randomize import OUT_OF_PRIOR, PRESETS
 from push_env.rollout import run_episode
 from push_env.seeds import TUNING, check_not_reporting
 from studies.common import Recorder, digest, robust_env, stamped
-from studies.tune_robust.study import PlanReplay, ReplayMismatch
+from studies.tune_robust.study import PlanReplay, replayed_errors
 
 __all__ = [
     "BASE_PRIOR",
@@ -281,14 +281,8 @@ def run_candidate(
         replay = PlanReplay(recorder.observations, recorder.actions)
         for preset in (p for t, p in cells if t == task):
             world = robust_env(None if preset == "nominal" else preset, **TASKS[task])
-            errors = []
-            for seed in seeds:
-                try:
-                    result = run_episode(world, replay, seed)
-                except ReplayMismatch:
-                    replanned += 1
-                    result = run_episode(world, policy, seed)
-                errors.append(result.final_error_m)
+            errors, again = replayed_errors(world, replay, policy, seeds)
+            replanned += again
             s = stats(errors)
             out[cell_name(task, preset)] = {
                 **s,

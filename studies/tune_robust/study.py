@@ -54,6 +54,7 @@ __all__ = [
     "Candidate",
     "PlanReplay",
     "ReplayMismatch",
+    "replayed_errors",
     "build",
     "candidates",
     "rank",
@@ -124,6 +125,22 @@ class PlanReplay:
             raise ReplayMismatch(f"step {i}: the observation differs from the plan's")
         self.i += 1
         return self.actions[i].copy(), None
+
+
+def replayed_errors(
+    world: gym.Env, replay: PlanReplay, policy: Any, seeds: Any
+) -> tuple[list[float], int]:
+    """Final errors [m] of ``replay`` on each seed in ``world``, each episode whose
+    observations leave the plan run again with ``policy``; and how many were."""
+    errors, replanned = [], 0
+    for seed in seeds:
+        try:
+            result = run_episode(world, replay, seed)
+        except ReplayMismatch:
+            replanned += 1
+            result = run_episode(world, policy, seed)
+        errors.append(result.final_error_m)
+    return errors, replanned
 
 
 class _Observing(Recorder):
@@ -236,15 +253,8 @@ def run_candidate(c: Candidate) -> dict[str, Any]:
         plans[task] = digest(recorder.actions)
         replay = PlanReplay(recorder.observations, recorder.actions)
         for preset in (p for t, p in CELLS if t == task):
-            world = env(task, preset)
-            errors = []
-            for seed in c.seeds:
-                try:
-                    result = run_episode(world, replay, seed)
-                except ReplayMismatch:
-                    replanned += 1
-                    result = run_episode(world, policy, seed)
-                errors.append(result.final_error_m)
+            errors, again = replayed_errors(env(task, preset), replay, policy, c.seeds)
+            replanned += again
             cells[cell_name(task, preset)] = {**_stats(np.array(errors)), "final_errors_m": errors}
     return annotate(
         {
