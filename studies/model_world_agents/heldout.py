@@ -51,18 +51,27 @@ def errors(row: dict[str, Any]) -> list[float]:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--runs", required=True, help="the training seeds' folders (seed*/)")
+    p.add_argument("--runs", default="", help="the training seeds' folders (seed*/)")
     p.add_argument("--observation", default="belief", choices=["belief", "true"])
     p.add_argument("--randomize", default="nominal", help="nominal or a randomize preset")
     p.add_argument("--episodes", type=int, default=EPISODES)
+    p.add_argument(
+        "--also",
+        default="",
+        help="comma list of registered agents to run beside them (e.g. a shipped agent's "
+        "training seeds, learned-calibrated@seed0,...), pooled as one more agent",
+    )
     p.add_argument("--out", required=True, help="the document (JSON)")
     args = p.parse_args(argv)
     check_not_reporting(range(FIRST_SEED, FIRST_SEED + args.episodes), "the held-out check")
     found = provenance()
-    zips = sorted(Path(args.runs).glob("seed*/best_model.zip"))
-    if not zips:
+    zips = sorted(Path(args.runs).glob("seed*/best_model.zip")) if args.runs else []
+    also = [a for a in args.also.split(",") if a]
+    if args.runs and not zips:
         p.error(f"no seed*/best_model.zip in {args.runs}")
-    policies = [str(z) for z in zips] + list(PLANNERS)
+    if not zips and not also:
+        p.error("nothing to check: give --runs or --also")
+    policies = [str(z) for z in zips] + also + list(PLANNERS)
     rows = [evaluate(x, args.observation, args.randomize, args.episodes) for x in policies]
     for r in rows:
         r["iqm_m"] = iqm(errors(r))
@@ -73,8 +82,13 @@ def main(argv: list[str] | None = None) -> int:
             f"{s['final_error_p90_m']:.4f}, mean lateral {s['mean_lateral_error_m']:.3f} m, "
             f"{s['pushes']:.1f} pushes"
         )
-    pooled = iqm([e for r in rows[: len(zips)] for e in errors(r)])
-    print(f"agents pooled over {len(zips)} seeds: IQM {pooled['point']:.4f} m")
+    pooled = iqm([e for r in rows[: len(zips)] for e in errors(r)]) if zips else None
+    if pooled:
+        print(f"agents pooled over {len(zips)} seeds: IQM {pooled['point']:.4f} m")
+    also_rows = rows[len(zips) : len(zips) + len(also)]
+    also_pooled = iqm([e for r in also_rows for e in errors(r)]) if also else None
+    if also_pooled:
+        print(f"{','.join(also)} pooled: IQM {also_pooled['point']:.4f} m")
     doc = {
         "seeds": [FIRST_SEED, FIRST_SEED + args.episodes - 1],
         "block": "validation",
@@ -82,6 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         "randomize": args.randomize,
         "rows": rows,
         "agents_pooled_iqm_m": pooled,
+        "also": also,
+        "also_pooled_iqm_m": also_pooled,
     }
     Path(args.out).write_text(json.dumps(stamp(doc, found), indent=1) + "\n")
     return 0
