@@ -136,15 +136,19 @@ def training_runs(agent: str) -> list[tuple[int | None, str]]:
 
 
 def learned_agent_for(shape: Any, observation: str) -> str | None:
-    """The shipped agent to run on ``shape`` with ``observation`` (None if there is none)."""
+    """The shipped agent to run on ``shape`` with ``observation`` (None if there is none): of
+    those trained for it, one trained for the fewest shapes, and of those the one listed last
+    in :data:`agents.pretrained.AGENTS` (the newest: ``learned-model-true``, trained on 5M
+    pushes, stands for ``learned`` with the true pose on the box, not ``learned-true``)."""
+    order = list(pretrained.AGENTS)
     fits = []
     for name in pretrained.available():
         if name in pretrained.PLANNER_INFORMATION:  # robust's env and actions: named on its own
             continue
         shapes, obs = pretrained.trained_for(name)
         if shape in shapes and obs == observation:
-            fits.append((len(shapes), name))
-    return min(fits)[1] if fits else None
+            fits.append((len(shapes), -order.index(name), name))
+    return min(fits)[2] if fits else None
 
 
 def cell_policy(policy: str, shape: Any, observation: str) -> tuple[str, PolicySpec] | None:

@@ -217,3 +217,17 @@ def test_the_figure_keeps_its_legend_inside_and_counts_episodes_in_words(episode
         assert ax.get_tightbbox().y1 <= box.y0 + 1
     word = "1 episode" if episodes == 1 else "20 episodes"
     assert fig.axes[0].get_title().endswith(word)
+
+
+def test_learned_stands_for_the_newest_agent_of_fewest_shapes(monkeypatch):
+    """With the true pose on the box, ``learned`` is the newest box-only agent; listing the
+    agents the other way round changes which one (so the rule, not the names' order, decides)."""
+    from agents import pretrained
+
+    fits = [n for n in pretrained.available() if pretrained.trained_for(n) == (("box",), "true")]
+    assert len(fits) >= 2, fits  # learned-true and learned-model-true ship
+    order = list(pretrained.AGENTS)
+    newest = max(fits, key=order.index)
+    assert C.learned_agent_for("box", "true") == newest
+    monkeypatch.setattr(pretrained, "AGENTS", dict(reversed(pretrained.AGENTS.items())))
+    assert C.learned_agent_for("box", "true") == min(fits, key=order.index)

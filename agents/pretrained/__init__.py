@@ -2,11 +2,11 @@
 was made: algorithm, task, hyperparameters, command line, training time).
 
 Importing this module registers each shipped agent (``learned``, ``learned-true``,
-``learned-multi``, ``learned-multi-true``; ``learned-calibrated``, ``learned-spread`` and the hybrid
-``robust+residual`` once their zips ship) and any ``model.zip`` path in
-:mod:`baselines.registry` (``extra="rl"``); a name whose zip is absent is not registered, so
-it is not :func:`baselines.registry.installed`. Nothing here imports torch until a policy is
-built.
+``learned-multi``, ``learned-multi-true``, ``learned-calibrated``, ``learned-model-true``;
+``learned-model``, ``learned-spread`` and the hybrid ``robust+residual`` once their zips ship)
+and any ``model.zip`` path in :mod:`baselines.registry` (``extra="rl"``); a name whose zip is
+absent is not registered, so it is not :func:`baselines.registry.installed`. Nothing here
+imports torch until a policy is built.
 
 An agent trained on the robust planner's information (:mod:`agents.wrappers`) runs on
 ``robust``'s env (its calibrated belief and push-length action). An agent shipped from several
@@ -40,13 +40,16 @@ AGENTS: dict[str, tuple[str, dict[str, Any]]] = {
     "learned-calibrated": ("learned_calibrated", {}),  # robust's calibrated belief, DQN's contact
     # PPO on the true pose, trained in the batched model world (studies/ppo_model_true)
     "learned-model-true": ("learned_model_true", {"observation": "true"}),
+    # robust's calibrated belief and actions, trained in the batched model world (studies/
+    # model_world_agents): the algorithm whose seeds did best on the validation seeds
+    "learned-model": ("learned_model", {}),
     "learned-spread": ("learned_spread", {}),  # observation belief+spread, robust's actions
     "robust+residual": ("robust_residual", {}),  # the hybrid: a residual on robust's push
 }
 SEED_TAG = "@seed"  # <name>@seed<S>: training seed S of a multi-seed shipped agent
 #: The agents trained on the robust planner's information (its env, its actions): not a
 #: ``learned`` agent of the arena's plain cells, named on their own.
-PLANNER_INFORMATION = ("learned-calibrated", "learned-spread", "robust+residual")
+PLANNER_INFORMATION = ("learned-calibrated", "learned-model", "learned-spread", "robust+residual")
 
 
 def model_path(name: str) -> Path:
