@@ -1,2 +1,2 @@
-final_error_m: 0.11067665154825654
-timesteps: 200000
+final_error_m: 0.07106387439040353
+timesteps: 400000

@@ -135,3 +135,11 @@ versions:
   stable_baselines3: 2.9.2
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
+training:
+  num_timesteps: 2000000
+  wall_s: 883.0
+  sessions:
+  - steps: 749952
+    wall_s: 883.0
+    steps_per_s: 849.4
+    interrupted: false
