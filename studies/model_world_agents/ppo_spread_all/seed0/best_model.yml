@@ -1,0 +1,2 @@
+final_error_m: 0.05762488983875767
+timesteps: 7000064
