@@ -12,7 +12,8 @@ workers (its ``run`` part aside: timing and how it ran).
 
 The document keeps every episode's final error (anyone can recompute any statistic) and, per
 (policy, preset), the median, the 90th percentile, the mean with its bootstrap interval and the
-success rate with its Wilson interval (:mod:`experiments.stats`).
+success rate with its Wilson interval (:mod:`experiments.stats`); its ``run`` part, each cell's
+median and 99th percentile of one decision's wall time.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from push_env import constants as C
 from push_env.config import OBSERVATIONS
 from push_env.prior_check import prior_verdict
 from push_env.randomize import OUT_OF_PRIOR, PRESETS, randomize_preset
+from push_env.rollout import decision_ms
 
 __all__ = [
     "NOMINAL",
@@ -310,13 +312,14 @@ def robustness(
         at += len(us)
 
     def document(per_unit: Sequence[Any]) -> dict[str, Any]:
-        rows, wall = [], {}
+        rows, wall, ms = [], {}, {}
         for (policy, preset, _), span in zip(cells, spans, strict=True):
             if all(per_unit[i] is not None for i in span):
                 results = [r for i in span for r in per_unit[i]]
                 rows.append(_row(policy, preset, results, dict(setup.task)))
                 wall.setdefault(policy, []).extend(r.wall_s for r in results)
-        return _document(setup, rows, wall, backend, workers, time.perf_counter() - t0)
+                ms.setdefault(policy, {})[preset] = decision_ms(results)
+        return _document(setup, rows, wall, ms, backend, workers, time.perf_counter() - t0)
 
     try:
         per_unit = run_units(
@@ -337,6 +340,7 @@ def _document(
     setup: Setup,
     rows: list[dict[str, Any]],
     wall: dict[str, list[float]],
+    ms: dict[str, dict[str, dict[str, float]]],
     backend: str,
     workers: int,
     wall_s: float,
@@ -367,6 +371,7 @@ def _document(
             "workers": workers,
             "wall_s": wall_s,
             "episode_wall_s": {p: float(np.mean(w)) for p, w in wall.items()},
+            "decision_ms": ms,  # policy -> preset -> median, p99 of one decision [ms]
             "machine": f"{platform.machine()}, {os.cpu_count()} cores",
             "python": platform.python_version(),
         },

@@ -33,3 +33,17 @@ PLANNER_SHAPE_MEDIAN_M = 0.15
 LEARNED_TARGETS: dict[str, float] = {"iqm_nominal_m": 0.05, "ratio_to_robust_all": 1.5}
 #: The planner-plus-residual hybrid's target: its nominal IQM as a multiple of ``robust``'s [-].
 HYBRID_NOMINAL_RATIO = 1.2
+#: ``robust`` beyond its prior (docs/robust-prior.md), set before its plan selection was
+#: measured: a cell's kind -> bounds [m] on its final error's (median, p90, worst) (None: no
+#: bound). ``nominal``, ``preset`` (each other in-prior preset) and ``all`` are the worlds inside
+#: robust's prior, ``out_of_prior`` those outside it, ``tails`` the other tasks under
+#: ``--randomize all``.
+PRIOR_TARGETS: dict[str, tuple[float, float | None, float | None]] = {
+    "nominal": (0.015, None, None),
+    "preset": (0.03, 0.08, None),
+    "all": (0.05, 0.12, None),
+    "out_of_prior": (0.05, 0.12, None),
+    "tails": (0.06, 0.15, 0.30),
+}
+#: ... and on the time of one decision [ms]: (median, p99)
+PRIOR_DECISION_MS = (50.0, 100.0)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import gymnasium as gym
@@ -43,10 +43,12 @@ class EpisodeResult:
     true_poses: np.ndarray
     belief_poses: np.ndarray
     contacts: np.ndarray
+    #: wall time of each push's predict [s] (their sum is ``decision_s``)
+    decision_times_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def metrics(self) -> dict[str, Any]:
         d = asdict(self)
-        for key in ("true_poses", "belief_poses", "contacts"):
+        for key in ("true_poses", "belief_poses", "contacts", "decision_times_s"):
             d.pop(key)
         return d
 
@@ -57,13 +59,13 @@ def run_episode(env: gym.Env, policy: Any, seed: int, options: dict | None = Non
     obs, info = env.reset(seed=seed, options=options)
     lateral = []
     overlaps = misses = unreachable = 0
-    decision = 0.0
+    times: list[float] = []
     state = None
     start = np.ones((1,), dtype=bool)
     while True:
         t1 = time.perf_counter()
         action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
-        decision += time.perf_counter() - t1
+        times.append(time.perf_counter() - t1)
         start = np.zeros((1,), dtype=bool)
         obs, _, terminated, truncated, info = env.step(action)
         lateral.append(info["lateral_error"])
@@ -81,13 +83,14 @@ def run_episode(env: gym.Env, policy: Any, seed: int, options: dict | None = Non
         max_lateral_error_m=float(np.max(lateral)),
         terminated=bool(terminated),
         wall_s=time.perf_counter() - t0,
-        decision_s=decision,
+        decision_s=float(sum(times)),
         overlaps=overlaps,
         misses=misses,
         unreachable=unreachable,
         true_poses=hist["true"],
         belief_poses=hist["belief"],
         contacts=hist["contacts"],
+        decision_times_s=np.asarray(times),
     )
 
 
@@ -112,3 +115,9 @@ def summarize(
         1e3 * sum(r.decision_s for r in results) / max(sum(r.pushes for r in results), 1)
     )
     return out
+
+
+def decision_ms(results: Sequence[EpisodeResult]) -> dict[str, float]:
+    """The median and the 99th percentile of every push's decision time [ms] of ``results``."""
+    ms = 1e3 * np.concatenate([np.asarray(r.decision_times_s, dtype=float) for r in results])
+    return {"median": float(np.median(ms)), "p99": float(np.percentile(ms, 99))}

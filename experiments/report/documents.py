@@ -92,6 +92,8 @@ SECTIONS: dict[str, Section] = {
     "model-world-transfer": Section(model_world.transfer_table),
     "model-world-transfer-reading": Section(model_world.transfer_reading),
     "robust-prior-priors": Section(robust_prior.priors_table),
+    "robust-prior-worlds": Section(robust_prior.worlds_section),
+    "robust-prior-tails": Section(robust_prior.tails_section),
     "provenance-records": Section(records.records_section),
 }
 #: Document -> the generated sections it must hold (in any order).
@@ -163,7 +165,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
         "model-world-transfer",
         "model-world-transfer-reading",
     ),
-    "docs/robust-prior.md": ("robust-prior-priors",),
+    "docs/robust-prior.md": ("robust-prior-priors", "robust-prior-worlds", "robust-prior-tails"),
     "docs/provenance.md": ("provenance-records",),
 }
 RENDERED = {"docs/reproduction/results.md": "docs/reproduction/results.json"}

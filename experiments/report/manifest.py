@@ -158,6 +158,52 @@ def prior_name(policy: str, task: str) -> str:
     return f"evaluate/{policy}_belief_{PRIOR_PRESET}_{task}"
 
 
+#: robust beyond its prior (docs/robust-prior.md): robust (a plan chosen in the wide prior)
+#: against robust-narrow (the single plan before it), in every world of the robustness suite
+#: (in and out of robust's prior) and on the tails of the other tasks under --randomize all, on
+#: the validation seeds; the final regeneration sets PRIOR_EVIDENCE_SEED to HELD_OUT_SEED.
+PRIOR_EVIDENCE = "robust_prior/"  # prefix of its results
+PRIOR_EVIDENCE_SEED = VALIDATION.start
+#: 50 a cell for the final numbers; 20 in the interim records (robust's set-up, its plan
+#: chosen, takes a minute or more per world and task on a shared machine)
+PRIOR_EVIDENCE_EPISODES = 20
+PRIOR_EVIDENCE_POLICIES = ("robust", "robust-narrow")  # after, before
+PRIOR_EVIDENCE_PRESETS = (  # the in-prior presets, then the worlds outside the prior
+    ("nominal", "floor", "contact", "com", "all")
+    + ("com_5cm", "com_8cm", "contact_0.1", "contact_0.7", "floor_0.15", "floor_0.6")
+    + ("actuation_2x",)
+)
+PRIOR_EVIDENCE_WORLDS = f"{PRIOR_EVIDENCE}worlds"
+
+
+def prior_evidence_tail(policy: str, task: str) -> str:
+    """The name of the tail result of ``policy`` on ``task`` (a key of PRIOR_TASKS)."""
+    return f"{PRIOR_EVIDENCE}{policy}_{task}"
+
+
+def _prior_evidence() -> tuple[Result, ...]:
+    """The robustness record of both policies and one ``evaluate`` per policy and tail task."""
+    worlds = Result(
+        PRIOR_EVIDENCE_WORLDS,
+        ("robustness", "--presets", ",".join(PRIOR_EVIDENCE_PRESETS))
+        + ("--policies", ",".join(PRIOR_EVIDENCE_POLICIES))
+        + ("--episodes", str(PRIOR_EVIDENCE_EPISODES), "--seed", str(PRIOR_EVIDENCE_SEED))
+        + ("--workers", "1", "--json", "--no-plot", "--no-progress"),
+        slow=True,
+    )
+    tails = tuple(
+        Result(
+            prior_evidence_tail(p, task),
+            ("evaluate", "--policy", p, "--episodes", str(PRIOR_EVIDENCE_EPISODES), "--json")
+            + (*opts, "--randomize", PRIOR_PRESET, "--seed", str(PRIOR_EVIDENCE_SEED)),
+            slow=True,
+        )
+        for task, opts in PRIOR_TASKS.items()
+        for p in PRIOR_EVIDENCE_POLICIES
+    )
+    return (worlds, *tails)
+
+
 MANIFEST: tuple[Result, ...] = (
     Result("compare", ("compare", "--episodes", str(EPISODES), "--json", "--no-plot")),
     Result(  # the arena's default task, nominal and randomized: the profile figure
@@ -232,6 +278,7 @@ MANIFEST: tuple[Result, ...] = (
         ),
         slow=True,
     ),
+    *_prior_evidence(),
 )
 _BY_NAME = {r.name: r for r in MANIFEST}
 assert len(_BY_NAME) == len(MANIFEST), "two results share a name"
