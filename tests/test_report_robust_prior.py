@@ -70,14 +70,15 @@ def test_worlds_mark_each_cell_met_or_missed_and_in_or_out_of_the_prior(tmp_path
     assert _row(text, "actuation_2x", AFTER)[8] == robust_prior.MISSED  # its tail
     assert _row(text, "actuation_2x", AFTER)[2] == "outside"
     assert _row(text, "com_8cm", AFTER)[2] == "inside"
-    assert _row(text, "com_8cm", AFTER)[1] == "outside the presets"
-    assert _row(text, "nominal", AFTER)[1] == "a preset"
+    assert _row(text, "com_8cm", AFTER)[1] == "out-of-prior world"
+    assert _row(text, "nominal", AFTER)[1] == "in-prior preset"
     assert _row(text, "nominal", AFTER)[11] == robust_prior.MISSED  # p99 150 ms > 100 ms
     assert _row(text, "nominal", BEFORE)[11] == "met"
-    assert f"`{BEFORE}` 2 of 3, `{AFTER}` 2 of 3" in text
+    assert f"Final error targets met: `{BEFORE}` 2 of 3, `{AFTER}` 2 of 3" in text
+    assert f"met: `{BEFORE}` 3 of 3, `{AFTER}` 0 of 3 (timings" in text
     # robust-narrow (before) comes first in each world
-    assert text.index(f"| `com_8cm` | outside the presets | inside | `{BEFORE}`") < text.index(
-        f"| `com_8cm` | outside the presets | inside | `{AFTER}`"
+    assert text.index(f"| `com_8cm` | out-of-prior world | inside | `{BEFORE}`") < text.index(
+        f"| `com_8cm` | out-of-prior world | inside | `{AFTER}`"
     )
 
 

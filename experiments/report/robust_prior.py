@@ -92,17 +92,18 @@ def worlds_section(r: Results) -> str:
     timing = doc["run"]["decision_ms"]
     lo, hi = doc["seeds"]
     policies = [p for p in reversed(manifest.PRIOR_EVIDENCE_POLICIES) if p in doc["policies"]]
-    out, counts = [], dict.fromkeys(policies, 0)
+    out, counts, quick = [], dict.fromkeys(policies, 0), dict.fromkeys(policies, 0)
     for preset in doc["presets"]:
         bounds = PRIOR_TARGETS[kind(preset)]
         inside = "inside" if doc["inside_prior"][preset]["inside"] else "outside"
-        group = "outside the presets" if kind(preset) == "out_of_prior" else "a preset"
+        group = "out-of-prior world" if kind(preset) == "out_of_prior" else "in-prior preset"
         for policy in policies:
             values = stats([e["final_error_m"] for e in rows[(policy, preset)]["episodes"]])
             ok = met(values[:2], bounds[:2])
             counts[policy] += ok
             t = timing[policy][preset]
             fast = met((t["median"], t["p99"]), PRIOR_DECISION_MS)
+            quick[policy] += fast
             out.append(
                 (f"`{preset}`", group, inside, f"`{policy}`", *(m(v) for v in values))
                 + (_bounds(bounds[:2]), _verdict(ok), ms(t["median"]), ms(t["p99"]))
@@ -110,17 +111,17 @@ def worlds_section(r: Results) -> str:
             )
     n = len(doc["presets"])
     tally = ", ".join(f"`{p}` {counts[p]} of {n}" for p in policies)
+    fast_tally = ", ".join(f"`{p}` {quick[p]} of {n}" for p in policies)
     head = (
         f"`{record['command']}`: {doc['episodes']} episodes a cell, {seed_block(lo, hi)}. "
         f"Final error targets met: {tally}. Decision targets: median <= "
-        f"{PRIOR_DECISION_MS[0]:g} ms, p99 <= {PRIOR_DECISION_MS[1]:g} ms of one decision."
+        f"{PRIOR_DECISION_MS[0]:g} ms, p99 <= {PRIOR_DECISION_MS[1]:g} ms of one decision, "
+        f"met: {fast_tally} (timings move with the machine's load)."
     )
-    headers = ("world", "world is", "robust's prior", "planner", "median m", "p90 m", "worst m") + (
-        "target median / p90 m",
-        "error",
-        "decision median ms",
-        "p99 ms",
-        "decision",
+    headers = (
+        ("world", "suite's group", "inside robust's prior", "planner")
+        + ("median m", "p90 m", "worst m", "target median / p90 m", "error")
+        + ("decision median ms", "p99 ms", "decision")
     )
     return f"{head}\n\n{table(headers, out)}"
 
