@@ -82,6 +82,10 @@ def episode_units(
 
 _CACHE: OrderedDict[tuple[str, str], tuple[gym.Env, Any]] = OrderedDict()
 _CACHE_SIZE = 4  # envs and policies kept per process (units arrive grouped by task)
+#: Policies kept per process by the task without its drawn world: a policy is built from the
+#: public task alone (never the world ``randomize`` draws), so the presets of one task share it.
+_BUILT: OrderedDict[tuple[str, str], Any] = OrderedDict()
+WORLD_KEYS = ("randomize",)  # task keywords that only draw the world, hidden from the policy
 
 
 def forget_policies() -> None:
@@ -89,6 +93,17 @@ def forget_policies() -> None:
     after a new calibration of a world whose models they were built with."""
     while _CACHE:
         _CACHE.popitem(last=False)[1][0].close()
+    _BUILT.clear()
+
+
+def _keep(cache: OrderedDict, key: Any, value: Any) -> None:
+    """Store ``value`` under ``key``, forgetting the oldest entries beyond :data:`_CACHE_SIZE`
+    (an env among them is closed)."""
+    cache[key] = value
+    while len(cache) > _CACHE_SIZE:
+        old = cache.popitem(last=False)[1]
+        if isinstance(old, tuple):
+            old[0].close()
 
 
 def _env_and_policy(unit: EpisodeUnit) -> tuple[gym.Env, Any]:
@@ -103,11 +118,17 @@ def _env_and_policy(unit: EpisodeUnit) -> tuple[gym.Env, Any]:
         return _CACHE[key]
     spec = registry.make(unit.policy)
     env = gym.make(push_env.ENV_ID, **spec.env_kwargs(**unit.task))
-    policy = spec.build(env.unwrapped.task)
-    if len(unit.seeds) == 1:
-        _CACHE[key] = (env, policy)
-        while len(_CACHE) > _CACHE_SIZE:
-            _CACHE.popitem(last=False)[1][0].close()
+    if len(unit.seeds) != 1:
+        return env, spec.build(env.unwrapped.task)
+    public = {k: v for k, v in unit.task.items() if k not in WORLD_KEYS}
+    built = (unit.policy, json.dumps(public, sort_keys=True))
+    if built in _BUILT:
+        _BUILT.move_to_end(built)
+        policy = _BUILT[built]
+    else:
+        policy = spec.build(env.unwrapped.task)
+        _keep(_BUILT, built, policy)
+    _keep(_CACHE, key, (env, policy))
     return env, policy
 
 
