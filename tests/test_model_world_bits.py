@@ -2,7 +2,8 @@
 
 Each case steps 16 envs 200 times with seeded random actions and hashes every array the
 vector env returns (observations, rewards, terminations, truncations, every info key with its
-mask, ``final_obs`` and ``final_info``), resets and autoresets included. A speed change to the
+mask, ``final_obs`` and ``final_info``), resets and autoresets included, on either backend of
+the disc model (:mod:`push_env.mechanics.models._kernels`). A speed change to the
 model world must leave every digest as it is; a change of results must re-pin them on purpose.
 """
 
@@ -17,6 +18,8 @@ import pytest
 
 import calibrate  # noqa: F401  (registers the model world's push models)
 import push_env
+from calibrate.task_models import forget_task_models
+from push_env.mechanics.models import _kernels
 from push_env.randomize import randomize_preset
 
 N_ENVS, N_STEPS = 16, 200
@@ -109,6 +112,9 @@ def trajectory_digest(case: dict[str, Any], seed: int = 0) -> str:
     return h.hexdigest()
 
 
+@pytest.mark.parametrize("backend", _kernels.BACKENDS)
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_model_world_trajectory_is_bit_identical(name):
-    assert trajectory_digest(CASES[name]) == PINNED[name]
+def test_model_world_trajectory_is_bit_identical(name, backend):
+    forget_task_models()  # the tables are built by the disc model: on this backend too
+    with _kernels.use_backend(backend):
+        assert trajectory_digest(CASES[name]) == PINNED[name]

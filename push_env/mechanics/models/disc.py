@@ -40,6 +40,7 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, CONTACT_FRICTION, PUSHER_RADIUS
 from push_env.mechanics.frames import compose, wrap_angle_atan2
 from push_env.mechanics.geometry import Polygon
+from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import (
     _prepare,
     check_substeps,
@@ -220,9 +221,14 @@ class DiscPushModel(_LineModel):
         rad = self.pusher_radius
         closest = self._outline.closest_rows
         k = int(self.substeps)
-        h = stroke / k
         c2 = p.friction_radius**2
         mu = p.contact_friction
+        if n and _kernels.backend() == "numba":  # the same arithmetic, compiled (bit for bit)
+            rows = (np.ascontiguousarray(v, dtype=float) for v in (ux, uy, dx, dy, stroke))
+            return _kernels.after_touch(
+                *rows, self._outline.edges, rad, k, (c2, mu, p.slide, p.slide_rotation)
+            )
+        h = stroke / k
         # as rows (x, y): the disc centre u and direction d, the body's displacement tr
         ud = np.empty((2, 2, n))
         ud[0, 0], ud[0, 1], ud[1, 0], ud[1, 1] = ux, uy, dx, dy

@@ -1,0 +1,52 @@
+"""The compiled disc-model kernel gives the numpy path's displacements bit for bit."""
+
+import numpy as np
+import pytest
+
+import calibrate  # noqa: F401  (the calibrated models of the shipped shapes)
+from calibrate.task_models import TaskModels
+from push_env.mechanics.models import _kernels
+from push_env.mechanics.models.disc import CalibrationParams, DiscPushModel
+from push_env.tasks import Task
+
+
+def _pushes(task, n, seed):
+    """Lines about the outline: contacts off by 3 cm, directions off the normal by 0.5 rad,
+    strokes up to 0.4 m (every tenth zero)."""
+    rng = np.random.default_rng(seed)
+    point, normal, _ = task.polygon.point_at(rng.uniform(0, 1, n))
+    ang = 0.5 * rng.normal(size=n)
+    c, s = np.cos(ang), np.sin(ang)
+    d = np.stack([c * normal[:, 0] - s * normal[:, 1], s * normal[:, 0] + c * normal[:, 1]], 1)
+    off = 0.03 * rng.normal(size=(n, 2))
+    length = rng.uniform(0.0, 0.4, n)
+    length[::10] = 0.0
+    return point[:, 0] + off[:, 0], point[:, 1] + off[:, 1], d[:, 0], d[:, 1], length
+
+
+@pytest.mark.parametrize("shape", ["box", "triangle", "z_shape"])
+def test_compiled_disc_model_gives_the_numpy_bits(shape):
+    task = Task.make(shape=shape)
+    calibrated = TaskModels.of_task(task).calibrated.fallback
+    slid = DiscPushModel.for_polygon(
+        task.polygon, CalibrationParams(0.05, 0.5, slide=0.02, slide_rotation=0.01), substeps=7
+    )
+    for model in (calibrated, slid):
+        args = _pushes(task, 3000, seed=len(shape))
+        with _kernels.use_backend("numpy") as name:
+            assert name == "numpy"
+            ref = model.displacement(*args)
+        with _kernels.use_backend("numba"):
+            out = model.displacement(*args)
+        assert (ref != 0).any(axis=1).mean() > 0.5  # most of them push
+        np.testing.assert_array_equal(out, ref)
+
+
+def test_the_backend_is_chosen_by_name():
+    with pytest.raises(ValueError, match="backend must be one of"):
+        with _kernels.use_backend("cuda"):
+            pass
+    with _kernels.use_backend("numpy") as name:
+        assert name == _kernels.backend() == "numpy"
+    with _kernels.use_backend("numba") as name:  # numpy where numba is missing or inexact
+        assert name == _kernels.backend() in _kernels.BACKENDS
