@@ -1,4 +1,4 @@
-"""The compiled disc-model kernel gives the numpy path's displacements bit for bit."""
+"""The compiled disc-model kernels give the numpy path's strokes and displacements bit for bit."""
 
 import numpy as np
 import pytest
@@ -11,10 +11,12 @@ from push_env.tasks import Task
 
 
 def _pushes(task, n, seed):
-    """Lines about the outline: contacts off by 3 cm, directions off the normal by 0.5 rad,
-    strokes up to 0.4 m (every tenth zero)."""
+    """Lines about the outline: contacts scaled by 0.3-2 from the CoM (starts inside, on and
+    far off the object) and off by 3 cm, directions off the normal by 0.5 rad, strokes up to
+    0.4 m (every tenth zero)."""
     rng = np.random.default_rng(seed)
     point, normal, _ = task.polygon.point_at(rng.uniform(0, 1, n))
+    point = point * rng.uniform(0.3, 2.0, (n, 1))
     ang = 0.5 * rng.normal(size=n)
     c, s = np.cos(ang), np.sin(ang)
     d = np.stack([c * normal[:, 0] - s * normal[:, 1], s * normal[:, 0] + c * normal[:, 1]], 1)
@@ -36,10 +38,15 @@ def test_compiled_disc_model_gives_the_numpy_bits(shape):
         with _kernels.use_backend("numpy") as name:
             assert name == "numpy"
             ref = model.displacement(*args)
+            ref_stroke = model._stroke_overlap(*args)
         with _kernels.use_backend("numba"):
             out = model.displacement(*args)
+            stroke = model._stroke_overlap(*args)
         assert (ref != 0).any(axis=1).mean() > 0.5  # most of them push
+        assert 0.2 < ref_stroke[2].mean() < 0.8  # many starts overlap the object
         np.testing.assert_array_equal(out, ref)
+        for a, b in zip(stroke, ref_stroke, strict=True):
+            np.testing.assert_array_equal(a, b)
 
 
 def test_the_backend_is_chosen_by_name():

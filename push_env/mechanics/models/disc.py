@@ -150,6 +150,10 @@ class _LineModel:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`_stroke`, and whether each line's start overlaps the object."""
         o = self._outline
+        if len(cx) and _kernels.backend() == "numba":  # the same arithmetic, compiled
+            rows = (np.ascontiguousarray(v, dtype=float) for v in (cx, cy, dx, dy, length))
+            gap, bound = self.approach_gap, self._bound_radius
+            return _kernels.stroke_overlap(*rows, o.edges, self.pusher_radius, gap, bound)
         t_start = -(self.pusher_radius + self.approach_gap)
         t0 = o.first_touch(cx, cy, dx, dy, t_start)
         overlap = o.overlaps(cx + t_start * dx, cy + t_start * dy)

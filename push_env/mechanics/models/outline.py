@@ -38,8 +38,10 @@ class Outline:
         self._bx = b[:, 0] - a[:, 0]
         self._by = b[:, 1] - a[:, 1]
         self.bound_radius = float(np.max(np.hypot(*np.asarray(polygon.vertices).T)))
-        # (7, E) for compiled kernels: start x, y, unit direction x, y, length, outward normal
-        self.edges = np.ascontiguousarray(np.vstack([a.T, u.T, ln[None], self.out.T]))
+        # (10, E) for compiled kernels: start x, y, unit direction x, y, length, outward
+        # normal x, y, end y, end minus start x, y
+        rows = [a.T, u.T, ln[None], self.out.T, np.stack([self._y1, self._bx, self._by])]
+        self.edges = np.ascontiguousarray(np.vstack(rows))
 
     def _full(self, n: int) -> tuple[np.ndarray, ...]:
         """The per-edge constants as (n, E) arrays (same-shape operands take numpy's fastest
