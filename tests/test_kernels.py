@@ -10,14 +10,14 @@ from push_env.mechanics.models.disc import CalibrationParams, DiscPushModel
 from push_env.tasks import Task
 
 
-def _pushes(task, n, seed):
-    """Lines about the outline: contacts scaled by 0.3-2 from the CoM (starts inside, on and
-    far off the object) and off by 3 cm, directions off the normal by 0.5 rad, strokes up to
-    0.4 m (every tenth zero)."""
+def _pushes(task, n, seed, scale=(0.3, 2.0), angle=0.5):
+    """Lines about the outline: contacts scaled by ``scale`` from the CoM (by default starts
+    inside, on and far off the object) and off by 3 cm, directions off the normal by
+    ``angle`` [rad] (std), strokes up to 0.4 m (every tenth zero)."""
     rng = np.random.default_rng(seed)
     point, normal, _ = task.polygon.point_at(rng.uniform(0, 1, n))
-    point = point * rng.uniform(0.3, 2.0, (n, 1))
-    ang = 0.5 * rng.normal(size=n)
+    point = point * rng.uniform(*scale, (n, 1))
+    ang = angle * rng.normal(size=n)
     c, s = np.cos(ang), np.sin(ang)
     d = np.stack([c * normal[:, 0] - s * normal[:, 1], s * normal[:, 0] + c * normal[:, 1]], 1)
     off = 0.03 * rng.normal(size=(n, 2))
@@ -57,3 +57,25 @@ def test_the_backend_is_chosen_by_name():
         assert name == _kernels.backend() == "numpy"
     with _kernels.use_backend("numba") as name:  # numpy where numba is missing or inexact
         assert name == _kernels.backend() in _kernels.BACKENDS
+
+
+@pytest.mark.parametrize("shape", ["box", "z_shape"])
+@pytest.mark.parametrize("layered", [False, True])
+def test_compiled_table_lookup_gives_the_numpy_bits(shape, layered):
+    from calibrate.world_models import world_model
+    from push_env.randomize import randomize_preset
+
+    task = Task.make(shape=shape)
+    model, coords = world_model(task, randomize_preset("all") if layered else {})
+    assert (coords is not None) == layered
+    args = _pushes(task, 3000, seed=7, scale=(1.0, 1.3), angle=0.2)
+    rng = np.random.default_rng(7)
+    layer = rng.integers(0, model.n_layers, 3000) if layered else None
+    with _kernels.use_backend("numpy"):
+        ref = model.displacement(*args, layer=layer)
+    with _kernels.use_backend("numba") as name:
+        out = model.displacement(*args, layer=layer)
+        if name == "numba":  # the table serves many of them (the rest: the fallback)
+            served = _kernels.table_lookup(model, *args, layer)[1]
+            assert 0.3 < served.mean() < 0.95
+    np.testing.assert_array_equal(out, ref)

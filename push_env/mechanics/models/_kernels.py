@@ -59,6 +59,9 @@ def _compile() -> Callable[..., None] | None:
     for name in ("_first_touch", "_overlaps"):  # the helpers the kernels call, compiled
         glob[name] = jit(glob[name])
     _state["stroke"] = jit(_stroke_overlap)
+    from push_env.mechanics.models._table_kernel import table_rows
+
+    _state["table"] = jit(table_rows)
     return jit(_after_touch)
 
 
@@ -328,3 +331,46 @@ def _stroke_overlap(
         t0[i] = t
         stroke[i] = (s if s >= 0.0 else 0.0) if touched else 0.0
         overlap[i] = over
+
+
+def table_lookup(
+    model: Any,
+    cx: np.ndarray,
+    cy: np.ndarray,
+    dx: np.ndarray,
+    dy: np.ndarray,
+    length: np.ndarray,
+    layer: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``TabulatedModel.displacement``'s table part by the compiled kernel (:func:`backend`
+    must be ``"numba"``): each line's displacement read from the table (N, 3), zero where
+    the table does not serve it, and whether it does (N,)."""
+    from push_env.mechanics.models.table import NODE_LEAD, TOUCH_TOLERANCE
+
+    n = len(cx)
+    rel, ok = np.zeros((n, 3)), np.empty(n, dtype=np.bool_)
+    convex = bool(model.polygon.is_convex)
+    exact = stroke = cx  # unread for a convex outline
+    if not convex:
+        exact, stroke = model._stroke(cx, cy, dx, dy, length)
+    seg, offs, last = (np.ascontiguousarray(v[0]) for v in model._grid_full(1))
+    layers = np.zeros(n, np.intp) if layer is None else np.ascontiguousarray(layer, np.intp)
+    geometry = np.array(
+        [
+            model.max_angle,
+            math.cos(model.max_angle) - 1e-12,
+            model.pusher_radius,
+            model.approach_gap,
+            model.lengths[1],
+            model.lengths[-1],
+            NODE_LEAD,
+            TOUCH_TOLERANCE,
+        ]
+    )
+    _state["table"](
+        cx, cy, dx, dy, length, layers, model._outline.edges, seg, offs, last,
+        model._counts, model._first, model._touch_flat, model._flat,
+        model._flat.shape[0] // model.n_layers, model.touch.shape[1], len(model.lengths),
+        geometry, convex, exact, stroke, rel, ok,
+    )  # fmt: skip
+    return rel, ok

@@ -13,6 +13,7 @@ from numpy.typing import ArrayLike
 
 from push_env.constants import APPROACH_GAP, PUSHER_RADIUS
 from push_env.mechanics.geometry import Polygon
+from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import clip, line_inputs
 from push_env.mechanics.models.disc import _LineModel
 from push_env.mechanics.models.outline import Outline
@@ -275,6 +276,9 @@ class TabulatedModel(_LineModel):
             layer = np.broadcast_to(np.asarray(layer, dtype=np.intp), (n,))
             if layer.size and (layer.min() < 0 or layer.max() >= self.n_layers):
                 raise ValueError(f"layer must be in [0, {self.n_layers}), got {layer!r}")
+        if n and _kernels.backend() == "numba":  # the same arithmetic, compiled
+            rel, ok = _kernels.table_lookup(self, cx, cy, dx, dy, length, layer)
+            return self._with_fallback(rel, ok, cx, cy, dx, dy, length)
         edge, t_cross, fi, psi = self._locate(cx, cy, dx, dy)
         ok = edge >= 0
         rows = np.flatnonzero(ok)
@@ -290,12 +294,8 @@ class TabulatedModel(_LineModel):
         )
         j0 = np.floor(pa).astype(int)
         wp = pa - j0
-        corners = [
-            (0, 0, (1 - wf) * (1 - wp)),
-            (0, 1, (1 - wf) * wp),
-            (1, 0, wf * (1 - wp)),
-            (1, 1, wf * wp),
-        ]
+        corners = [(0, 0, (1 - wf) * (1 - wp)), (0, 1, (1 - wf) * wp)]
+        corners += [(1, 0, wf * (1 - wp)), (1, 1, wf * wp)]
         tau = np.zeros(len(rows))
         cell = i0 * na + j0  # flat index of each line's cell in touch
         touch = self._touch_flat
@@ -337,6 +337,11 @@ class TabulatedModel(_LineModel):
                 out += (w2 * (1 - wl))[:, None] * flat[idx]
                 out += (w2 * wl)[:, None] * flat[idx + 1]
             rel[sel] = out
+        return self._with_fallback(rel, ok, cx, cy, dx, dy, length)
+
+    def _with_fallback(self, rel: np.ndarray, ok: np.ndarray, *line: np.ndarray) -> np.ndarray:
+        """``rel`` with the fallback's for the lines (cx, cy, dx, dy, length) not ``ok``."""
+        cx, cy, dx, dy, length = line
         bad = np.flatnonzero(~ok & (length > 0))
         if bad.size:
             if self.fallback is None:
