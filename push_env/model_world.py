@@ -32,7 +32,9 @@ import numpy as np
 from push_env.config import PushTaskConfig
 from push_env.constants import MIN_PUSH_LENGTH
 from push_env.mechanics.frames import compose, wrap_angle_atan2
+from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import clip
+from push_env.mechanics.models._path_kernel import path_arrays
 from push_env.mechanics.models.table import TabulatedModel
 from push_env.path_index import PathIndex
 from push_env.randomize import draw_world
@@ -95,6 +97,7 @@ class ModelBatch:
         self.config, self.task, self.n = config, task, int(n)
         self.path, self.polygon = task.path, task.polygon
         self.index = PathIndex(task.path)
+        self._path_consts = path_arrays(task.path)
         self.codec = task.codec
         self.belief_model = task.belief()
         self.params = task.world_params
@@ -165,10 +168,10 @@ class ModelBatch:
                     self.patches = np.zeros((self.n, *d.patches.shape))
                 self.patches[i] = d.patches
         self.pushes[rows] = 0
-        progress, lateral = self.index.project(self.true[rows, :2])
+        progress, lateral = self._project(self.true[rows, :2])
         self.progress[rows], self.lateral[rows] = progress, lateral
         observed = self._observed(rows)
-        obs_progress = progress if self.task.closed_loop else self.index.project(observed[:, :2])[0]
+        obs_progress = progress if self.task.closed_loop else self._project(observed[:, :2])[0]
         obs = self._observe(observed, obs_progress, self.pushes[rows])
         k = len(rows)
         info = self._info(rows, progress, lateral)
@@ -185,6 +188,12 @@ class ModelBatch:
         return obs, info
 
     # ------------------------------------------------------------------ helpers
+    def _project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(progress, lateral) of points (N, 2) on the path: ``Path.project``'s bits."""
+        if _kernels.backend() == "numba":
+            return _kernels.project(self._path_consts, points)
+        return self.index.project(points)
+
     def _observed(self, rows: Any = slice(None)) -> np.ndarray:
         return (self.true if self.task.closed_loop else self.belief)[rows]
 
@@ -306,10 +315,10 @@ class ModelBatch:
         self.pushes += 1
         observed = self._observed()
         if self.task.closed_loop:
-            progress, lateral = self.index.project(self.true[:, :2])
+            progress, lateral = self._project(self.true[:, :2])
             obs_progress = progress
         else:  # one projection of the true and the believed poses
-            both, side = self.index.project(np.concatenate([self.true[:, :2], observed[:, :2]]))
+            both, side = self._project(np.concatenate([self.true[:, :2], observed[:, :2]]))
             progress, lateral, obs_progress = both[: self.n], side[: self.n], both[self.n :]
         term = terminated(self.path, cfg.tolerance, observed[:, :2], obs_progress)
         trunc = ~term & (self.pushes >= cfg.max_pushes)

@@ -79,3 +79,20 @@ def test_compiled_table_lookup_gives_the_numpy_bits(shape, layered):
             served = _kernels.table_lookup(model, *args, layer)[1]
             assert 0.3 < served.mean() < 0.95
     np.testing.assert_array_equal(out, ref)
+
+
+@pytest.mark.parametrize("path_name", ["s_curve", "straight", "arc"])
+def test_compiled_projection_gives_path_project_bits(path_name):
+    from push_env.mechanics.models._path_kernel import path_arrays
+
+    path = Task.make(path=path_name).path
+    rng = np.random.default_rng(3)
+    lo, hi = path.waypoints.min(axis=0) - 2.0, path.waypoints.max(axis=0) + 2.0
+    near = path.point_at(rng.uniform(0, path.length, 2000)) + 0.02 * rng.normal(size=(2000, 2))
+    points = np.concatenate([rng.uniform(lo, hi, (2000, 2)), near, path.waypoints])
+    progress, lateral, _ = path.project(points)
+    with _kernels.use_backend("numba"):
+        if _kernels.backend() == "numba":
+            out = _kernels.project(path_arrays(path), points)
+            np.testing.assert_array_equal(out[0], progress)
+            np.testing.assert_array_equal(out[1], lateral)

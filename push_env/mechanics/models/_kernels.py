@@ -1,13 +1,16 @@
-"""Optional compiled kernels (numba) of the disc model's substep loop, bit for bit numpy's.
+"""Optional compiled kernels (numba) of the model world's hot loops, bit for bit numpy's.
 
-The disc model's stroke (:meth:`push_env.mechanics.models.disc.DiscPushModel._after_touch`)
-is ``substeps`` sequential steps of some hundred small numpy calls each; on the few dozen
-rows of a model-world step numpy's per-call cost is nearly all of it. :func:`after_touch`
-runs the same arithmetic one row at a time, compiled: every operation in numpy's order, no
-fast-math (so no fused multiply-adds and no reassociation), ``cos``/``sin``/``sqrt`` from the
-same C library numpy's float64 loops call. Whether the last holds is checked on the machine:
-the kernel is used only if it reproduces numpy's bits on a probe of angles
-(:func:`backend`), else, or without numba (the ``fast`` extra), the numpy path runs.
+A model-world step runs many small numpy calls on a few hundred rows, and numpy's per-call
+cost is most of it: the disc model's ``substeps`` sequential steps (:func:`after_touch`, the
+table's fallback), a pusher line's first touch and start overlap (:func:`stroke_overlap`), the
+table lookup (:func:`table_lookup`, :mod:`._table_kernel`) and the projection on the path
+(:func:`project`, :mod:`._path_kernel`). Each kernel runs the numpy path's arithmetic one row
+at a time: every operation in numpy's order, numpy's rules for ``clip`` (``max`` then
+``min``), ``argmin`` (the first of the smallest) and ``sign``, no fast-math (so no fused
+multiply-adds and no reassociation), and ``cos``/``sin``/``atan2``/``hypot``/``sqrt`` from the
+C library numpy's float64 loops call. The last is checked on the machine: the kernels are
+used only if they reproduce numpy's bits on a probe, else, or without numba (the ``fast``
+extra), the numpy path runs (:func:`backend`).
 
 :func:`use_backend` picks the path (``"numba"`` or ``"numpy"``), for tests and benchmarks.
 """
@@ -21,7 +24,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BACKENDS", "after_touch", "backend", "use_backend"]
+__all__ = [
+    "BACKENDS",
+    "after_touch",
+    "backend",
+    "project",
+    "stroke_overlap",
+    "table_lookup",
+    "use_backend",
+]
 
 BACKENDS = ("numba", "numpy")
 _EPS = 1e-12  # [-] as disc._EPS: a normal contact velocity below this cannot carry the push
@@ -42,17 +53,16 @@ def _compile() -> Callable[..., None] | None:
             out[0, i] = math.cos(x[i])
             out[1, i] = math.sin(x[i])
             out[2, i] = math.sqrt(abs(x[i]))
+            out[3, i] = math.atan2(x[i], 0.3)
+            out[4, i] = math.hypot(x[i], 0.3)
 
     x = np.concatenate(
         [s * np.random.default_rng(0).standard_normal(4096) for s in (1e-4, 0.03, 1.0, 10.0)]
     )
-    out = np.empty((3, x.size))
+    out = np.empty((5, x.size))
     probe(x, out)
-    if not (
-        np.array_equal(out[0], np.cos(x))
-        and np.array_equal(out[1], np.sin(x))
-        and np.array_equal(out[2], np.sqrt(np.abs(x)))
-    ):
+    ref = (np.cos(x), np.sin(x), np.sqrt(np.abs(x)), np.arctan2(x, 0.3), np.hypot(x, 0.3))
+    if not all(np.array_equal(a, b) for a, b in zip(out, ref, strict=True)):
         return None
     jit = numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)
     glob = globals()
@@ -62,6 +72,9 @@ def _compile() -> Callable[..., None] | None:
     from push_env.mechanics.models._table_kernel import table_rows
 
     _state["table"] = jit(table_rows)
+    from push_env.mechanics.models._path_kernel import project_rows
+
+    _state["project"] = jit(project_rows)
     return jit(_after_touch)
 
 
@@ -374,3 +387,13 @@ def table_lookup(
         geometry, convex, exact, stroke, rel, ok,
     )  # fmt: skip
     return rel, ok
+
+
+def project(path_consts: tuple[np.ndarray, ...], points: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``Path.project``'s progress and lateral distance of points (N, 2) by the compiled
+    kernel (:func:`backend` must be ``"numba"``); ``path_consts``: ``path_arrays(path)``."""
+    p = np.asarray(points, dtype=float)
+    px, py = np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1])
+    progress, lateral = np.empty(len(p)), np.empty(len(p))
+    _state["project"](px, py, *path_consts, progress, lateral)
+    return progress, lateral
