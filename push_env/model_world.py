@@ -34,6 +34,7 @@ from push_env.constants import MIN_PUSH_LENGTH
 from push_env.mechanics.frames import compose, wrap_angle_atan2
 from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import clip
+from push_env.mechanics.models._obs_kernel import path_points
 from push_env.mechanics.models._path_kernel import path_arrays
 from push_env.mechanics.models.table import TabulatedModel
 from push_env.path_index import PathIndex
@@ -108,6 +109,13 @@ class ModelBatch:
         space = task.observation_space
         self._low, self._high = space.low, space.high
         self._lookahead = np.asarray(config.lookahead, dtype=float)
+        self._obs_consts = (
+            self._lookahead,
+            *path_points(task.path),
+            np.array([task.path.length, config.max_pushes], dtype=float),
+            np.asarray(self._low, dtype=float),
+            np.asarray(self._high, dtype=float),
+        )
         r = config.randomize
         self._contact_noise = float(r.get("contact_noise", 0.0))
         self._angle_noise = float(r.get("push_angle_noise", 0.0))
@@ -198,6 +206,8 @@ class ModelBatch:
         return (self.true if self.task.closed_loop else self.belief)[rows]
 
     def _observe(self, pose: np.ndarray, progress: np.ndarray, pushes: np.ndarray) -> np.ndarray:
+        if _kernels.backend() == "numba":  # step_terms.observe's bits, compiled
+            return _kernels.observe(self._obs_consts, pose, progress, pushes)
         cfg = self.config
         return observe(
             self.path,

@@ -96,3 +96,30 @@ def test_compiled_projection_gives_path_project_bits(path_name):
             out = _kernels.project(path_arrays(path), points)
             np.testing.assert_array_equal(out[0], progress)
             np.testing.assert_array_equal(out[1], lateral)
+
+
+@pytest.mark.parametrize("path_name", ["s_curve", "arc"])
+def test_compiled_observation_gives_observe_bits(path_name):
+    from push_env.config import PushTaskConfig
+    from push_env.mechanics.models._obs_kernel import path_points
+    from push_env.step_terms import observe
+
+    cfg = PushTaskConfig(path=path_name)
+    task = Task.from_config(cfg)
+    path, space = task.path, task.observation_space
+    rng = np.random.default_rng(5)
+    n = 3000
+    progress = rng.uniform(-0.5, path.length + 0.5, n)  # beyond both ends too
+    pose = np.column_stack([path.point_at(progress), rng.uniform(-10, 10, n)])
+    pose[: n // 3, :2] += rng.normal(size=(n // 3, 2)) * 20.0  # far off: clipped
+    pushes = rng.integers(0, cfg.max_pushes + 1, n)
+    look = np.asarray(cfg.lookahead, dtype=float)
+    ref = observe(path, look, cfg.max_pushes, space.low, space.high, pose, progress, pushes)
+    assert (ref == space.high).any() and (ref == space.low).any()  # the clip is exercised
+    with _kernels.use_backend("numba"):
+        if _kernels.backend() == "numba":
+            consts = (look, *path_points(path), np.array([path.length, cfg.max_pushes], float))
+            consts += (space.low.astype(float), space.high.astype(float))
+            out = _kernels.observe(consts, pose, progress, pushes)
+            assert out.dtype == ref.dtype
+            np.testing.assert_array_equal(out, ref)

@@ -28,6 +28,7 @@ __all__ = [
     "BACKENDS",
     "after_touch",
     "backend",
+    "observe",
     "project",
     "stroke_overlap",
     "table_lookup",
@@ -75,6 +76,10 @@ def _compile() -> Callable[..., None] | None:
     from push_env.mechanics.models._path_kernel import project_rows
 
     _state["project"] = jit(project_rows)
+    from push_env.mechanics.models import _obs_kernel
+
+    _obs_kernel._locate = jit(_obs_kernel._locate)  # type: ignore[assignment]
+    _state["observe"] = jit(_obs_kernel.observe_rows)
     return jit(_after_touch)
 
 
@@ -397,3 +402,20 @@ def project(path_consts: tuple[np.ndarray, ...], points: np.ndarray) -> tuple[np
     progress, lateral = np.empty(len(p)), np.empty(len(p))
     _state["project"](px, py, *path_consts, progress, lateral)
     return progress, lateral
+
+
+def observe(
+    consts: tuple[np.ndarray, ...],
+    pose: np.ndarray,
+    progress: np.ndarray,
+    pushes: np.ndarray,
+) -> np.ndarray:
+    """``step_terms.observe``'s observations (N, 8 + 2K) float32 by the compiled kernel
+    (:func:`backend` must be ``"numba"``); ``consts``: lookahead [m], ``path_points(path)``,
+    (path length [m], max pushes) and the observation bounds as float64 arrays."""
+    pose = np.ascontiguousarray(pose, dtype=float)
+    progress = np.ascontiguousarray(progress, dtype=float)
+    pushes = np.ascontiguousarray(pushes, dtype=float)
+    out = np.empty((len(pose), len(consts[-1])), dtype=np.float32)
+    _state["observe"](pose, progress, pushes, *consts, out)
+    return out
