@@ -5,11 +5,13 @@ the share of the time spent stepping pymunk. The reference, measured in the same
 ``--pusht-python`` names an interpreter with gym-pusht, is gym-pusht's PushT-v0, the closest
 pymunk peer (it needs pymunk 6, so it runs in its own virtual environment); without it the
 peer is skipped. Then the batched model world (``physics="model"``, ``gym.make_vec``) at 1, 16
-and 256 envs, each as a ratio to the pymunk env measured in the same run just before it.
+and 256 envs on each backend of its kernels (``numba``, compiled, when installed: the ``fast``
+extra; ``numpy``: the same bits), each as a ratio to the pymunk env measured in the same run
+just before it.
 
     python benchmarks/bench_env.py [--pushes 3000] [--pusht-python PYTHON]
         [--floor-model {joints,coulomb}] [--physics {pymunk,quasistatic}] [--iterations N]
-        [--model-envs 1 16 256] [--model-seconds 2]
+        [--model-envs 1 16 256] [--model-seconds 2] [--model-backends numba numpy]
 
 ``--floor-model`` runs the env's world with ``push_env.world_params.floor_params(..., MODEL)``
 (its cells and substep): ``coulomb``, the default world, or ``joints``, the
@@ -33,6 +35,7 @@ import calibrate  # noqa: F401  (registers the model world's push models)
 import push_env
 from push_env import world as W
 from push_env.config import PHYSICS
+from push_env.mechanics.models._kernels import BACKENDS, use_backend
 from push_env.world_params import FLOOR_MODELS, floor_params
 
 
@@ -146,6 +149,13 @@ def main() -> None:
     parser.add_argument(
         "--model-seconds", type=float, default=2.0, help="wall time per model-world batch size"
     )
+    parser.add_argument(
+        "--model-backends",
+        nargs="*",
+        choices=BACKENDS,
+        default=list(BACKENDS),
+        help="the model world's kernels: numba (compiled, the fast extra) and/or numpy",
+    )
     args = parser.parse_args()
     if args.iterations is not None and args.iterations < 1:
         parser.error(f"--iterations must be >= 1, got {args.iterations}")
@@ -167,11 +177,13 @@ def main() -> None:
     if args.model_envs:
         # on a shared machine the load drifts: each ratio is to a pymunk run just before it
         print("model world (physics='model', gym.make_vec), random policy, one core:")
-        print("  num_envs     pushes/s   pymunk env just before   ratio")
-        for n in args.model_envs:
-            ref = bench_push_env(max(300, args.pushes // 5))["pushes_per_s"]
-            rate = bench_model(n, args.model_seconds)
-            print(f"  {n:8d} {rate:12.0f} {ref:17.0f} {rate / ref:13.0f}x")
+        print("  backend  num_envs     pushes/s   pymunk env just before   ratio")
+        for wanted in args.model_backends:
+            with use_backend(wanted) as name:  # numpy if numba is missing or inexact here
+                for n in args.model_envs:
+                    ref = bench_push_env(max(300, args.pushes // 5))["pushes_per_s"]
+                    rate = bench_model(n, args.model_seconds)
+                    print(f"  {name:7s} {n:8d} {rate:12.0f} {ref:17.0f} {rate / ref:13.0f}x")
         print("  (targets at 256 envs: >= 100,000 pushes/s and >= 150x the pymunk env)")
     if args.pusht_python is None:
         print("gym-pusht reference: skipped (pass --pusht-python, see --help)")
