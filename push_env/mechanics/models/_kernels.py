@@ -73,9 +73,10 @@ def _compile() -> Callable[..., None] | None:
     from push_env.mechanics.models._table_kernel import table_rows
 
     _state["table"] = jit(table_rows)
-    from push_env.mechanics.models._path_kernel import project_rows
+    from push_env.mechanics.models import _path_kernel
 
-    _state["project"] = jit(project_rows)
+    _path_kernel._d2 = jit(_path_kernel._d2)  # type: ignore[assignment]
+    _state["project"] = jit(_path_kernel.project_rows)
     from push_env.mechanics.models import _obs_kernel
 
     _obs_kernel._locate = jit(_obs_kernel._locate)  # type: ignore[assignment]

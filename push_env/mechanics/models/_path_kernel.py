@@ -2,10 +2,11 @@
 by row for numba (compiled by :mod:`._kernels`, which documents the bit-for-bit rules).
 
 Segments are taken in blocks of ``BLOCK`` consecutive ones, each within a circle about its
-waypoints. The nearest segment is no farther than the nearest block's circle's far side, so
-a block whose circle's near side is beyond that (with a margin far above rounding) holds no
-segment that could be nearest, nor tie: only the other blocks' segments are tested, in path
-order, with ``Path.project``'s arithmetic, and the first of the nearest is kept, as there.
+waypoints. The segments of the block whose circle is nearest are tested first: the nearest
+of all is no farther than the nearest of those, so a block whose circle's near side is beyond
+that (with a margin far above rounding) holds no segment that could be nearest, nor tie. Only
+the other blocks' segments are then tested, in path order, with ``Path.project``'s
+arithmetic, and the first of the nearest is kept, as there.
 """
 
 from __future__ import annotations
@@ -57,31 +58,44 @@ def project_rows(
 ) -> None:  # pragma: no cover - compiled (the numpy twin is Path.project)
     """Progress [m] and signed lateral distance [m] of each point (px, py) into the outputs."""
     n_seg = wx.size
+    near = np.empty(bx.size)  # each block's circle: distance of its near side
     for i in range(px.size):
         x, y = px[i], py[i]
-        ub = np.inf
-        for b in range(bx.size):  # no segment is nearer than the nearest circle's far side
-            d = math.sqrt((x - bx[b]) ** 2 + (y - by[b]) ** 2)
-            ub = min(ub, d + br[b])
-        limit = ub * (1.0 + _MARGIN) + _ABS_MARGIN
+        first = 0
+        for b in range(bx.size):
+            near[b] = math.sqrt((x - bx[b]) ** 2 + (y - by[b]) ** 2) - br[b]
+            if near[b] < near[first]:
+                first = b
+        ub2 = np.inf  # the nearest of the nearest circle's segments bounds the nearest of all
+        for j in range(first * BLOCK, min((first + 1) * BLOCK, n_seg)):
+            ub2 = min(ub2, _d2(x, y, wx[j], wy[j], sx[j], sy[j], inv[j])[0])
+        limit = math.sqrt(ub2) * (1.0 + _MARGIN) + _ABS_MARGIN
         best = -1
         bd2 = np.inf
         bt = bgx = bgy = 0.0
         for b in range(bx.size):
-            if math.sqrt((x - bx[b]) ** 2 + (y - by[b]) ** 2) - br[b] > limit:
+            if near[b] > limit:
                 continue
             for j in range(b * BLOCK, min((b + 1) * BLOCK, n_seg)):
-                rx = x - wx[j]
-                ry = y - wy[j]
-                t = (rx * sx[j] + ry * sy[j]) * inv[j]
-                t = t if t > 0.0 else 0.0  # numpy's clip: max(t, 0) then min(., 1)
-                t = t if t < 1.0 else 1.0
-                gx = rx - t * sx[j]
-                gy = ry - t * sy[j]
-                d2 = gx * gx + gy * gy
+                d2, t, gx, gy = _d2(x, y, wx[j], wy[j], sx[j], sy[j], inv[j])
                 if d2 < bd2 or best < 0:  # the first of the nearest
                     best, bd2, bt, bgx, bgy = j, d2, t, gx, gy
         cross = sx[best] * bgy - sy[best] * bgx
         side = 1.0 if cross > 0.0 else -1.0 if cross < 0.0 else 0.0
         progress[i] = cum[best] + bt * seg_len[best]
         lateral[i] = side * math.hypot(bgx, bgy)
+
+
+def _d2(
+    x: float, y: float, wx: float, wy: float, sx: float, sy: float, inv: float
+) -> tuple[float, float, float, float]:  # pragma: no cover - compiled
+    """Path.project's squared distance from (x, y) to one segment, its parameter along it
+    and the offset from its nearest point."""
+    rx = x - wx
+    ry = y - wy
+    t = (rx * sx + ry * sy) * inv
+    t = t if t > 0.0 else 0.0  # numpy's clip: max(t, 0) then min(., 1)
+    t = t if t < 1.0 else 1.0
+    gx = rx - t * sx
+    gy = ry - t * sy
+    return gx * gx + gy * gy, t, gx, gy
