@@ -81,9 +81,10 @@ def bench_push_env(
     }
 
 
-def bench_model(num_envs: int, seconds: float, **env_kwargs) -> float:
+def bench_model(num_envs: int, seconds: float, **env_kwargs) -> tuple[float, float]:
     """Pushes per second of ``num_envs`` model-world envs stepped together (random actions,
-    autoreset), over at least ``seconds`` of wall time after one warm-up step."""
+    autoreset), over at least ``seconds`` of wall time after one warm-up step: per wall
+    second and per second of this process's CPU time (what a core of its own would give)."""
     envs = gym.make_vec(
         push_env.ENV_ID,
         num_envs=num_envs,
@@ -96,11 +97,12 @@ def bench_model(num_envs: int, seconds: float, **env_kwargs) -> float:
     shape = (num_envs, *envs.single_action_space.shape)
     actions = [rng.uniform(-1, 1, size=shape).astype(np.float32) for _ in range(64)]
     envs.step(actions[0])
-    steps, t0 = 0, time.perf_counter()
+    steps, t0, c0 = 0, time.perf_counter(), time.process_time()
     while steps < 20 or time.perf_counter() - t0 < seconds:
         envs.step(actions[steps % len(actions)])
         steps += 1
-    return steps * num_envs / (time.perf_counter() - t0)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return steps * num_envs / wall, steps * num_envs / cpu
 
 
 _PUSHT_SCRIPT = """
@@ -177,14 +179,18 @@ def main() -> None:
     if args.model_envs:
         # on a shared machine the load drifts: each ratio is to a pymunk run just before it
         print("model world (physics='model', gym.make_vec), random policy, one core:")
-        print("  backend  num_envs     pushes/s   pymunk env just before   ratio")
+        print("  backend  num_envs     pushes/s   pymunk env just before   ratio   per CPU-s")
         for wanted in args.model_backends:
             with use_backend(wanted) as name:  # numpy if numba is missing or inexact here
                 for n in args.model_envs:
                     ref = bench_push_env(max(300, args.pushes // 5))["pushes_per_s"]
-                    rate = bench_model(n, args.model_seconds)
-                    print(f"  {name:7s} {n:8d} {rate:12.0f} {ref:17.0f} {rate / ref:13.0f}x")
-        print("  (targets at 256 envs: >= 100,000 pushes/s and >= 150x the pymunk env)")
+                    rate, cpu = bench_model(n, args.model_seconds)
+                    print(
+                        f"  {name:7s} {n:8d} {rate:12.0f} {ref:17.0f} {rate / ref:13.0f}x "
+                        f"{cpu:11.0f}"
+                    )
+        print("  (targets at 256 envs: >= 100,000 pushes/s and >= 150x the pymunk env;")
+        print("  per CPU-s: pushes per second of the process's CPU time, on a shared machine)")
     if args.pusht_python is None:
         print("gym-pusht reference: skipped (pass --pusht-python, see --help)")
         return
