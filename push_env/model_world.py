@@ -300,7 +300,7 @@ class ModelBatch:
         if self._angle_noise:
             ca, sa = np.cos(self._angle_noise * z[:, 1]), np.sin(self._angle_noise * z[:, 1])
             ne = np.stack([ca * nw[:, 0] - sa * nw[:, 1], sa * nw[:, 0] + ca * nw[:, 1]], 1)
-        predicted = self.belief_model.predict(b, point, normal, length)
+        predicted = _kernels.paper_predict(self.belief_model, b, point, normal, length)
         # the pusher line in the true object's frame
         t = self.true
         ct, st = np.cos(t[:, 2]), np.sin(t[:, 2])

@@ -123,3 +123,30 @@ def test_compiled_observation_gives_observe_bits(path_name):
             out = _kernels.observe(consts, pose, progress, pushes)
             assert out.dtype == ref.dtype
             np.testing.assert_array_equal(out, ref)
+
+
+@pytest.mark.parametrize("case", ["in_range", "wrapping", "still_and_degenerate"])
+def test_compiled_paper_model_gives_predict_bits(case):
+    from push_env.mechanics.models.paper import PaperModel
+
+    model = PaperModel()
+    rng = np.random.default_rng(11)
+    n = 2000
+    theta = rng.uniform(-3.0, 3.0, n) if case == "in_range" else rng.uniform(-np.pi, np.pi, n)
+    if case == "wrapping":  # some results leave [-pi, pi): the whole batch is wrapped
+        theta[:100] = np.pi - rng.uniform(0, 1e-3, 100)
+    pose = np.column_stack([rng.normal(size=(n, 2)), theta])
+    contact = 0.1 * rng.normal(size=(n, 2))
+    direction = rng.normal(size=(n, 2))
+    length = rng.uniform(0.0, 0.2, n)
+    if case == "still_and_degenerate":
+        contact[::7] = 0.0  # at the CoM: a translation
+        length[::5] = 0.0  # no push: the pose kept, its angle wrapped as a batch
+        pose[:3, 2] = [np.pi - 1e-12, -np.pi, 3.1415]
+    ref = model.predict(pose, contact, direction, length)
+    with _kernels.use_backend("numba"):
+        out = _kernels.paper_predict(model, pose, contact, direction, length)
+    np.testing.assert_array_equal(out, ref)
+    with pytest.raises(ValueError, match="non-finite"):  # the model's own checks, either way
+        with _kernels.use_backend("numba"):
+            _kernels.paper_predict(model, pose, contact, direction * np.nan, length)

@@ -29,6 +29,7 @@ __all__ = [
     "after_touch",
     "backend",
     "observe",
+    "paper_predict",
     "project",
     "stroke_overlap",
     "table_lookup",
@@ -66,10 +67,11 @@ def _compile() -> Callable[..., None] | None:
     if not all(np.array_equal(a, b) for a, b in zip(out, ref, strict=True)):
         return None
     jit = numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)
-    glob = globals()
-    for name in ("_first_touch", "_overlaps"):  # the helpers the kernels call, compiled
-        glob[name] = jit(glob[name])
-    _state["stroke"] = jit(_stroke_overlap)
+    from push_env.mechanics.models import _line_kernel
+
+    for name in ("_first_touch", "_overlaps"):  # the helpers the kernel calls, compiled
+        setattr(_line_kernel, name, jit(getattr(_line_kernel, name)))
+    _state["stroke"] = jit(_line_kernel.stroke_rows)
     from push_env.mechanics.models._table_kernel import table_rows
 
     _state["table"] = jit(table_rows)
@@ -81,6 +83,10 @@ def _compile() -> Callable[..., None] | None:
 
     _obs_kernel._locate = jit(_obs_kernel._locate)  # type: ignore[assignment]
     _state["observe"] = jit(_obs_kernel.observe_rows)
+    from push_env.mechanics.models import _paper_kernel
+
+    _paper_kernel._wrap = jit(_paper_kernel._wrap)  # type: ignore[assignment]
+    _state["paper"] = jit(_paper_kernel.paper_rows)
     return jit(_after_touch)
 
 
@@ -270,88 +276,6 @@ def stroke_overlap(
     return t0, stroke, overlap
 
 
-def _first_touch(
-    cx: float, cy: float, dx: float, dy: float, edges: np.ndarray, rad: float, t_min: float
-) -> float:  # pragma: no cover - compiled (the numpy twin is Outline.first_touch)
-    """One line's Outline.first_touch, its arithmetic in that order."""
-    best_f = np.inf
-    best_v = np.inf
-    rad2 = rad * rad
-    for j in range(edges.shape[1]):
-        a0, a1, u0, u1, ln = edges[0, j], edges[1, j], edges[2, j], edges[3, j], edges[4, j]
-        o0, o1 = edges[5, j], edges[6, j]
-        rx = cx - a0
-        ry = cy - a1
-        md = dx * o0 + dy * o1
-        mr = rx * o0 + ry * o1
-        tf = np.inf
-        if md < -1e-12:
-            t = (rad - mr) / md
-            foot = (rx + t * dx) * u0 + (ry + t * dy) * u1
-            if foot >= 0.0 and foot <= ln:
-                tf = t
-        b = rx * dx + ry * dy
-        rr = rx * rx + ry * ry - rad2
-        disc = b * b - rr
-        tv = -b - math.sqrt(disc) if disc >= 0.0 else np.inf
-        if tf >= t_min and tf < best_f:
-            best_f = tf
-        if tv >= t_min and tv < best_v:
-            best_v = tv
-    return best_f if best_f < best_v else best_v
-
-
-def _overlaps(cx: float, cy: float, edges: np.ndarray, rad: float) -> bool:  # pragma: no cover
-    """One disc centre's Outline.overlaps (compiled): inside, or nearer the outline than R."""
-    bd2 = np.inf
-    inside = False
-    for j in range(edges.shape[1]):
-        a0, a1, u0, u1, ln = edges[0, j], edges[1, j], edges[2, j], edges[3, j], edges[4, j]
-        rx = cx - a0
-        ry = cy - a1
-        t = rx * u0 + ry * u1
-        t = t if t > 0.0 else 0.0
-        t = t if t < ln else ln
-        rx = rx - t * u0
-        ry = ry - t * u1
-        d2 = rx * rx + ry * ry
-        if d2 < bd2 or j == 0:
-            bd2 = d2
-        if (a1 <= cy) != (edges[7, j] <= cy):  # the crossing number of a ray towards +x
-            if ((cy - a1) * edges[8, j]) / edges[9, j] + a0 > cx:
-                inside = not inside
-    return inside or math.sqrt(bd2) < rad - 1e-9
-
-
-def _stroke_overlap(
-    cx: np.ndarray,
-    cy: np.ndarray,
-    dx: np.ndarray,
-    dy: np.ndarray,
-    length: np.ndarray,
-    edges: np.ndarray,
-    rad: float,
-    gap: float,
-    bound: float,
-    t0: np.ndarray,
-    stroke: np.ndarray,
-    overlap: np.ndarray,
-) -> None:  # pragma: no cover - compiled (the numpy twin is _LineModel._stroke_overlap)
-    """Row by row, _LineModel._stroke_overlap's arithmetic in its order (see there)."""
-    t_start = -(rad + gap)
-    back = 2.0 * (rad + bound)
-    for i in range(cx.size):
-        x, y, ux, uy, ln = cx[i], cy[i], dx[i], dy[i], length[i]
-        over = _overlaps(x + t_start * ux, y + t_start * uy, edges, rad)
-        t = _first_touch(x, y, ux, uy, edges, rad, t_start - back if over else t_start)
-        reach = gap + 2.0 * ln
-        touched = math.isfinite(t) and (over or t <= t_start + reach) and ln > 0.0
-        s = t_start + gap + ln - t if over else ln
-        t0[i] = t
-        stroke[i] = (s if s >= 0.0 else 0.0) if touched else 0.0
-        overlap[i] = over
-
-
 def table_lookup(
     model: Any,
     cx: np.ndarray,
@@ -420,3 +344,21 @@ def observe(
     out = np.empty((len(pose), len(consts[-1])), dtype=np.float32)
     _state["observe"](pose, progress, pushes, *consts, out)
     return out
+
+
+def paper_predict(
+    model: Any, pose: np.ndarray, contact: np.ndarray, direction: np.ndarray, length: np.ndarray
+) -> np.ndarray:
+    """``model.predict(pose, contact, direction, length)`` on (N, .) rows: by the compiled
+    kernel for a one-piece :class:`~push_env.mechanics.models.paper.PaperModel` when
+    :func:`backend` is ``"numba"``, else (and for inputs the model rejects) by the model."""
+    from push_env.mechanics.models.paper import PaperModel
+
+    if backend() == "numba" and type(model) is PaperModel and model.substeps == 1:
+        rows = [np.ascontiguousarray(v, dtype=float) for v in (pose, contact, direction)]
+        ln = np.ascontiguousarray(length, dtype=float)
+        if rows[0].ndim == rows[1].ndim == rows[2].ndim == 2 and ln.shape == (len(rows[0]),):
+            out = np.empty((len(ln), 3))
+            if len(ln) and _state["paper"](*rows, ln, out):
+                return out
+    return model.predict(pose, contact, direction, length)
