@@ -261,6 +261,8 @@ class ModelBatch:
         coordinates scaled by their spread, with the floor coefficient under the CoM now."""
         if self.coords is None:
             return None
+        if _kernels.backend() == "numba":  # the same arithmetic, compiled
+            return _kernels.layers(self, rows)
         floor = self.floor_mu[rows]
         if self.patches is not None:
             origin, side = self._patch_grid

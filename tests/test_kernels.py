@@ -150,3 +150,31 @@ def test_compiled_paper_model_gives_predict_bits(case):
     with pytest.raises(ValueError, match="non-finite"):  # the model's own checks, either way
         with _kernels.use_backend("numba"):
             _kernels.paper_predict(model, pose, contact, direction * np.nan, length)
+
+
+@pytest.mark.parametrize("preset", ["all", "floor"])
+def test_compiled_layer_choice_gives_the_numpy_layers(preset):
+    import gymnasium as gym
+
+    import push_env
+    from push_env.randomize import randomize_preset
+
+    envs = gym.make_vec(
+        push_env.ENV_ID,
+        num_envs=64,
+        physics="model",
+        vectorization_mode="vector_entry_point",
+        randomize=randomize_preset(preset),
+    )
+    envs.reset(seed=3)
+    batch = envs.unwrapped.batch
+    assert (batch.patches is not None) == (preset == "all")
+    rng = np.random.default_rng(3)
+    batch.true[:, :2] += rng.uniform(-4.0, 4.0, (64, 2))  # over many patches, and beyond
+    rows = np.concatenate([np.arange(64), rng.integers(0, 64, 40)])
+    with _kernels.use_backend("numpy"):
+        ref = batch._layers(rows)
+    with _kernels.use_backend("numba"):
+        out = batch._layers(rows)
+    assert len(np.unique(ref)) > 4  # many layers are picked
+    np.testing.assert_array_equal(out, ref)

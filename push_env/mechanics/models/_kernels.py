@@ -28,6 +28,7 @@ __all__ = [
     "BACKENDS",
     "after_touch",
     "backend",
+    "layers",
     "observe",
     "paper_predict",
     "project",
@@ -87,6 +88,7 @@ def _compile() -> Callable[..., None] | None:
 
     _paper_kernel._wrap = jit(_paper_kernel._wrap)  # type: ignore[assignment]
     _state["paper"] = jit(_paper_kernel.paper_rows)
+    _state["layers"] = jit(_paper_kernel.layer_rows)
     return jit(_after_touch)
 
 
@@ -362,3 +364,19 @@ def paper_predict(
             if len(ln) and _state["paper"](*rows, ln, out):
                 return out
     return model.predict(pose, contact, direction, length)
+
+
+def layers(batch: Any, rows: np.ndarray) -> np.ndarray:
+    """``ModelBatch._layers(rows)`` by the compiled kernel (:func:`backend` must be
+    ``"numba"`` and the batch's physics drawn): each env's nearest layer."""
+    rows = np.ascontiguousarray(rows, dtype=np.intp)
+    has = batch.patches is not None
+    patches = batch.patches if has else np.zeros((1, 1, 1))
+    origin, side = batch._patch_grid if has else (np.zeros(2), 1.0)
+    grid = np.array([origin[0], origin[1], side], dtype=float)
+    out = np.empty(len(rows), dtype=np.intp)
+    _state["layers"](
+        rows, batch.com, batch.contact_mu, batch.floor_mu, batch.true, patches, has, grid,
+        batch.coords, batch._inv_scale, out,
+    )  # fmt: skip
+    return out

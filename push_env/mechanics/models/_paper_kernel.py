@@ -1,7 +1,9 @@
-"""The batched :meth:`push_env.mechanics.models.paper.PaperModel.predict` of one-piece pushes
-(``substeps=1``, the env's belief), row by row for numba (compiled by :mod:`._kernels`, which
-documents the bit-for-bit rules): ``_prepare``'s normalization, ``_paper_piece`` and
-``_to_world``'s composition and wrap (applied to the whole batch, or not, as there)."""
+"""Two small parts of a model-world step, row by row for numba (compiled by :mod:`._kernels`,
+which documents the bit-for-bit rules): the batched
+:meth:`push_env.mechanics.models.paper.PaperModel.predict` of one-piece pushes
+(``substeps=1``, the env's belief: ``_prepare``'s normalization, ``_paper_piece`` and
+``_to_world``'s composition and wrap, applied to the whole batch or not, as there), and each
+env's nearest layer of the model world's table (``ModelBatch._layers``)."""
 
 from __future__ import annotations
 
@@ -9,7 +11,7 @@ import math
 
 import numpy as np
 
-__all__ = ["paper_rows"]
+__all__ = ["layer_rows", "paper_rows"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -96,3 +98,42 @@ def paper_rows(
                 out[i, 1] = pose[i, 1]
                 out[i, 2] = pose[i, 2] if still_in else _wrap(pose[i, 2])
     return True
+
+
+def layer_rows(
+    rows: np.ndarray,
+    com: np.ndarray,
+    contact_mu: np.ndarray,
+    floor_mu: np.ndarray,
+    true: np.ndarray,
+    patches: np.ndarray,
+    has_patches: bool,
+    grid: np.ndarray,
+    coords: np.ndarray,
+    inv_scale: np.ndarray,
+    out: np.ndarray,
+) -> None:  # pragma: no cover - compiled (the numpy twin is ModelBatch._layers)
+    """The model world's nearest layer of each env of ``rows`` into ``out``: the floor patch
+    under the CoM (``grid``: origin x, y and side [m]), then the scaled squared distances
+    summed in order, the first of the nearest."""
+    x = np.empty(4)
+    for r in range(rows.size):
+        i = rows[r]
+        floor = floor_mu[i]
+        if has_patches:
+            ix = int(math.floor((true[i, 0] - grid[0]) / grid[2]))
+            iy = int(math.floor((true[i, 1] - grid[1]) / grid[2]))
+            ix = min(max(ix, 0), patches.shape[1] - 1)
+            iy = min(max(iy, 0), patches.shape[2] - 1)
+            floor = patches[i, ix, iy]
+        x[0], x[1], x[2], x[3] = com[i, 0], com[i, 1], contact_mu[i], floor
+        best = 0
+        bd2 = np.inf
+        for k in range(coords.shape[0]):
+            d2 = 0.0
+            for j in range(4):
+                v = (x[j] - coords[k, j]) * inv_scale[j]
+                d2 = v * v if j == 0 else d2 + v * v
+            if d2 < bd2 or k == 0:
+                best, bd2 = k, d2
+        out[r] = best
