@@ -36,6 +36,7 @@ from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import clip
 from push_env.mechanics.models._obs_kernel import path_points
 from push_env.mechanics.models._path_kernel import path_arrays
+from push_env.mechanics.models._push_kernel import polygon_arrays
 from push_env.mechanics.models.table import TabulatedModel
 from push_env.path_index import PathIndex
 from push_env.randomize import draw_world
@@ -99,6 +100,7 @@ class ModelBatch:
         self.path, self.polygon = task.path, task.polygon
         self.index = PathIndex(task.path)
         self._path_consts = path_arrays(task.path)
+        self._polygon_consts = polygon_arrays(task.polygon)
         self.codec = task.codec
         self.belief_model = task.belief()
         self.params = task.world_params
@@ -274,14 +276,10 @@ class ModelBatch:
         return np.argmin(d2, axis=1)
 
     # ------------------------------------------------------------------ step
-    def step(
-        self, actions: Any
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        """One push in every env: observations, rewards, terminated, truncated, info."""
-        cfg, p = self.config, self.params
-        s, length = self.decode(actions)
-        if self.task.closed_loop:  # the robot senses the pose before each push
-            self.belief = self.true.copy()
+    def _push_lines(self, s: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Contact point and inward normal (object frame), the planned contact in the world,
+        the executed contact and direction, and the line (cx, cy, dx, dy) in the true
+        object's frame of each env's push at perimeter fractions ``s``."""
         point, normal, _ = self.polygon.point_at(s)
         b = self.belief
         cb, sb = np.cos(b[:, 2]), np.sin(b[:, 2])
@@ -291,24 +289,45 @@ class ModelBatch:
         nw = np.stack(
             [cb * normal[:, 0] - sb * normal[:, 1], sb * normal[:, 0] + cb * normal[:, 1]], 1
         )
-        if self.polygon.is_convex:
-            reachable = np.ones(self.n, bool)
-        else:
-            reachable = np.asarray(self.polygon.reachable(s, p.pusher_radius), bool)
-        z = self.noise[np.arange(self.n), np.minimum(self.pushes, cfg.max_pushes - 1)]
         ce, ne = contact, nw
         if self._contact_noise:  # the executed contact and direction (perturb_push's errors)
             ce = contact + (self._contact_noise * z[:, :1]) * np.stack([nw[:, 1], -nw[:, 0]], 1)
         if self._angle_noise:
             ca, sa = np.cos(self._angle_noise * z[:, 1]), np.sin(self._angle_noise * z[:, 1])
             ne = np.stack([ca * nw[:, 0] - sa * nw[:, 1], sa * nw[:, 0] + ca * nw[:, 1]], 1)
-        predicted = _kernels.paper_predict(self.belief_model, b, point, normal, length)
         # the pusher line in the true object's frame
         t = self.true
         ct, st = np.cos(t[:, 2]), np.sin(t[:, 2])
         rx, ry = ce[:, 0] - t[:, 0], ce[:, 1] - t[:, 1]
         cx, cy = ct * rx + st * ry, -st * rx + ct * ry
         dx, dy = ct * ne[:, 0] + st * ne[:, 1], -st * ne[:, 0] + ct * ne[:, 1]
+        return point, normal, contact, ce, ne, cx, cy, dx, dy
+
+    def step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """One push in every env: observations, rewards, terminated, truncated, info."""
+        cfg, p = self.config, self.params
+        s, length = self.decode(actions)
+        if self.task.closed_loop:  # the robot senses the pose before each push
+            self.belief = self.true.copy()
+        b, t = self.belief, self.true
+        if self.polygon.is_convex:
+            reachable = np.ones(self.n, bool)
+        else:
+            reachable = np.asarray(self.polygon.reachable(s, p.pusher_radius), bool)
+        z = self.noise[np.arange(self.n), np.minimum(self.pushes, cfg.max_pushes - 1)]
+        lines = None
+        if _kernels.backend() == "numba":  # the same arithmetic, compiled
+            noise = (self._contact_noise, self._angle_noise)
+            lines = _kernels.push_lines(self._polygon_consts, s, b, t, z, noise)
+        if lines is not None:
+            point, normal = lines[0:2].T, lines[2:4].T
+            contact = np.ascontiguousarray(lines[4:6].T)  # returned in the info
+            ce, ne, (cx, cy, dx, dy) = lines[6:8].T, lines[8:10].T, lines[10:]
+        else:
+            point, normal, contact, ce, ne, cx, cy, dx, dy = self._push_lines(s, z)
+        predicted = _kernels.paper_predict(self.belief_model, b, point, normal, length)
         t_start = -(p.pusher_radius + p.approach_gap)
         t0, stroke, overlap = self.model._stroke_overlap(cx, cy, dx, dy, length)
         if t_start != -(self.model.pusher_radius + self.model.approach_gap):

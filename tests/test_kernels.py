@@ -178,3 +178,39 @@ def test_compiled_layer_choice_gives_the_numpy_layers(preset):
         out = batch._layers(rows)
     assert len(np.unique(ref)) > 4  # many layers are picked
     np.testing.assert_array_equal(out, ref)
+
+
+@pytest.mark.parametrize("shape", ["box", "z_shape"])
+def test_compiled_push_lines_give_the_numpy_bits(shape):
+    import gymnasium as gym
+
+    import push_env
+    from push_env.randomize import randomize_preset
+
+    envs = gym.make_vec(
+        push_env.ENV_ID,
+        num_envs=500,
+        physics="model",
+        vectorization_mode="vector_entry_point",
+        shape=shape,
+        randomize=randomize_preset("actuation"),
+    )
+    envs.reset(seed=4)
+    batch = envs.unwrapped.batch
+    rng = np.random.default_rng(4)
+    batch.belief[:] = rng.normal(size=(500, 3)) * [1.0, 1.0, 3.0]
+    batch.true[:] = batch.belief + 0.05 * rng.normal(size=(500, 3))
+    s = rng.uniform(0, 1, 500)
+    s[:4] = [0.0, 1.0, 0.25, 0.5]  # a vertex, the wrap, edge ends
+    z = rng.normal(size=(500, 5))
+    ref = batch._push_lines(s, z)
+    with _kernels.use_backend("numba"):
+        noise = (batch._contact_noise, batch._angle_noise)
+        assert all(noise)
+        out = _kernels.push_lines(batch._polygon_consts, s, batch.belief, batch.true, z, noise)
+        assert (
+            _kernels.push_lines(batch._polygon_consts, s + 1.0, batch.belief, batch.true, z, noise)
+            is None
+        )
+    rows = [v.T if v.ndim == 2 else v[None] for v in ref]
+    np.testing.assert_array_equal(out, np.concatenate(rows))

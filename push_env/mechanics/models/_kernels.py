@@ -32,6 +32,7 @@ __all__ = [
     "observe",
     "paper_predict",
     "project",
+    "push_lines",
     "stroke_overlap",
     "table_lookup",
     "use_backend",
@@ -89,6 +90,9 @@ def _compile() -> Callable[..., None] | None:
     _paper_kernel._wrap = jit(_paper_kernel._wrap)  # type: ignore[assignment]
     _state["paper"] = jit(_paper_kernel.paper_rows)
     _state["layers"] = jit(_paper_kernel.layer_rows)
+    from push_env.mechanics.models._push_kernel import push_rows
+
+    _state["push"] = jit(push_rows)
     return jit(_after_touch)
 
 
@@ -380,3 +384,20 @@ def layers(batch: Any, rows: np.ndarray) -> np.ndarray:
         batch.coords, batch._inv_scale, out,
     )  # fmt: skip
     return out
+
+
+def push_lines(
+    consts: tuple[np.ndarray, ...],
+    s: np.ndarray,
+    belief: np.ndarray,
+    true: np.ndarray,
+    z: np.ndarray,
+    noise: tuple[float, float],
+) -> np.ndarray | None:
+    """``ModelBatch.step``'s pusher lines (14, N) by the compiled kernel (see
+    ``_push_kernel.push_rows``; ``consts``: ``polygon_arrays(polygon)``), or None where
+    ``Polygon.point_at`` would raise (the caller's numpy path does)."""
+    rows = [np.ascontiguousarray(v, dtype=float) for v in (s, belief, true, z)]
+    out = np.empty((14, len(rows[0])))
+    ok = _state["push"](*rows, np.array(noise, dtype=float), *consts, out)
+    return out if ok else None
