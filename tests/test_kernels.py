@@ -7,6 +7,7 @@ import calibrate  # noqa: F401  (the calibrated models of the shipped shapes)
 from calibrate.task_models import TaskModels
 from push_env.mechanics.models import _kernels
 from push_env.mechanics.models.disc import CalibrationParams, DiscPushModel
+from push_env.mechanics.models.table import NODE_LEAD, TOUCH_TOLERANCE
 from push_env.tasks import Task
 
 
@@ -76,7 +77,8 @@ def test_compiled_table_lookup_gives_the_numpy_bits(shape, layered):
     with _kernels.use_backend("numba") as name:
         out = model.displacement(*args, layer=layer)
         if name == "numba":  # the table serves many of them (the rest: the fallback)
-            served = _kernels.table_lookup(model, *args, layer)[1]
+            lead, tol = NODE_LEAD, TOUCH_TOLERANCE
+            served = _kernels.table_lookup(model, *args, layer, lead, tol)[1]
             assert 0.3 < served.mean() < 0.95
     np.testing.assert_array_equal(out, ref)
 

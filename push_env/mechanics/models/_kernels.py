@@ -39,8 +39,6 @@ __all__ = [
 ]
 
 BACKENDS = ("numba", "numpy")
-_EPS = 1e-12  # [-] as disc._EPS: a normal contact velocity below this cannot carry the push
-_SAFE_DIST = 1e-9  # [m] as Outline.closest_rows: a nearer centre takes the edge's normal
 _state: dict[str, Any] = {"want": "numba", "kernel": None, "checked": False}
 
 
@@ -93,7 +91,9 @@ def _compile() -> Callable[..., None] | None:
     from push_env.mechanics.models._push_kernel import push_rows
 
     _state["push"] = jit(push_rows)
-    return jit(_after_touch)
+    from push_env.mechanics.models._disc_kernel import after_touch_rows
+
+    return jit(after_touch_rows)
 
 
 def backend() -> str:
@@ -144,122 +144,6 @@ def after_touch(
     return out
 
 
-def _after_touch(
-    ux: np.ndarray,
-    uy: np.ndarray,
-    dx: np.ndarray,
-    dy: np.ndarray,
-    stroke: np.ndarray,
-    edges: np.ndarray,
-    rad: float,
-    k: int,
-    c2: float,
-    mu: float,
-    slide: float,
-    slide_rotation: float,
-    out: np.ndarray,
-) -> None:  # pragma: no cover - compiled (the numpy twin is DiscPushModel._after_touch)
-    """Row by row, DiscPushModel._after_touch's arithmetic in its order (see there)."""
-    a0, a1, e0, e1, ln = edges[0], edges[1], edges[2], edges[3], edges[4]
-    o0, o1 = edges[5], edges[6]
-    ne = a0.size
-    for i in range(ux.size):
-        h = stroke[i] / k
-        u0, u1, d0, d1 = ux[i], uy[i], dx[i], dy[i]
-        tr0 = 0.0
-        tr1 = 0.0
-        tth = 0.0
-        vx = 0.0
-        vy = 0.0
-        w = 0.0
-        for step in range(k + 1):
-            # Outline.closest_rows: the nearest outline point q, the normal m from it, dist
-            best = 0
-            bd2 = np.inf
-            bgx = bgy = bt = 0.0
-            for j in range(ne):
-                rx = u0 - a0[j]
-                ry = u1 - a1[j]
-                t = rx * e0[j] + ry * e1[j]
-                t = t if t > 0.0 else 0.0  # numpy's clip: max(t, 0) then min(., ln)
-                t = t if t < ln[j] else ln[j]
-                rx = rx - t * e0[j]
-                ry = ry - t * e1[j]
-                d2 = rx * rx + ry * ry
-                if d2 < bd2 or j == 0:
-                    best, bd2, bgx, bgy, bt = j, d2, rx, ry, t
-            dist = math.sqrt(bd2)
-            q0 = bt * e0[best] + a0[best]
-            q1 = bt * e1[best] + a1[best]
-            if dist > _SAFE_DIST:
-                inv = 1.0 / dist
-                m0 = bgx * inv
-                m1 = bgy * inv
-            else:
-                m0 = o0[best]
-                m1 = o1[best]
-            gap = dist - rad
-            ct = math.cos(tth)
-            st = math.sin(tth)
-            if step == k:  # the last contact, then the slide after the pusher stops
-                tr0 = tr0 + gap * (ct * m0 + (st * m1) * -1.0)
-                tr1 = tr1 + gap * (ct * m1 + (st * m0) * 1.0)
-                tr0 = tr0 + slide * (ct * vx + (st * vy) * -1.0)
-                tr1 = tr1 + slide * (ct * vy + (st * vx) * 1.0)
-                tth = tth + slide_rotation * w
-                break
-            u0 = u0 - gap * m0
-            u1 = u1 - gap * m1
-            tr0 = tr0 + gap * (ct * m0 + (st * m1) * -1.0)
-            tr1 = tr1 + gap * (ct * m1 + (st * m0) * 1.0)
-            # _twist at contact q with inward normal -m, pusher direction d
-            nx = -m0
-            ny = -m1
-            xy = q0 * q1
-            cx2 = c2 + q0 * q0
-            ry2 = q1 * q1
-            den = cx2 + ry2
-            vx = (cx2 * d0 + xy * d1) / den
-            vy = (xy * d0 + (c2 + ry2) * d1) / den
-            fn = vx * nx + vy * ny
-            ft = vy * nx - vx * ny
-            sliding = (fn <= 0.0) or (abs(ft) > mu * fn)
-            sign = 1.0 if ft >= 0.0 else -1.0
-            fx = nx - sign * mu * ny
-            fy = ny + sign * mu * nx
-            sw = (q0 * fy - q1 * fx) / c2
-            cvn = (fx - sw * q1) * nx + (fy + sw * q0) * ny
-            dn = d0 * nx + d1 * ny
-            lam = dn / cvn if cvn > _EPS else 0.0
-            if sliding:
-                vx = lam * fx
-                vy = lam * fy
-                w = lam * sw
-            else:
-                w = (q0 * vy - q1 * vx) / c2
-            if dn <= 0.0:
-                vx = 0.0
-                vy = 0.0
-                w = 0.0
-            b0 = vx * h
-            b1 = vy * h
-            dth = w * h
-            tr0 = tr0 + (ct * b0 + (st * b1) * -1.0)
-            tr1 = tr1 + (ct * b1 + (st * b0) * 1.0)
-            tth = tth + dth
-            cth = math.cos(dth)
-            sth = math.sin(dth)
-            u0 = u0 + d0 * h
-            u1 = u1 + d1 * h
-            u0 = u0 - b0
-            u1 = u1 - b1
-            u0, u1 = cth * u0 + (sth * u1) * 1.0, cth * u1 + (sth * u0) * -1.0
-            d0, d1 = cth * d0 + (sth * d1) * 1.0, cth * d1 + (sth * d0) * -1.0
-        out[i, 0] = tr0
-        out[i, 1] = tr1
-        out[i, 2] = tth
-
-
 def stroke_overlap(
     cx: np.ndarray,
     cy: np.ndarray,
@@ -290,12 +174,13 @@ def table_lookup(
     dy: np.ndarray,
     length: np.ndarray,
     layer: np.ndarray | None,
+    lead: float,
+    tolerance: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """``TabulatedModel.displacement``'s table part by the compiled kernel (:func:`backend`
     must be ``"numba"``): each line's displacement read from the table (N, 3), zero where
-    the table does not serve it, and whether it does (N,)."""
-    from push_env.mechanics.models.table import NODE_LEAD, TOUCH_TOLERANCE
-
+    the table does not serve it, and whether it does (N,). ``lead``, ``tolerance``: the
+    table's ``NODE_LEAD`` and ``TOUCH_TOLERANCE`` [m]."""
     n = len(cx)
     rel, ok = np.zeros((n, 3)), np.empty(n, dtype=np.bool_)
     convex = bool(model.polygon.is_convex)
@@ -312,8 +197,8 @@ def table_lookup(
             model.approach_gap,
             model.lengths[1],
             model.lengths[-1],
-            NODE_LEAD,
-            TOUCH_TOLERANCE,
+            lead,
+            tolerance,
         ]
     )
     _state["table"](

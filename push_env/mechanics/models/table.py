@@ -277,7 +277,8 @@ class TabulatedModel(_LineModel):
             if layer.size and (layer.min() < 0 or layer.max() >= self.n_layers):
                 raise ValueError(f"layer must be in [0, {self.n_layers}), got {layer!r}")
         if n and _kernels.backend() == "numba":  # the same arithmetic, compiled
-            rel, ok = _kernels.table_lookup(self, cx, cy, dx, dy, length, layer)
+            lead, tol = NODE_LEAD, TOUCH_TOLERANCE
+            rel, ok = _kernels.table_lookup(self, cx, cy, dx, dy, length, layer, lead, tol)
             return self._with_fallback(rel, ok, cx, cy, dx, dy, length)
         edge, t_cross, fi, psi = self._locate(cx, cy, dx, dy)
         ok = edge >= 0
