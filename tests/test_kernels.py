@@ -36,13 +36,16 @@ def test_compiled_disc_model_gives_the_numpy_bits(shape):
     )
     for model in (calibrated, slid):
         args = _pushes(task, 3000, seed=len(shape))
+        touch = (*args[:4], np.abs(args[4]))  # the stroke from a touch (a table's build)
         with _kernels.use_backend("numpy") as name:
             assert name == "numpy"
             ref = model.displacement(*args)
             ref_stroke = model._stroke_overlap(*args)
+            ref_touch = model._after_touch(*touch)
         with _kernels.use_backend("numba"):
             out = model.displacement(*args)
             stroke = model._stroke_overlap(*args)
+            np.testing.assert_array_equal(model._after_touch(*touch), ref_touch)
         assert (ref != 0).any(axis=1).mean() > 0.5  # most of them push
         assert 0.2 < ref_stroke[2].mean() < 0.8  # many starts overlap the object
         np.testing.assert_array_equal(out, ref)

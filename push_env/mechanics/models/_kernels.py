@@ -28,6 +28,7 @@ __all__ = [
     "BACKENDS",
     "after_touch",
     "backend",
+    "disc_displacement",
     "layers",
     "observe",
     "paper_predict",
@@ -69,7 +70,7 @@ def _compile() -> Callable[..., None] | None:
     jit = numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)
     from push_env.mechanics.models import _line_kernel
 
-    for name in ("_first_touch", "_overlaps"):  # the helpers the kernel calls, compiled
+    for name in ("_first_touch", "_overlaps", "_stroke_one"):  # the helpers, compiled first
         setattr(_line_kernel, name, jit(getattr(_line_kernel, name)))
     _state["stroke"] = jit(_line_kernel.stroke_rows)
     from push_env.mechanics.models._table_kernel import table_rows
@@ -91,9 +92,11 @@ def _compile() -> Callable[..., None] | None:
     from push_env.mechanics.models._push_kernel import push_rows
 
     _state["push"] = jit(push_rows)
-    from push_env.mechanics.models._disc_kernel import after_touch_rows
+    from push_env.mechanics.models import _disc_kernel
 
-    return jit(after_touch_rows)
+    _disc_kernel._after_touch_one = jit(_disc_kernel._after_touch_one)  # type: ignore[assignment]
+    _state["disc"] = jit(_disc_kernel.disc_rows)
+    return jit(_disc_kernel.after_touch_rows)
 
 
 def backend() -> str:
@@ -285,4 +288,23 @@ def push_lines(
     rows = [np.ascontiguousarray(v, dtype=float) for v in (s, belief, true, z)]
     out = np.empty((14, len(rows[0])))
     ok = _state["push"](*rows, np.array(noise, dtype=float), *consts, out)
+    return out if ok else None
+
+
+def disc_displacement(
+    model: Any, cx: Any, cy: Any, dx: Any, dy: Any, length: Any
+) -> np.ndarray | None:
+    """``DiscPushModel.displacement`` (N, 3) by the compiled kernel (:func:`backend` must be
+    ``"numba"``), or None for inputs it leaves to the numpy path (other shapes, a zero
+    direction: that path broadcasts or raises)."""
+    rows = [np.ascontiguousarray(v, dtype=float) for v in (cx, cy, dx, dy)]
+    n = rows[0].shape
+    ln = np.ascontiguousarray(np.broadcast_to(np.asarray(length, dtype=float), n))
+    if len(n) != 1 or any(v.shape != n for v in rows):
+        return None
+    p = model.params
+    geometry = np.array([model.pusher_radius, model.approach_gap, model._bound_radius])
+    params = np.array([p.friction_radius**2, p.contact_friction, p.slide, p.slide_rotation])
+    out = np.empty((n[0], 3))
+    ok = _state["disc"](*rows, ln, model._outline.edges, geometry, int(model.substeps), params, out)
     return out if ok else None

@@ -80,15 +80,30 @@ def stroke_rows(
     overlap: np.ndarray,
 ) -> None:  # pragma: no cover - compiled (the numpy twin is _LineModel._stroke_overlap)
     """Row by row, _LineModel._stroke_overlap's arithmetic in its order (see there)."""
+    for i in range(cx.size):
+        t, s, over = _stroke_one(cx[i], cy[i], dx[i], dy[i], length[i], edges, rad, gap, bound)
+        t0[i] = t
+        stroke[i] = s
+        overlap[i] = over
+
+
+def _stroke_one(
+    x: float,
+    y: float,
+    ux: float,
+    uy: float,
+    ln: float,
+    edges: np.ndarray,
+    rad: float,
+    gap: float,
+    bound: float,
+) -> tuple[float, float, bool]:  # pragma: no cover - compiled
+    """One line's first touch, stroke and start overlap (see :func:`stroke_rows`)."""
     t_start = -(rad + gap)
     back = 2.0 * (rad + bound)
-    for i in range(cx.size):
-        x, y, ux, uy, ln = cx[i], cy[i], dx[i], dy[i], length[i]
-        over = _overlaps(x + t_start * ux, y + t_start * uy, edges, rad)
-        t = _first_touch(x, y, ux, uy, edges, rad, t_start - back if over else t_start)
-        reach = gap + 2.0 * ln
-        touched = math.isfinite(t) and (over or t <= t_start + reach) and ln > 0.0
-        s = t_start + gap + ln - t if over else ln
-        t0[i] = t
-        stroke[i] = (s if s >= 0.0 else 0.0) if touched else 0.0
-        overlap[i] = over
+    over = _overlaps(x + t_start * ux, y + t_start * uy, edges, rad)
+    t = _first_touch(x, y, ux, uy, edges, rad, t_start - back if over else t_start)
+    reach = gap + 2.0 * ln
+    touched = math.isfinite(t) and (over or t <= t_start + reach) and ln > 0.0
+    s = t_start + gap + ln - t if over else ln
+    return t, (s if s >= 0.0 else 0.0) if touched else 0.0, over

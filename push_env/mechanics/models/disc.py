@@ -217,6 +217,16 @@ class DiscPushModel(_LineModel):
     def with_params(self, params: CalibrationParams) -> DiscPushModel:
         return replace(self, params=params)
 
+    def displacement(
+        self, cx: ArrayLike, cy: ArrayLike, dx: ArrayLike, dy: ArrayLike, length: ArrayLike
+    ) -> np.ndarray:
+        """As :meth:`_LineModel.displacement`; one compiled call on the numba backend."""
+        if _kernels.backend() == "numba":  # the same arithmetic, compiled (bit for bit)
+            rel = _kernels.disc_displacement(self, cx, cy, dx, dy, length)
+            if rel is not None:
+                return rel
+        return super().displacement(cx, cy, dx, dy, length)
+
     def _after_touch(
         self, ux: np.ndarray, uy: np.ndarray, dx: np.ndarray, dy: np.ndarray, stroke: np.ndarray
     ) -> np.ndarray:
