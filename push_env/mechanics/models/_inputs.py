@@ -235,8 +235,10 @@ def line_inputs(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Pusher lines as flat float arrays, the direction normalized, the length broadcast."""
     cx, cy, dx, dy = (np.asarray(v, dtype=float).reshape(-1) for v in (cx, cy, dx, dy))
-    length = np.broadcast_to(np.asarray(length, dtype=float), cx.shape)
+    length = np.asarray(length, dtype=float)
+    if length.shape != cx.shape:  # (read as given when it has the lines' shape: no view)
+        length = np.broadcast_to(length, cx.shape)
     dn = np.hypot(dx, dy)
-    if np.any(dn < _MIN_NORM):
+    if (dn < _MIN_NORM).any():
         raise ValueError("direction must be a non-zero vector")
     return cx, cy, dx / dn, dy / dn, length

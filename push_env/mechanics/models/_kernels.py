@@ -299,9 +299,11 @@ def disc_displacement(
     direction: that path broadcasts or raises)."""
     rows = [np.ascontiguousarray(v, dtype=float) for v in (cx, cy, dx, dy)]
     n = rows[0].shape
-    ln = np.ascontiguousarray(np.broadcast_to(np.asarray(length, dtype=float), n))
-    if len(n) != 1 or any(v.shape != n for v in rows):
+    ln = np.ascontiguousarray(length, dtype=float)
+    if len(n) != 1 or any(v.shape != n for v in rows) or ln.shape not in ((), n):
         return None
+    if ln.shape != n:
+        ln = np.full(n, float(ln))
     p = model.params
     geometry = np.array([model.pusher_radius, model.approach_gap, model._bound_radius])
     params = np.array([p.friction_radius**2, p.contact_friction, p.slide, p.slide_rotation])
