@@ -335,13 +335,15 @@ class ModelBatch:
         overlap &= reachable
         touched = (stroke > 0) & reachable
         moved = np.flatnonzero(touched)
-        rel = np.zeros((self.n, 3))
         if moved.size:
             layer = self._layers(moved)
             m = moved
-            rel[m] = self.model.displacement(cx[m], cy[m], dx[m], dy[m], length[m], layer)
-            rel[m] += MODEL_ERROR_STD * z[m, 2:] * (length[m] / cfg.step_size)[:, None]
-            self.true[m] = compose(t[m], rel[m], wrap=wrap_angle_atan2)
+            rel = self.model.displacement(cx[m], cy[m], dx[m], dy[m], length[m], layer)
+            if _kernels.backend() == "numba":  # the same arithmetic, compiled
+                _kernels.move(self, m, rel, z, length, MODEL_ERROR_STD)
+            else:
+                rel += MODEL_ERROR_STD * z[m, 2:] * (length[m] / cfg.step_size)[:, None]
+                self.true[m] = compose(t[m], rel, wrap=wrap_angle_atan2)
         self.belief = np.where(reachable[:, None], predicted, b)
         self.pushes += 1
         observed = self._observed()

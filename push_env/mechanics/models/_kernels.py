@@ -30,6 +30,7 @@ __all__ = [
     "backend",
     "disc_displacement",
     "layers",
+    "move",
     "observe",
     "paper_predict",
     "project",
@@ -58,13 +59,15 @@ def _compile() -> Callable[..., None] | None:
             out[2, i] = math.sqrt(abs(x[i]))
             out[3, i] = math.atan2(x[i], 0.3)
             out[4, i] = math.hypot(x[i], 0.3)
+            out[5, i] = math.atan2(math.sin(x[i]), math.cos(x[i]))
 
     x = np.concatenate(
         [s * np.random.default_rng(0).standard_normal(4096) for s in (1e-4, 0.03, 1.0, 10.0)]
     )
-    out = np.empty((5, x.size))
+    out = np.empty((6, x.size))
     probe(x, out)
     ref = (np.cos(x), np.sin(x), np.sqrt(np.abs(x)), np.arctan2(x, 0.3), np.hypot(x, 0.3))
+    ref += (np.angle(np.exp(1j * x)),)  # wrap_angle_atan2: numpy's complex exp, then angle
     if not all(np.array_equal(a, b) for a, b in zip(out, ref, strict=True)):
         return None
     jit = numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)
@@ -89,9 +92,10 @@ def _compile() -> Callable[..., None] | None:
     _paper_kernel._wrap = jit(_paper_kernel._wrap)  # type: ignore[assignment]
     _state["paper"] = jit(_paper_kernel.paper_rows)
     _state["layers"] = jit(_paper_kernel.layer_rows)
-    from push_env.mechanics.models._push_kernel import push_rows
+    from push_env.mechanics.models._push_kernel import move_rows, push_rows
 
     _state["push"] = jit(push_rows)
+    _state["move"] = jit(move_rows)
     from push_env.mechanics.models import _disc_kernel
 
     _disc_kernel._after_touch_one = jit(_disc_kernel._after_touch_one)  # type: ignore[assignment]
@@ -310,3 +314,16 @@ def disc_displacement(
     out = np.empty((n[0], 3))
     ok = _state["disc"](*rows, ln, model._outline.edges, geometry, int(model.substeps), params, out)
     return out if ok else None
+
+
+def move(
+    batch: Any, rows: np.ndarray, rel: np.ndarray, z: np.ndarray, length: np.ndarray, std: Any
+) -> None:
+    """``ModelBatch.step``'s update of the true poses of ``rows`` by their displacements
+    ``rel`` and model-error noise (``_push_kernel.move_rows``), in place, compiled
+    (:func:`backend` must be ``"numba"``)."""
+    rows = np.ascontiguousarray(rows, dtype=np.intp)
+    rel = np.ascontiguousarray(rel, dtype=float)
+    step = float(batch.config.step_size)
+    length = np.ascontiguousarray(length, dtype=float)
+    _state["move"](rows, rel, z, length, np.asarray(std, dtype=float), step, batch.true)

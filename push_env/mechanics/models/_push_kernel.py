@@ -2,7 +2,7 @@
 :mod:`._kernels`, which documents the bit-for-bit rules): the contact on the polygon
 (``Polygon.point_at``), the planned contact and normal in the world from the believed pose,
 the executed ones (``perturb_push``'s errors), and the line in the true object's frame, in
-``ModelBatch.step``'s order."""
+``ModelBatch.step``'s order; and the true poses after the pushes."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["polygon_arrays", "push_rows"]
+__all__ = ["move_rows", "polygon_arrays", "push_rows"]
 
 
 def polygon_arrays(polygon: Any) -> tuple[np.ndarray, ...]:
@@ -102,3 +102,31 @@ def push_rows(
         out[12, i] = ct * d0 + st * d1
         out[13, i] = -st * d0 + ct * d1
     return True
+
+
+def move_rows(
+    rows: np.ndarray,
+    rel: np.ndarray,
+    z: np.ndarray,
+    length: np.ndarray,
+    std: np.ndarray,
+    step_size: float,
+    true: np.ndarray,
+) -> None:  # pragma: no cover - compiled (the numpy twin is in ModelBatch.step)
+    """The true poses of the envs ``rows`` after their pushes, in place: the displacement
+    ``rel`` (len(rows), 3) plus the model-error noise ``std`` z scaled by the stroke, composed
+    with the pose (``frames.compose``) and its angle wrapped as ``wrap_angle_atan2`` does
+    (``atan2(sin, cos)``, the C library's, as numpy's complex ``exp`` and ``angle``)."""
+    for r in range(rows.size):
+        i = rows[r]
+        scale = length[i] / step_size
+        r0 = rel[r, 0] + std[0] * z[i, 2] * scale
+        r1 = rel[r, 1] + std[1] * z[i, 3] * scale
+        r2 = rel[r, 2] + std[2] * z[i, 4] * scale
+        px, py, th = true[i, 0], true[i, 1], true[i, 2]
+        c = math.cos(th)
+        s = math.sin(th)
+        a = th + r2
+        true[i, 0] = px + c * r0 - s * r1
+        true[i, 1] = py + s * r0 + c * r1
+        true[i, 2] = math.atan2(math.sin(a), math.cos(a))
