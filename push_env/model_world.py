@@ -32,7 +32,11 @@ import numpy as np
 from push_env.config import PushTaskConfig
 from push_env.constants import MIN_PUSH_LENGTH
 from push_env.mechanics.frames import compose, wrap_angle_atan2
+from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import clip
+from push_env.mechanics.models._obs_kernel import path_points
+from push_env.mechanics.models._path_kernel import path_arrays
+from push_env.mechanics.models._push_kernel import polygon_arrays
 from push_env.mechanics.models.table import TabulatedModel
 from push_env.path_index import PathIndex
 from push_env.randomize import draw_world
@@ -95,6 +99,8 @@ class ModelBatch:
         self.config, self.task, self.n = config, task, int(n)
         self.path, self.polygon = task.path, task.polygon
         self.index = PathIndex(task.path)
+        self._path_consts = path_arrays(task.path)
+        self._polygon_consts = polygon_arrays(task.polygon)
         self.codec = task.codec
         self.belief_model = task.belief()
         self.params = task.world_params
@@ -105,6 +111,13 @@ class ModelBatch:
         space = task.observation_space
         self._low, self._high = space.low, space.high
         self._lookahead = np.asarray(config.lookahead, dtype=float)
+        self._obs_consts = (
+            self._lookahead,
+            *path_points(task.path),
+            np.array([task.path.length, config.max_pushes], dtype=float),
+            np.asarray(self._low, dtype=float),
+            np.asarray(self._high, dtype=float),
+        )
         r = config.randomize
         self._contact_noise = float(r.get("contact_noise", 0.0))
         self._angle_noise = float(r.get("push_angle_noise", 0.0))
@@ -165,10 +178,10 @@ class ModelBatch:
                     self.patches = np.zeros((self.n, *d.patches.shape))
                 self.patches[i] = d.patches
         self.pushes[rows] = 0
-        progress, lateral = self.index.project(self.true[rows, :2])
+        progress, lateral = self._project(self.true[rows, :2])
         self.progress[rows], self.lateral[rows] = progress, lateral
         observed = self._observed(rows)
-        obs_progress = progress if self.task.closed_loop else self.index.project(observed[:, :2])[0]
+        obs_progress = progress if self.task.closed_loop else self._project(observed[:, :2])[0]
         obs = self._observe(observed, obs_progress, self.pushes[rows])
         k = len(rows)
         info = self._info(rows, progress, lateral)
@@ -185,10 +198,18 @@ class ModelBatch:
         return obs, info
 
     # ------------------------------------------------------------------ helpers
+    def _project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(progress, lateral) of points (N, 2) on the path: ``Path.project``'s bits."""
+        if _kernels.backend() == "numba":
+            return _kernels.project(self._path_consts, points)
+        return self.index.project(points)
+
     def _observed(self, rows: Any = slice(None)) -> np.ndarray:
         return (self.true if self.task.closed_loop else self.belief)[rows]
 
     def _observe(self, pose: np.ndarray, progress: np.ndarray, pushes: np.ndarray) -> np.ndarray:
+        if _kernels.backend() == "numba":  # step_terms.observe's bits, compiled
+            return _kernels.observe(self._obs_consts, pose, progress, pushes)
         cfg = self.config
         return observe(
             self.path,
@@ -242,6 +263,8 @@ class ModelBatch:
         coordinates scaled by their spread, with the floor coefficient under the CoM now."""
         if self.coords is None:
             return None
+        if _kernels.backend() == "numba":  # the same arithmetic, compiled
+            return _kernels.layers(self, rows)
         floor = self.floor_mu[rows]
         if self.patches is not None:
             origin, side = self._patch_grid
@@ -253,14 +276,10 @@ class ModelBatch:
         return np.argmin(d2, axis=1)
 
     # ------------------------------------------------------------------ step
-    def step(
-        self, actions: Any
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        """One push in every env: observations, rewards, terminated, truncated, info."""
-        cfg, p = self.config, self.params
-        s, length = self.decode(actions)
-        if self.task.closed_loop:  # the robot senses the pose before each push
-            self.belief = self.true.copy()
+    def _push_lines(self, s: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Contact point and inward normal (object frame), the planned contact in the world,
+        the executed contact and direction, and the line (cx, cy, dx, dy) in the true
+        object's frame of each env's push at perimeter fractions ``s``."""
         point, normal, _ = self.polygon.point_at(s)
         b = self.belief
         cb, sb = np.cos(b[:, 2]), np.sin(b[:, 2])
@@ -270,24 +289,45 @@ class ModelBatch:
         nw = np.stack(
             [cb * normal[:, 0] - sb * normal[:, 1], sb * normal[:, 0] + cb * normal[:, 1]], 1
         )
-        if self.polygon.is_convex:
-            reachable = np.ones(self.n, bool)
-        else:
-            reachable = np.asarray(self.polygon.reachable(s, p.pusher_radius), bool)
-        z = self.noise[np.arange(self.n), np.minimum(self.pushes, cfg.max_pushes - 1)]
         ce, ne = contact, nw
         if self._contact_noise:  # the executed contact and direction (perturb_push's errors)
             ce = contact + (self._contact_noise * z[:, :1]) * np.stack([nw[:, 1], -nw[:, 0]], 1)
         if self._angle_noise:
             ca, sa = np.cos(self._angle_noise * z[:, 1]), np.sin(self._angle_noise * z[:, 1])
             ne = np.stack([ca * nw[:, 0] - sa * nw[:, 1], sa * nw[:, 0] + ca * nw[:, 1]], 1)
-        predicted = self.belief_model.predict(b, point, normal, length)
         # the pusher line in the true object's frame
         t = self.true
         ct, st = np.cos(t[:, 2]), np.sin(t[:, 2])
         rx, ry = ce[:, 0] - t[:, 0], ce[:, 1] - t[:, 1]
         cx, cy = ct * rx + st * ry, -st * rx + ct * ry
         dx, dy = ct * ne[:, 0] + st * ne[:, 1], -st * ne[:, 0] + ct * ne[:, 1]
+        return point, normal, contact, ce, ne, cx, cy, dx, dy
+
+    def step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """One push in every env: observations, rewards, terminated, truncated, info."""
+        cfg, p = self.config, self.params
+        s, length = self.decode(actions)
+        if self.task.closed_loop:  # the robot senses the pose before each push
+            self.belief = self.true.copy()
+        b, t = self.belief, self.true
+        if self.polygon.is_convex:
+            reachable = np.ones(self.n, bool)
+        else:
+            reachable = np.asarray(self.polygon.reachable(s, p.pusher_radius), bool)
+        z = self.noise[np.arange(self.n), np.minimum(self.pushes, cfg.max_pushes - 1)]
+        lines = None
+        if _kernels.backend() == "numba":  # the same arithmetic, compiled
+            noise = (self._contact_noise, self._angle_noise)
+            lines = _kernels.push_lines(self._polygon_consts, s, b, t, z, noise)
+        if lines is not None:
+            point, normal = lines[0:2].T, lines[2:4].T
+            contact = np.ascontiguousarray(lines[4:6].T)  # returned in the info
+            ce, ne, (cx, cy, dx, dy) = lines[6:8].T, lines[8:10].T, lines[10:]
+        else:
+            point, normal, contact, ce, ne, cx, cy, dx, dy = self._push_lines(s, z)
+        predicted = _kernels.paper_predict(self.belief_model, b, point, normal, length)
         t_start = -(p.pusher_radius + p.approach_gap)
         t0, stroke, overlap = self.model._stroke_overlap(cx, cy, dx, dy, length)
         if t_start != -(self.model.pusher_radius + self.model.approach_gap):
@@ -295,21 +335,23 @@ class ModelBatch:
         overlap &= reachable
         touched = (stroke > 0) & reachable
         moved = np.flatnonzero(touched)
-        rel = np.zeros((self.n, 3))
         if moved.size:
             layer = self._layers(moved)
             m = moved
-            rel[m] = self.model.displacement(cx[m], cy[m], dx[m], dy[m], length[m], layer)
-            rel[m] += MODEL_ERROR_STD * z[m, 2:] * (length[m] / cfg.step_size)[:, None]
-            self.true[m] = compose(t[m], rel[m], wrap=wrap_angle_atan2)
+            rel = self.model.displacement(cx[m], cy[m], dx[m], dy[m], length[m], layer)
+            if _kernels.backend() == "numba":  # the same arithmetic, compiled
+                _kernels.move(self, m, rel, z, length, MODEL_ERROR_STD)
+            else:
+                rel += MODEL_ERROR_STD * z[m, 2:] * (length[m] / cfg.step_size)[:, None]
+                self.true[m] = compose(t[m], rel, wrap=wrap_angle_atan2)
         self.belief = np.where(reachable[:, None], predicted, b)
         self.pushes += 1
         observed = self._observed()
         if self.task.closed_loop:
-            progress, lateral = self.index.project(self.true[:, :2])
+            progress, lateral = self._project(self.true[:, :2])
             obs_progress = progress
         else:  # one projection of the true and the believed poses
-            both, side = self.index.project(np.concatenate([self.true[:, :2], observed[:, :2]]))
+            both, side = self._project(np.concatenate([self.true[:, :2], observed[:, :2]]))
             progress, lateral, obs_progress = both[: self.n], side[: self.n], both[self.n :]
         term = terminated(self.path, cfg.tolerance, observed[:, :2], obs_progress)
         trunc = ~term & (self.pushes >= cfg.max_pushes)

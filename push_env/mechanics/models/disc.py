@@ -40,6 +40,7 @@ from numpy.typing import ArrayLike
 from push_env.constants import APPROACH_GAP, CONTACT_FRICTION, PUSHER_RADIUS
 from push_env.mechanics.frames import compose, wrap_angle_atan2
 from push_env.mechanics.geometry import Polygon
+from push_env.mechanics.models import _kernels
 from push_env.mechanics.models._inputs import (
     _prepare,
     check_substeps,
@@ -149,6 +150,10 @@ class _LineModel:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`_stroke`, and whether each line's start overlaps the object."""
         o = self._outline
+        if len(cx) and _kernels.backend() == "numba":  # the same arithmetic, compiled
+            rows = (np.ascontiguousarray(v, dtype=float) for v in (cx, cy, dx, dy, length))
+            gap, bound = self.approach_gap, self._bound_radius
+            return _kernels.stroke_overlap(*rows, o.edges, self.pusher_radius, gap, bound)
         t_start = -(self.pusher_radius + self.approach_gap)
         t0 = o.first_touch(cx, cy, dx, dy, t_start)
         overlap = o.overlaps(cx + t_start * dx, cy + t_start * dy)
@@ -212,6 +217,16 @@ class DiscPushModel(_LineModel):
     def with_params(self, params: CalibrationParams) -> DiscPushModel:
         return replace(self, params=params)
 
+    def displacement(
+        self, cx: ArrayLike, cy: ArrayLike, dx: ArrayLike, dy: ArrayLike, length: ArrayLike
+    ) -> np.ndarray:
+        """As :meth:`_LineModel.displacement`; one compiled call on the numba backend."""
+        if _kernels.backend() == "numba":  # the same arithmetic, compiled (bit for bit)
+            rel = _kernels.disc_displacement(self, cx, cy, dx, dy, length)
+            if rel is not None:
+                return rel
+        return super().displacement(cx, cy, dx, dy, length)
+
     def _after_touch(
         self, ux: np.ndarray, uy: np.ndarray, dx: np.ndarray, dy: np.ndarray, stroke: np.ndarray
     ) -> np.ndarray:
@@ -220,9 +235,14 @@ class DiscPushModel(_LineModel):
         rad = self.pusher_radius
         closest = self._outline.closest_rows
         k = int(self.substeps)
-        h = stroke / k
         c2 = p.friction_radius**2
         mu = p.contact_friction
+        if n and _kernels.backend() == "numba":  # the same arithmetic, compiled (bit for bit)
+            rows = (np.ascontiguousarray(v, dtype=float) for v in (ux, uy, dx, dy, stroke))
+            return _kernels.after_touch(
+                *rows, self._outline.edges, rad, k, (c2, mu, p.slide, p.slide_rotation)
+            )
+        h = stroke / k
         # as rows (x, y): the disc centre u and direction d, the body's displacement tr
         ud = np.empty((2, 2, n))
         ud[0, 0], ud[0, 1], ud[1, 0], ud[1, 1] = ux, uy, dx, dy
