@@ -136,10 +136,8 @@ def training_runs(agent: str) -> list[tuple[int | None, str]]:
 
 
 def learned_agent_for(shape: Any, observation: str) -> str | None:
-    """The shipped agent to run on ``shape`` with ``observation`` (None if there is none): of
-    those trained for it, one trained for the fewest shapes, and of those the one listed last
-    in :data:`agents.pretrained.AGENTS` (the newest: ``learned-model-true``, trained on 5M
-    pushes, stands for ``learned`` with the true pose on the box, not ``learned-true``)."""
+    """The shipped agent to run on ``shape`` with ``observation`` (None: none): of those trained
+    for the fewest shapes, the last listed in :data:`agents.pretrained.AGENTS` (the newest)."""
     order = list(pretrained.AGENTS)
     fits = []
     for name in pretrained.available():
