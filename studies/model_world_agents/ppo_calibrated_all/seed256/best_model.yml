@@ -1,0 +1,2 @@
+final_error_m: 0.04410988682532702
+timesteps: 5000192

@@ -1,0 +1,2 @@
+final_error_m: 0.03508023933884495
+timesteps: 14000128
