@@ -9,6 +9,7 @@ import argparse
 import csv
 from collections import defaultdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -39,6 +40,11 @@ def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:
     return out
 
 
+def _kind(cfg: dict[str, Any]) -> tuple[str, str]:
+    """A run's algorithm and the information it observes (its seeds share both)."""
+    return cfg["algo"], str(cfg.get("env_kwargs", {}).get("information", "belief"))
+
+
 def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | None = None) -> Path:
     """Final error of each run's periodic evaluation against training steps, one panel per
     observation mode present: colour = task (shape), line style = run; dotted = the reference
@@ -57,16 +63,21 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
     worlds = {c["task"]["observation"]: c["task"].get("randomize") for c in configs}
     colours = {"box": "C0", "triangle": "C1", "z_shape": "C2"}
     styles = ["-", "--", "-.", (0, (5, 1, 1, 1))]
-    count = {"belief": 0, "true": 0}
+    count: dict[Any, int] = defaultdict(int)
+    curves = [read_curve(run) for run in runs]
+    one_task = len({t for c in curves for t in c}) == 1
+    # one task: colour = algorithm and information (a run's seeds share it), style = seed
+    kinds = list(dict.fromkeys(_kind(c) for c in configs))
     for i, (run, cfg) in enumerate(zip(runs, configs, strict=True)):
         obs = cfg["task"]["observation"]  # the planner's information is a belief
         ax = panels[obs]
-        style = styles[count[obs] % len(styles)]
-        count[obs] += 1
+        group = _kind(cfg) if one_task else obs
+        style = styles[count[group] % len(styles)]
+        count[group] += 1
         name = labels[i] if labels else Path(run).name
         wall = cfg.get("training", {}).get("wall_s")
-        for task, c in read_curve(run).items():
-            colour = colours.get(task, "C7")
+        for task, c in curves[i].items():
+            colour = f"C{kinds.index(_kind(cfg)) % 10}" if one_task else colours.get(task, "C7")
             tag = f"{name} ({cfg['algo'].upper()}, {wall / 60:.0f} min) / {task}" if wall else name
             ax.plot(c["timesteps"], c["final_error_m"], ls=style, marker="o", ms=3,
                     color=colour, label=tag)  # fmt: skip
