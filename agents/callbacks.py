@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -230,11 +231,19 @@ class RollingCheckpoint(BaseCallback):
     ``keep`` newest; the replay buffer (off-policy) and reward-normalization statistics go
     beside them, latest only, so ``--resume`` continues where the run stopped."""
 
-    def __init__(self, save_freq: int, out: str | Path, keep: int = 3, verbose: int = 0) -> None:
+    def __init__(
+        self,
+        save_freq: int,
+        out: str | Path,
+        keep: int = 3,
+        verbose: int = 0,
+        on_save: Callable[[int], None] | None = None,
+    ) -> None:
         super().__init__(verbose)
         self.save_freq = int(save_freq)
         self.dir = Path(out) / "checkpoints"
         self.keep = int(keep)
+        self.on_save = on_save  # called with the steps of every checkpoint, once it is saved
         self._next = 0
 
     def _init_callback(self) -> None:
@@ -253,6 +262,8 @@ class RollingCheckpoint(BaseCallback):
         old = sorted(self.dir.glob("model_*_steps.zip"), key=_steps_of)[: -self.keep]
         for p in old:
             p.unlink()
+        if self.on_save is not None:
+            self.on_save(self.num_timesteps)
         if self.verbose:
             print(f"checkpoint {path}")
         return path

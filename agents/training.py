@@ -178,6 +178,37 @@ def _write_yaml(path: Path, data: dict[str, Any]) -> None:
         dump_yaml(data, f)
 
 
+class SessionLog:
+    """This session's line of ``config.yml``'s ``training``: written at every checkpoint too,
+    so a session killed after one (a machine's time limit) keeps its pushes and wall time to
+    that checkpoint, which its ``--resume`` continues from; the session's end replaces it."""
+
+    def __init__(self, config: dict[str, Any], path: Path, start_steps: int) -> None:
+        self.config, self.path, self.start_steps = config, path, start_steps
+        self.past = list(config.get("training", {}).get("sessions", []))
+        self.t0 = time.perf_counter()
+
+    def write(self, num_timesteps: int, interrupted: bool, at_checkpoint: bool = False) -> None:
+        """Record the session as of ``num_timesteps`` (at a checkpoint: so far)."""
+        wall = time.perf_counter() - self.t0
+        steps = num_timesteps - self.start_steps
+        entry = {
+            "steps": steps,
+            "wall_s": round(wall, 1),
+            "steps_per_s": round(steps / wall, 1) if wall > 0 else None,
+            "interrupted": interrupted,
+        }
+        if at_checkpoint:
+            entry["to_checkpoint"] = True  # the session may have gone on past it, unsaved
+        history = [*self.past, entry]
+        self.config["training"] = {
+            "num_timesteps": num_timesteps,
+            "wall_s": round(sum(h["wall_s"] for h in history), 1),
+            "sessions": history,
+        }
+        _write_yaml(self.path, self.config)
+
+
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     """The parsed and checked options (:func:`check_args`: ValueError naming a bad one)."""
     args = build_parser().parse_args(argv)
@@ -277,7 +308,11 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
             device=args.device,
         )
     shapes = tuple(config["tasks"]["shapes"])
-    callbacks = [RollingCheckpoint(args.checkpoint_freq, out), *(extra or [])]
+    log = SessionLog(config, out / "config.yml", model.num_timesteps)
+    checkpoint = RollingCheckpoint(
+        args.checkpoint_freq, out, on_save=lambda n: log.write(n, True, at_checkpoint=True)
+    )
+    callbacks = [checkpoint, *(extra or [])]
     if args.eval_freq > 0 and args.eval_episodes > 0:
         callbacks.append(
             PlannerEvalCallback(
@@ -299,7 +334,7 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
     ft = Finetune.of(config)
     learn = {"callback": callbacks, "progress_bar": not args.no_progress}
     learn["tb_log_name"] = algo.upper()
-    t0 = time.perf_counter()
+    log.t0 = time.perf_counter()
     interrupted = False
     try:
         if start_steps < total:
@@ -314,26 +349,11 @@ def run(args: argparse.Namespace, command: str, extra: list[Any] | None = None) 
     except KeyboardInterrupt:
         interrupted = True
         print(f"\ninterrupted at {model.num_timesteps} steps: saving {out / 'model.zip'}")
-    wall = time.perf_counter() - t0
+    wall = time.perf_counter() - log.t0
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut it
     try:
         save_state(model, out / "model.zip")
-        history = config.get("training", {}).get("sessions", [])
-        steps = model.num_timesteps - start_steps
-        history.append(
-            {
-                "steps": steps,
-                "wall_s": round(wall, 1),
-                "steps_per_s": round(steps / wall, 1) if wall > 0 else None,
-                "interrupted": interrupted,
-            }
-        )
-        config["training"] = {
-            "num_timesteps": model.num_timesteps,
-            "wall_s": round(sum(h["wall_s"] for h in history), 1),
-            "sessions": history,
-        }
-        _write_yaml(out / "config.yml", config)
+        log.write(model.num_timesteps, interrupted)
     finally:
         signal.signal(signal.SIGINT, previous)
         venv.close()

@@ -170,6 +170,40 @@ def test_resume_continues_and_ctrl_c_saves(tmp_path):
     assert 100 <= cfg["training"]["num_timesteps"] < 1000
 
 
+def test_a_killed_session_keeps_its_pushes_to_the_last_checkpoint(tmp_path):
+    """A session that dies after a checkpoint (nothing after it runs, as when a machine's time
+    limit kills it) keeps that checkpoint's pushes and wall time in ``config.yml``, and the
+    resumed run counts both sessions."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    import agents.training as T
+
+    class Die(BaseCallback):
+        def _on_step(self) -> bool:
+            if self.num_timesteps >= 300:
+                raise RuntimeError("killed")
+            return True
+
+    out = tmp_path / "killed"
+    with pytest.raises(RuntimeError, match="killed"):
+        T.train(
+            ["--algo", "ppo", "--timesteps", "1024", "--n-envs", "1", "--out", str(out),
+             "--eval-freq", "0", "--checkpoint-freq", "128", "--no-progress",
+             "-params", *_small("ppo")],
+            callbacks=[Die()],
+        )  # fmt: skip
+    cfg = yaml.safe_load((out / "config.yml").read_text())
+    (killed,) = cfg["training"]["sessions"]
+    assert killed["to_checkpoint"] and killed["steps"] == cfg["training"]["num_timesteps"] == 256
+    assert killed["wall_s"] > 0
+    T.train(["--resume", str(out), "--no-progress"])
+    cfg = yaml.safe_load((out / "config.yml").read_text())
+    first, second = cfg["training"]["sessions"]
+    assert first == killed and "to_checkpoint" not in second
+    assert first["steps"] + second["steps"] == cfg["training"]["num_timesteps"] >= 1024
+    assert cfg["training"]["wall_s"] == pytest.approx(first["wall_s"] + second["wall_s"], abs=0.11)
+
+
 def test_multi_shape_model_runs_on_each_plain_shape_env(tmp_path):
     from agents import load_policy
 

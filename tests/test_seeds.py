@@ -51,14 +51,16 @@ def test_a_killed_run_resumes_where_it_stopped(tmp_path):
     proc = subprocess.run([sys.executable, "-c", KILL_AT, "200", *argv], cwd=ROOT)
     assert proc.returncode == -9  # killed
     assert not (out / "model.zip").exists()
-    assert "training" not in yaml.safe_load((out / "config.yml").read_text())
+    (killed,) = yaml.safe_load((out / "config.yml").read_text())["training"]["sessions"]
+    assert killed["steps"] == 128 and killed["to_checkpoint"]  # kept to its last checkpoint
     assert [int(r["timesteps"]) for r in _rows(out) if r["policy"] == "learned"] == [96, 192]
     assert (out / "checkpoints" / "model_128_steps.zip").exists()
 
     assert main(argv) == 0  # the same command again continues from the checkpoint at 128
     cfg = yaml.safe_load((out / "config.yml").read_text())
-    assert cfg["training"]["num_timesteps"] >= 320 and len(cfg["training"]["sessions"]) == 1
-    assert cfg["training"]["sessions"][0]["steps"] == cfg["training"]["num_timesteps"] - 128
+    assert cfg["training"]["num_timesteps"] >= 320
+    assert cfg["training"]["sessions"][0] == killed and len(cfg["training"]["sessions"]) == 2
+    assert cfg["training"]["sessions"][1]["steps"] == cfg["training"]["num_timesteps"] - 128
     steps = [int(r["timesteps"]) for r in _rows(out) if r["policy"] == "learned"]
     assert steps == [96, 192, 288]  # 192 again (after 128), once: the lost one moved aside
     lost = _rows(out, "evaluations_discarded.csv")
