@@ -1,0 +1,2 @@
+final_error_m: 0.06158062799149415
+timesteps: 1400000
