@@ -35,6 +35,7 @@ LEARNED = (
     "learned-multi-true",
     "learned-calibrated",
     "learned-model-true",
+    "learned-model",
 )
 RESOLVED = ("learned-calibrated@seed0",)  # a training seed of a shipped agent: resolved, not listed
 
