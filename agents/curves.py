@@ -40,6 +40,9 @@ def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:
     return out
 
 
+LOG_SPAN = 5  # the training pushes axis is logarithmic when budgets differ more than this
+
+
 def _kind(cfg: dict[str, Any]) -> tuple[str, str]:
     """A run's algorithm and the information it observes (its seeds share both)."""
     return cfg["algo"], str(cfg.get("env_kwargs", {}).get("information", "belief"))
@@ -84,10 +87,15 @@ def plot_curves(runs: list[str | Path], out: str | Path, labels: list[str] | Non
             ref = float(c["analytic_final_error_m"])
             if np.isfinite(ref):
                 ax.axhline(ref, ls=":", color=colour, lw=1.2)
+    ends = [float(c["timesteps"][-1]) for cs in curves for c in cs.values() if len(c["timesteps"])]
+    wide = bool(ends) and max(ends) > LOG_SPAN * min(ends)  # budgets apart: a log axis
     for obs, ax in panels.items():
         world = "randomized world" if worlds[obs] else "nominal world"
         ax.set_title(f"observation={obs}, {world}\n(dotted: reference planner, same seeds)")
-        ax.set_xlim(left=0)
+        if wide:
+            ax.set_xscale("log")
+        else:
+            ax.set_xlim(left=0)
         ax.set_xlabel("training pushes (env steps)")
         ax.set_yscale("log")
         ax.grid(alpha=0.3)

@@ -333,3 +333,23 @@ def test_rl_zoo_trains_the_env_and_its_model_loads(tmp_path, conf):
     env = gym.make(push_env.ENV_ID)
     policy = load_policy(str(zip_path), env)
     assert env.action_space.contains(policy.predict(env.reset(seed=0)[0])[0])
+
+
+def test_learning_curves_take_a_log_axis_when_budgets_differ(tmp_path, monkeypatch):
+    """PPO's 20M pushes beside SAC's 2M: the pushes axis is logarithmic; PPO's seeds alone
+    share a budget and keep the linear axis from zero."""
+    import matplotlib.figure
+
+    from agents.curves import plot_curves
+
+    scales: list[str] = []
+
+    def keep_scales(fig, *args, **kwargs):
+        scales.extend(ax.get_xscale() for ax in fig.axes)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", keep_scales)
+    runs = Path(__file__).resolve().parents[1] / "studies" / "model_world_agents"
+    ppo = [runs / "ppo_calibrated_all" / f"seed{s}" for s in (0, 256)]
+    plot_curves([*ppo, runs / "sac_calibrated_all" / "seed0"], tmp_path / "a.png")
+    plot_curves(ppo, tmp_path / "b.png")
+    assert scales == ["log", "linear"]

@@ -133,9 +133,33 @@ def _curves(folder: str, seeds: int) -> Callable[[Path, Path], None]:
     return draw
 
 
+def _seed_runs(folder: str, pattern: str) -> tuple[str, ...]:
+    """The ``seed<S>/`` runs of ``folder``'s subfolders matching ``pattern`` in this repository,
+    by subfolder and seed (a run's seeds join the figure as their logs are committed)."""
+    base = Path(__file__).resolve().parents[2]
+    found = [
+        p.relative_to(base)
+        for p in (base / folder).glob(f"{pattern}/seed*")
+        if p.name[4:].isdigit() and (p / "evaluations.csv").is_file()
+    ]
+    return tuple(str(p) for p in sorted(found, key=lambda p: (p.parent.name, int(p.name[4:]))))
+
+
+def _runs_curves(runs: tuple[str, ...]) -> Callable[[Path, Path], None]:
+    def draw(root: Path, out: Path) -> None:
+        from agents.curves import plot_curves
+
+        labels = [f"{Path(r).parent.name}/{Path(r).name}" for r in runs]
+        plot_curves([root / r for r in runs], out, labels=labels)
+
+    return draw
+
+
 _SEARCHES = ("dqn", "ppo", "sac")
 _HYBRID = "studies/residual_ppo_all_v3"
 _MODEL_TRUE = "studies/ppo_model_true"  # PPO trained in the model world, closed loop
+_MODEL_AGENTS = "studies/model_world_agents"  # sensorless, model world, --randomize all
+_MODEL_RUNS = _seed_runs(_MODEL_AGENTS, "*_all")
 REPRODUCTION = "docs/reproduction"
 REPRODUCE = "sensorless-push report --run reproduction"
 #: the reproduction's figures, drawn by ``reproduce`` beside its results.json
@@ -192,6 +216,11 @@ FIGURES: tuple[Figure, ...] = (
             for f in ("evaluations.csv", "config.yml")
         ),
         _curves(f"{_MODEL_TRUE}/path", 2),
+    ),
+    Figure(
+        f"{_MODEL_AGENTS}/curves.png",
+        tuple(f"{r}/{f}" for r in _MODEL_RUNS for f in ("evaluations.csv", "config.yml")),
+        _runs_curves(_MODEL_RUNS),
     ),
     *(
         Figure(f"{REPRODUCTION}/{name}", (f"{REPRODUCTION}/results.json",), None, REPRODUCE)
