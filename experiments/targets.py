@@ -33,6 +33,16 @@ PLANNER_SHAPE_MEDIAN_M = 0.15
 LEARNED_TARGETS: dict[str, float] = {"iqm_nominal_m": 0.05, "ratio_to_robust_all": 1.5}
 #: The planner-plus-residual hybrid's target: its nominal IQM as a multiple of ``robust``'s [-].
 HYBRID_NOMINAL_RATIO = 1.2
+#: The learned side's targets with the model world's budget (docs/learned.md), set before the
+#: model-world runs, judged in the arena (default task, pymunk, reporting seeds, every training
+#: seed pooled): the best pure learned agent's IQM as a multiple of ``robust``'s, sensorless,
+#: in each world [-]; the best learned agent's IQM with the true pose, nominal [m]; the hybrid's
+#: IQM under ``--randomize all`` as a multiple of ``robust``'s [-] (and its p90 no worse).
+BUDGET_TARGETS: dict[str, float] = {
+    "sensorless_ratio": 1.2,
+    "closed_loop_iqm_m": 0.010,
+    "hybrid_ratio_all": 0.8,
+}
 #: ``robust`` beyond its prior (docs/robust-prior.md), set before its plan selection was
 #: measured: a cell's kind -> bounds [m] on its final error's (median, p90, worst) (None: no
 #: bound). ``nominal``, ``preset`` (each other in-prior preset) and ``all`` are the worlds inside

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from experiments.report import (
     arena,
+    arena_targets,
     ensemble,
     figures,
     floor,
@@ -66,6 +67,7 @@ SECTIONS: dict[str, Section] = {
     "learned-reading": Section(learned.reading),
     "learned-arena": Section(arena.iqm_table),
     "learned-headline": Section(arena.headline, inline=True),
+    "learned-targets": Section(arena_targets.targets_section),
     **{name: Section(arena.held_out_section(name)) for name in arena.HELD_OUT},
     **{f"learned-search-{a}": Section(search.section(a)) for a in search.SEARCHES},
     "learned-spread": Section(observations.spread_section),
@@ -120,6 +122,7 @@ DOCUMENTS: dict[str, tuple[str, ...]] = {
     ),
     "docs/learned.md": (
         "learned-headline",
+        "learned-targets",
         "learned-summary",
         "learned-table",
         "learned-reading",
