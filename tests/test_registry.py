@@ -36,6 +36,7 @@ LEARNED = (
     "learned-calibrated",
     "learned-model-true",
     "learned-model",
+    "learned-spread",
 )
 RESOLVED = ("learned-calibrated@seed0",)  # a training seed of a shipped agent: resolved, not listed
 

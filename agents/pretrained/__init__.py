@@ -3,7 +3,7 @@ was made: algorithm, task, hyperparameters, command line, training time).
 
 Importing this module registers each shipped agent (``learned``, ``learned-true``,
 ``learned-multi``, ``learned-multi-true``, ``learned-calibrated``, ``learned-model-true``,
-``learned-model``; ``learned-spread`` and the hybrid ``robust+residual`` once their zips ship)
+``learned-model``, ``learned-spread``; the hybrid ``robust+residual`` once its zip ships)
 and any ``model.zip`` path in :mod:`baselines.registry` (``extra="rl"``); a name whose zip is
 absent is not registered, so it is not :func:`baselines.registry.installed`. Nothing here
 imports torch until a policy is built.

@@ -1,2 +1,2 @@
-final_error_m: 0.05762488983875767
-timesteps: 7000064
+final_error_m: 0.03146049883989387
+timesteps: 14500096

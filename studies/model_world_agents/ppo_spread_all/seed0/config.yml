@@ -129,3 +129,11 @@ versions:
   stable_baselines3: 2.9.2
   gymnasium: 1.4.0
   sensorless_push: 0.1.0
+training:
+  num_timesteps: 20002048
+  wall_s: 2015.3
+  sessions:
+  - steps: 11001856
+    wall_s: 2015.3
+    steps_per_s: 5459.3
+    interrupted: false

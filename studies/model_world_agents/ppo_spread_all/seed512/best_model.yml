@@ -1,0 +1,2 @@
+final_error_m: 0.0386355000646086
+timesteps: 3000064
