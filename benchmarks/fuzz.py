@@ -22,8 +22,12 @@ import json
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
+from experiments.provenance import KEYS, provenance, stamp
 from push_env.fuzz import MAX_OVERLAP, FuzzReport, fuzz
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def _one(args: tuple[int, int, str, float | None]) -> FuzzReport:
@@ -97,7 +101,11 @@ def main(argv: list[str] | None = None) -> int:
             "seed": args.seed,
             "units": units,
             "deepest": total.deepest,
+            "command": " ".join(
+                ["python benchmarks/fuzz.py", *(argv if argv is not None else sys.argv[1:])]
+            ),
         }
+        figures = stamp(figures, provenance(REPO))  # the tree that ran it
         with open(args.json, "w") as fh:
             json.dump(figures, fh, indent=1)
             fh.write("\n")
@@ -111,7 +119,14 @@ def _merge(files: list[str], out: str | None) -> int:
     if len(set(units)) != len(units):
         print(f"--merge: the pieces repeat units: {sorted(units)}", file=sys.stderr)
         return 2
+    trees = {json.dumps({k: d.get(k) for k in KEYS}, sort_keys=True) for d in docs}
+    if len(trees) != 1:
+        print("--merge: the pieces come from different trees (commit, dirty, versions)",
+              file=sys.stderr)  # fmt: skip
+        return 2
     total: dict = {"units": sorted(units, key=lambda u: u[1]), "pieces": files}
+    total["command"] = " ".join(["python benchmarks/fuzz.py --merge", *files]
+                                + (["--json", out] if out else []))  # fmt: skip
     for key in ("pushes", "episodes", "rejected_tasks", "exceptions", "non_finite"):
         total[key] = sum(d[key] for d in docs)
     total["outside_space"] = sum(d["outside_space"] for d in docs)
@@ -133,6 +148,8 @@ def _merge(files: list[str], out: str | None) -> int:
         f"{'ok' if ok else 'FAILED'}"
     )
     if out:
+        found = {k: docs[0][k] for k in KEYS if k in docs[0]}
+        total = stamp(total, found) if found else total  # the pieces' tree, which they share
         with open(out, "w") as fh:
             json.dump(total, fh, indent=1)
             fh.write("\n")

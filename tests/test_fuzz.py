@@ -106,3 +106,37 @@ def test_the_quasistatic_world_fuzzes_clean_and_a_hang_is_a_failure():
     assert not stuck.ok
     with pytest.raises(ValueError, match="push_timeout"):
         fuzz(1, push_timeout=0.0)
+
+
+def _fuzz_script():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "fuzz.py"
+    spec = importlib.util.spec_from_file_location("fuzz_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_merged_pieces_keep_their_tree_and_refuse_two_trees(tmp_path):
+    """The long fuzz's pieces merge into one record that names the tree both ran on; pieces
+    from different commits are refused."""
+    import json
+
+    script = _fuzz_script()
+    tree = {"commit": "a" * 40, "dirty": False, "packages": {"numpy": "2"}}
+    piece = {"pushes": 10, "episodes": 1, "rejected_tasks": 0, "exceptions": 0,
+             "non_finite": 0, "outside_space": 0, "wall_s": 1.0, "max_overlap_m": 1e-4,
+             "deepest": None}  # fmt: skip
+    files = []
+    for k, commit in enumerate(("a" * 40, "a" * 40, "b" * 40)):
+        f = tmp_path / f"piece{k}.json"
+        f.write_text(json.dumps({**piece, **tree, "commit": commit, "units": [[10, k]]}))
+        files.append(str(f))
+    out = tmp_path / "all.json"
+    assert script._merge(files[:2], str(out)) == 0
+    merged = json.loads(out.read_text())
+    assert merged["commit"] == "a" * 40 and merged["dirty"] is False and merged["pushes"] == 20
+    assert script._merge(files[1:], str(tmp_path / "mixed.json")) == 2
+    assert not (tmp_path / "mixed.json").exists()
