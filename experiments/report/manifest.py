@@ -161,12 +161,11 @@ def prior_name(policy: str, task: str) -> str:
 #: robust beyond its prior (docs/robust-prior.md): robust (a plan chosen in the wide prior)
 #: against robust-narrow (the single plan before it), in every world of the robustness suite
 #: (in and out of robust's prior) and on the tails of the other tasks under --randomize all, on
-#: the validation seeds; the final regeneration sets PRIOR_EVIDENCE_SEED to HELD_OUT_SEED.
+#: the reporting seeds, read once after robust's tuning ended (on the tuning and validation
+#: seeds)
 PRIOR_EVIDENCE = "robust_prior/"  # prefix of its results
-PRIOR_EVIDENCE_SEED = VALIDATION.start
-#: 50 a cell for the final numbers; 20 in the interim records (robust's set-up, its plan
-#: chosen, takes a minute or more per world and task on a shared machine)
-PRIOR_EVIDENCE_EPISODES = 20
+PRIOR_EVIDENCE_SEED = HELD_OUT_SEED
+PRIOR_EVIDENCE_EPISODES = 50  # a cell: enough to read a p90 and a worst case
 PRIOR_EVIDENCE_POLICIES = ("robust", "robust-narrow")  # after, before
 PRIOR_EVIDENCE_PRESETS = (  # the in-prior presets, then the worlds outside the prior
     ("nominal", "floor", "contact", "com", "all")
