@@ -135,3 +135,22 @@ def test_robust_beyond_the_prior_lands_where_the_narrow_plan_does_not():
             wide = registry.ROBUST_PLANS[policy.choice][0]
             assert registry.WIDE_PRIOR in wide, policy.choice
     assert final["robust-narrow"] > 0.15 and final["robust"] < 0.10, final
+
+
+def test_the_shipped_selection_prices_a_plans_tail(box):
+    """With robust's selection weights, a plan whose median ends on the goal but whose worst
+    tenth of particles ends half a metre away scores worse than one that ends 5 cm off
+    everywhere; without the tail term (weight 0) the order flips, so removing it fails here."""
+    _, task, worlds = box
+    plan = ParticlePlanner.from_task(task, worlds, ParticleSettings(n_contacts=60))
+    goal = np.array([*task.path.end, 0.0])
+    n = 100
+    tailed = np.tile(goal, (n, 1))
+    tailed[: n // 5 - 5, 0] += 0.5  # 15 of 100 particles far off: the median stays on the goal
+    even = np.tile(goal, (n, 1))
+    even[:, 0] += 0.05
+    shipped = PlanSelector([plan], task, **registry.ROBUST_SELECTION)
+    assert shipped.tail_weight > 0
+    assert shipped.score(plan, even) < shipped.score(plan, tailed)
+    blind = PlanSelector([plan], task, **{**registry.ROBUST_SELECTION, "tail_weight": 0.0})
+    assert blind.score(plan, tailed) < blind.score(plan, even)
