@@ -163,12 +163,15 @@ def _json(capsys: pytest.CaptureFixture[str], *argv: str) -> dict:
 
 
 def test_the_readme_sections_mark_the_worlds_once_the_record_does():
-    """The committed record predates the marker; stamped as the suite now records it, every
-    section of docs/robustness/README.md that names a world marks it."""
+    """The committed record without its marker renders as a record made before markers did;
+    stamped as the suite records it, every section of docs/robustness/README.md that names a
+    world marks it."""
     from experiments.report.tables import Results
 
     r = Results()
     doc = r.output(report.RESULT)
+    for key in ("prior", "inside_prior"):
+        doc.pop(key, None)
     assert "does not record which worlds lie inside the prior" in report.prior_section(r)
     doc["prior"] = suite.prior_of()
     doc["inside_prior"] = {q: suite.world_prior(q) for q in doc["presets"]}
@@ -178,5 +181,6 @@ def test_the_readme_sections_mark_the_worlds_once_the_record_does():
     assert "`all` lies outside `robust`'s prior (push_angle_noise" in report.tasks_section(r)
     prior = report.prior_section(r)
     outside = [line.split(" | ")[0].strip("| ") for line in prior.splitlines()[4:]]
-    assert outside == ["actuation", "patches", "all"]  # of the committed worlds
+    # of the committed worlds: actuation errors and floor patches lie outside any prior
+    assert outside == ["actuation", "patches", "all", "actuation_2x"]
     assert "inside prior" in report.summary_section(r)
