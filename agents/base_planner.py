@@ -19,6 +19,7 @@ as ``registry.make(name).build`` does, bit for bit, so this module cannot drift 
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from dataclasses import asdict, dataclass, fields
@@ -37,20 +38,71 @@ from push_env.tasks import Task
 #: planner, so its ``robust`` is robust's tuned particle plan in the prior it was tuned in
 #: (ROBUST_SETTINGS and PRIOR: the registry's ``robust-narrow``), not the registry's
 #: ``robust``, which chooses among several such plans; the name stays, as runs pin it.
-BASES = ("robust", "robust-nominal")
+#: ``robust-plan`` is the plan the registry's ``robust`` chooses on the run's task (its worlds
+#: are several priors': :data:`baselines.registry.ROBUST_PLANS`), pinned whole at the run's start.
+BASES = ("robust", "robust-nominal", "robust-plan")
 DEFAULT = "robust"
+PLAN = "robust-plan"
+#: Base planners whose env (belief model, action space) is another policy's of the registry.
+ENV_OF = {PLAN: "robust"}
+#: Keywords of a run's task that cannot change which plan robust chooses.
+WORLD_KEYS = ("randomize", "max_episode_steps", "physics")
 PROBE_PUSHES = 4  # pushes of the behavioural fingerprint (:meth:`BasePlanner.probe`)
 PROBE_KEY = "planner_probe"  # config.yml: the probe of the run's planner on its task
 #: Keywords of SensorlessPushPlanner-v0 that are not the task's.
 PLANNER_KEYS = ("information", "residual_contact", "residual_stroke", "planner", "reward")
 
 
-def _registry_parts(name: str) -> tuple[ParticleSettings, PhysicsPrior | None]:
+Priors = PhysicsPrior | tuple[PhysicsPrior, ...] | None
+
+
+def _registry_parts(name: str, task: dict[str, Any]) -> tuple[ParticleSettings, Priors]:
     if name == "robust":
         return registry.ROBUST_SETTINGS, registry.PRIOR
     if name == "robust-nominal":
         return registry.NOMINAL_SETTINGS, None
+    if name == PLAN:
+        priors, settings = registry.ROBUST_PLANS[_chosen_plan(json.dumps(task, sort_keys=True))]
+        return settings, priors
     raise ValueError(f"base planner must be one of {list(BASES)}, got {name!r}")
+
+
+@functools.cache
+def _chosen_plan(task_json: str) -> int:
+    """The index in ``ROBUST_PLANS`` of the plan the registry's robust chooses on the task
+    (its set-up: every plan foreseen to its end, about 10 s)."""
+    import gymnasium as gym
+
+    import push_env
+
+    task = {k: v for k, v in json.loads(task_json).items() if k not in WORLD_KEYS}
+    spec = registry.make("robust")
+    env = gym.make(push_env.ENV_ID, **spec.env_kwargs(**task))
+    try:
+        return int(spec.build(env.unwrapped.task).choice)
+    finally:
+        env.close()
+
+
+def _prior_dict(prior: Priors) -> Any:
+    if prior is None:
+        return None
+    if isinstance(prior, tuple):
+        return [_plain(asdict(p)) for p in prior]
+    return _plain(asdict(prior))
+
+
+def _prior_of(data: Any) -> Priors:
+    def one(d: dict[str, Any]) -> PhysicsPrior:
+        p = dict(d)
+        for key in ("contact_friction", "floor_friction"):
+            if key in p:
+                p[key] = tuple(p[key])
+        return PhysicsPrior(**p)
+
+    if data is None:
+        return None
+    return tuple(one(d) for d in data) if isinstance(data, list | tuple) else one(data)
 
 
 def _plain(value: Any) -> Any:
@@ -65,12 +117,12 @@ def _plain(value: Any) -> Any:
 @dataclass(frozen=True)
 class BasePlanner:
     """A particle planner, fully specified: ``name`` (a :data:`BASES` entry), its ``settings``,
-    its physics ``prior`` (None: the calibrated model alone) and the ``calibration`` version
-    of the models it predicts with."""
+    its physics ``prior`` (None: the calibrated model alone; a tuple: the worlds of several
+    priors, in order) and the ``calibration`` version of the models it predicts with."""
 
     name: str
     settings: ParticleSettings
-    prior: PhysicsPrior | None
+    prior: Priors
     calibration: str = CALIBRATION_VERSION
 
     def __post_init__(self) -> None:
@@ -78,9 +130,10 @@ class BasePlanner:
             raise ValueError(f"base planner must be one of {list(BASES)}, got {self.name!r}")
 
     @classmethod
-    def current(cls, name: str = DEFAULT) -> BasePlanner:
-        """The registry's planner ``name`` as the code defines it now."""
-        settings, prior = _registry_parts(name)
+    def current(cls, name: str = DEFAULT, **task: Any) -> BasePlanner:
+        """The registry's planner ``name`` as the code defines it now (``robust-plan``: the
+        plan robust chooses on ``task``, the default task's if none is given)."""
+        settings, prior = _registry_parts(name, task)
         return cls(name, settings, prior)
 
     def to_dict(self) -> dict[str, Any]:
@@ -88,7 +141,7 @@ class BasePlanner:
         body = {
             "name": self.name,
             "settings": _plain(asdict(self.settings)),
-            "prior": None if self.prior is None else _plain(asdict(self.prior)),
+            "prior": _prior_dict(self.prior),
             "calibration": str(self.calibration),
         }
         return {**body, "digest": _digest(body)}
@@ -105,13 +158,7 @@ class BasePlanner:
             raise ValueError(f"unknown ParticleSettings field(s) {bad} in the planner record")
         s = dict(data["settings"])
         s["process_noise"] = tuple(s.get("process_noise", (0.0, 0.0)))
-        prior = None
-        if data.get("prior") is not None:
-            p = dict(data["prior"])
-            for key in ("contact_friction", "floor_friction"):
-                if key in p:
-                    p[key] = tuple(p[key])
-            prior = PhysicsPrior(**p)
+        prior = _prior_of(data.get("prior"))
         stored = _digest({k: v for k, v in data.items() if k != "digest"})
         if "digest" in data and data["digest"] != stored:
             raise ValueError(
@@ -129,7 +176,7 @@ class BasePlanner:
     def env_kwargs(self, **task: Any) -> dict[str, Any]:
         """The plain env's keywords for the planner on ``task`` (its belief model, the
         calibrated one, and its action space: ``registry.make(name).env_kwargs``)."""
-        return registry.make(self.name).env_kwargs(**task)
+        return registry.make(ENV_OF.get(self.name, self.name)).env_kwargs(**task)
 
     def build(self, task: Task) -> ParticlePlanner:
         """The planner on ``task`` from this record (not from the registry of the day)."""
@@ -137,7 +184,12 @@ class BasePlanner:
         from calibrate.variants import variant_models
 
         models = TaskModels.of_task(task)
-        model = models.calibrated if self.prior is None else variant_models(models, self.prior)
+        if self.prior is None:
+            model: Any = models.calibrated
+        elif isinstance(self.prior, tuple):  # the worlds of every prior, in order
+            model = [m for p in self.prior for m in variant_models(models, p)]
+        else:
+            model = variant_models(models, self.prior)
         return ParticlePlanner.from_task(task, model, self.settings)
 
     def probe(self, pushes: int = PROBE_PUSHES, **task: Any) -> str:
@@ -216,7 +268,7 @@ def check_resume(run: Any, config: dict[str, Any], name: str | None = None) -> N
     if name is not None and name != was.name:
         raise ValueError(f"{run} was trained on {was.name!r}, not {name!r}: give --residual "
                          f"{was.name} or start a new run")  # fmt: skip
-    now = BasePlanner.current(was.name)
+    now = BasePlanner.current(was.name, **task_of(env_kwargs))
     if now.digest != was.digest:
         raise ValueError(
             f"{run} started on {was.name!r} {was.digest}, the code's {was.name!r} is now "

@@ -154,9 +154,9 @@ def check_args(args: argparse.Namespace) -> None:
 
 def check_physics(args: argparse.Namespace) -> None:
     """ValueError naming what ``--physics model`` cannot train: the model world is one shape
-    from a fixed start with the env's own belief (the planner's calibrated belief and its
-    particles' spread included) and the env's own reward, so no shape distribution, random
-    start, hybrid or training-reward wrapper."""
+    from a fixed start with the env's own belief (the planner's calibrated belief, its
+    particles' spread and the hybrid's proposals included) and the env's own reward, so no
+    shape distribution, random start or training-reward wrapper."""
     if args.physics != "model":
         return
     given = {
@@ -165,8 +165,6 @@ def check_physics(args: argparse.Namespace) -> None:
         "--start-theta": args.start_theta and args.start_theta,
     }
     info = runs.information_of(args)
-    if info == "residual":  # the planner's proposals: a decision per env and push
-        given["--residual"] = "(a planner wrapper)"
     if info and (runs.reward_final(args) or float(getattr(args, "reward_env", 1.0)) != 1.0):
         given["--reward-final/--reward-env"] = "(use the env's reward_mode and final_weight)"
     bad = [f"{k} {v}" for k, v in given.items() if v]

@@ -23,7 +23,7 @@ import yaml
 AUTO = "auto"  # ``--resume`` without a value: the --out folder, if it has a checkpoint
 SPREAD = "belief+spread"  # the --observation of the planner's belief and particle spread
 CALIBRATED = "calibrated"  # the --observation of the planner's (calibrated) belief only
-RESIDUALS = ("robust", "robust-nominal")  # planners a residual can be added to (BASES)
+RESIDUALS = ("robust", "robust-nominal", "robust-plan")  # planners a residual is added to (BASES)
 BEST_META = "best_model.yml"  # timesteps and final error of the evaluation that saved it
 
 
@@ -64,10 +64,12 @@ def check_information(args: argparse.Namespace) -> None:
 
 def base_of(args: argparse.Namespace) -> Any:
     """The base planner of a run, as the code defines it now (``--residual``'s; ``robust`` for
-    ``--observation belief+spread``): :class:`agents.base_planner.BasePlanner`."""
+    ``--observation belief+spread``) on the run's task (shape and path):
+    :class:`agents.base_planner.BasePlanner`."""
     from agents.base_planner import DEFAULT, BasePlanner
 
-    return BasePlanner.current(getattr(args, "residual", None) or DEFAULT)
+    task = {"shape": args.shape[0], "path": args.path}
+    return BasePlanner.current(getattr(args, "residual", None) or DEFAULT, **task)
 
 
 def planner_kwargs(args: argparse.Namespace, time_limit: int | None = None) -> dict[str, Any]:

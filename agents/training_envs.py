@@ -44,15 +44,24 @@ def model_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
 
 def model_wrapper(config: dict[str, Any]) -> Any:
     """What wraps the model world's vector env of a run: the planner's particle spread for
-    ``--observation belief+spread`` (:class:`agents.vec_information.SpreadVectorObservation`,
-    on the run's recorded planner), else nothing."""
+    ``--observation belief+spread`` (:class:`agents.vec_information.SpreadVectorObservation`),
+    the hybrid's proposals for ``--residual`` (:class:`agents.vec_residual.ResidualVectorAction`),
+    each on the run's recorded planner; else nothing."""
     kw = config["env_kwargs"]
-    if config["env_id"] != PLANNER_ENV_ID or kw.get("information") != "spread":
+    info = kw.get("information")
+    if config["env_id"] != PLANNER_ENV_ID or info not in ("spread", "residual"):
         return None
     from agents.base_planner import recorded
-    from agents.vec_information import SpreadVectorObservation
 
     base = recorded(kw)
+    if info == "residual":
+        from agents.vec_residual import ResidualVectorAction
+        from agents.wrappers import residual_bounds_of
+
+        bounds = residual_bounds_of(kw)
+        return lambda venv: ResidualVectorAction(venv, bounds, base)
+    from agents.vec_information import SpreadVectorObservation
+
     return lambda venv: SpreadVectorObservation(venv, base)
 
 

@@ -76,21 +76,45 @@ def combine(proposal: np.ndarray, residual: np.ndarray, bounds: ResidualBounds) 
     """The executed action: ``proposal`` (contact, stroke in [-1, 1]) moved by ``residual``
     (in [-1, 1], clipped): the contact wraps around the perimeter, the stroke is clipped. A zero
     residual returns the proposal's bits unchanged (float32)."""
-    p = np.asarray(proposal, dtype=np.float64).reshape(2)
-    r = np.clip(np.asarray(residual, dtype=np.float64).reshape(-1), -1.0, 1.0)
+    r = np.asarray(residual, dtype=np.float64).reshape(-1)
     if r.shape != (2,) or not np.all(np.isfinite(r)):
         raise ValueError(f"residual must be two finite values, got {residual!r}")
-    a0 = p[0] + 2.0 * bounds.contact * r[0]  # s = (a + 1) / 2: a moves twice as far as s
-    if not -1.0 <= a0 <= 1.0:
-        a0 = (a0 + 1.0) % 2.0 - 1.0
-    a1 = min(max(p[1] + 2.0 * bounds.stroke * r[1], -1.0), 1.0)
-    return np.array([a0, a1], dtype=np.float32)
+    return combine_batch(np.asarray(proposal).reshape(1, 2), r.reshape(1, 2), bounds)[0]
+
+
+def combine_batch(
+    proposals: np.ndarray, residuals: np.ndarray, bounds: ResidualBounds
+) -> np.ndarray:
+    """:func:`combine` for N envs at once: proposals and residuals (N, 2) -> (N, 2) float32;
+    ValueError naming a residual that is not finite."""
+    p = np.asarray(proposals, dtype=np.float64).reshape(-1, 2)
+    r = np.asarray(residuals, dtype=np.float64)
+    if r.shape != p.shape or not np.all(np.isfinite(r)):
+        raise ValueError(f"residuals must be {p.shape} finite values, got {residuals!r}")
+    r = np.clip(r, -1.0, 1.0)
+    a0 = p[:, 0] + 2.0 * bounds.contact * r[:, 0]  # s = (a + 1) / 2: a moves twice as far as s
+    a0 = np.where((a0 >= -1.0) & (a0 <= 1.0), a0, (a0 + 1.0) % 2.0 - 1.0)
+    a1 = np.minimum(np.maximum(p[:, 1] + 2.0 * bounds.stroke * r[:, 1], -1.0), 1.0)
+    return np.stack([a0, a1], axis=1).astype(np.float32)
 
 
 def spread_scale(task: Task) -> tuple[float, float]:
     """[m, rad] the spread's unit: the task's start noise (the default's where it is 0)."""
     sxy, sth = task.start_noise
     return (sxy if sxy > 0 else START_NOISE[0], sth if sth > 0 else START_NOISE[1])
+
+
+def particle_spread(task: Task, scale: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Std of particles ``p`` (P, 3) along and across ``task``'s path (at their mean's
+    projection) and of their orientation, over ``scale``, clipped to ``SPREAD_MAX``."""
+    mean = p[:, :2].mean(axis=0)
+    path = task.path
+    progress = float(path.project(mean)[0])
+    tx, ty = path.tangent_at(min(progress, path.length - 1e-6))
+    dx, dy = p[:, 0] - mean[0], p[:, 1] - mean[1]
+    along, across = dx * tx + dy * ty, dy * tx - dx * ty
+    th = wrap_angle_mod(p[:, 2] - p[0, 2])
+    return np.minimum(np.array([along.std(), across.std(), th.std()]) / scale, SPREAD_MAX)
 
 
 class PlannerInformation:
@@ -201,14 +225,7 @@ class PlannerInformation:
         start noise's, clipped to ``SPREAD_MAX`` (float64, 3)."""
         p = self.planner.particles
         assert p is not None
-        mean = p[:, :2].mean(axis=0)
-        path = self.task.path
-        progress = float(path.project(mean)[0])
-        tx, ty = path.tangent_at(min(progress, path.length - 1e-6))
-        dx, dy = p[:, 0] - mean[0], p[:, 1] - mean[1]
-        along, across = dx * tx + dy * ty, dy * tx - dx * ty
-        th = wrap_angle_mod(p[:, 2] - p[0, 2])
-        return np.minimum(np.array([along.std(), across.std(), th.std()]) / self.scale, SPREAD_MAX)
+        return particle_spread(self.task, self.scale, p)
 
     def features(self, obs: np.ndarray) -> np.ndarray:
         """``obs`` with the spread (and the proposal) appended, float32."""

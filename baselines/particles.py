@@ -109,6 +109,7 @@ class ParticlePlanner:
         self.belief_model = models[0] if belief_model is None else belief_model
         self.step_size = float(step_size)
         self.tolerance = float(tolerance)
+        self.pusher_radius = float(pusher_radius)  # [m] the disc that must reach a contact
         self.codec = ActionCodec(step_size, bool(push_length_action), n_actions, n_lengths)
         self.push_length_action = self.codec.push_length_action
         self.closed_loop = bool(closed_loop)
@@ -276,20 +277,37 @@ class ParticlePlanner:
             cost = cost + self.settings.risk_weight * cvar(d2, self.settings.risk_level)
         return _Candidates(idx, lengths, out, cost, self._terminates(belief, idx, lengths))
 
-    def plan(self, belief: np.ndarray) -> tuple[int, float]:
-        """Candidate index (into ``self.s``) and stroke of the next push."""
-        st = self.settings
+    def aim(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The particles' mean position, the path point ``lookahead`` past its projection
+        (the target of the next push) and the path's tangent there."""
         parts = self.particles
         assert parts is not None
-        n = len(self.s)
-        all_idx = np.arange(n)
-        step = np.full(n, self.step_size)
         mean = parts[:, :2].mean(axis=0)
         progress = float(self.path.project(mean)[0])
         ahead = min(progress + self.lookahead, self.path.length)
         target = self.path.point_at(ahead)
         tangent = self.path.tangent_at(min(ahead, self.path.length - 1e-6))
-        first = self._candidates(belief, all_idx, step, target, tangent)
+        return mean, target, tangent
+
+    def plan(self, belief: np.ndarray) -> tuple[int, float]:
+        """Candidate index (into ``self.s``) and stroke of the next push."""
+        mean, target, tangent = self.aim()
+        n = len(self.s)
+        first = self._candidates(belief, np.arange(n), np.full(n, self.step_size), target, tangent)
+        return self.choose(belief, first, mean, target, tangent)
+
+    def choose(
+        self,
+        belief: np.ndarray,
+        first: _Candidates,
+        mean: np.ndarray,
+        target: np.ndarray,
+        tangent: np.ndarray,
+    ) -> tuple[int, float]:
+        """The push of :meth:`plan` from its full-stroke candidates ``first`` (every contact)
+        and its :meth:`aim`: the cheapest that does not end the episode, or, near the end,
+        the best that does (strokes of every length tried on the final approach)."""
+        st = self.settings
         out = first.outcome
         end = self.path.end
         to_end = float(np.hypot(*(mean - end)))

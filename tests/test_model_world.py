@@ -213,9 +213,39 @@ def test_train_py_trains_in_the_model_world_and_evaluates_in_pymunk(tmp_path, ob
     assert len((out / "evaluations.csv").read_text().splitlines()) >= 2
 
 
+def test_train_py_trains_the_hybrid_in_the_model_world(tmp_path):
+    """``train.py --physics model --residual``: the residual trains a few hundred pushes on the
+    batched planner's proposals, its first evaluation (the zero residual) is its planner's in
+    pymunk, and its training envs are the batched hybrid's."""
+    import yaml
+
+    from agents.training import main, make_vec
+    from agents.vec_residual import ResidualVectorAction
+
+    out = tmp_path / "run"
+    argv = ["--algo", "ppo", "--physics", "model", "--n-envs", "4", "--timesteps", "256"]
+    argv += ["--residual", "robust", "--hyperparams", "agents/hyperparams/ppo_model_residual.yml"]
+    argv += ["-params", "n_steps:32", "batch_size:64", "--eval-freq", "256", "--eval-episodes", "1"]
+    assert main([*argv, "--no-progress", "--out", str(out)]) == 0
+    config = yaml.safe_load((out / "config.yml").read_text())
+    assert config["env_kwargs"]["information"] == "residual"
+    assert config["env_kwargs"]["final_weight"] == 30.0
+    venv = make_vec(config, 4, "dummy", 0)
+    assert isinstance(venv.unwrapped.venv, ResidualVectorAction)
+    venv.close()
+    rows = (out / "evaluations.csv").read_text().splitlines()[1:]
+    planner, zero = (r.split(",") for r in rows[:2])
+    assert planner[3] == "robust" and zero[3] == "learned" and planner[4] == zero[4]
+    assert len(rows) >= 3
+
+
 @pytest.mark.parametrize(
     "extra",
-    [["--shape", "box", "triangle"], ["--start-xy", "0.1"], ["--residual", "robust"]],
+    [
+        ["--shape", "box", "triangle"],
+        ["--start-xy", "0.1"],
+        ["--reward-final", "30", "--residual", "robust"],
+    ],
 )
 def test_train_py_refuses_what_the_model_world_cannot_train(extra, capsys):
     from agents.training import main

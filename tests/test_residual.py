@@ -121,14 +121,15 @@ def _actions(planner, env, seed: int, pushes: int = 4) -> list[bytes]:
     return out
 
 
-@pytest.mark.parametrize("name", ["robust", "robust-nominal"])
+@pytest.mark.parametrize("name", ["robust", "robust-nominal", "robust-plan"])
 def test_the_recorded_planner_is_the_registrys_bit_for_bit(name):
     from agents.base_planner import BasePlanner
 
     base = BasePlanner.current(name)
     env = gym.make(push_env.ENV_ID, **base.env_kwargs())
-    # the base planner "robust" is built from ROBUST_SETTINGS and PRIOR: robust-narrow's
-    spec = registry.make({"robust": "robust-narrow"}.get(name, name))
+    # the base planner "robust" is built from ROBUST_SETTINGS and PRIOR: robust-narrow's;
+    # "robust-plan" is the plan the registry's robust chooses on the task
+    spec = registry.make({"robust": "robust-narrow", "robust-plan": "robust"}.get(name, name))
     theirs = _actions(spec.build(env.unwrapped.task), env, 3)
     record = BasePlanner.from_dict(yaml.safe_load(yaml.safe_dump(base.to_dict())))  # config.yml
     assert record == base and record.digest == base.digest
