@@ -7,18 +7,19 @@ the user cache); this script is the one producer. A maintainer runs it from a gi
 after a change to the world or the models, checks the printed held-out errors, runs the test
 suite (its pinned planner numbers follow the shipped data), and commits the files::
 
-    python -m calibrate.ship --held-out docs/calibration/held_out.json   # what is shipped
     python -m calibrate.ship                       # every shape, into the checkout's push_env/data
     python -m calibrate.ship --shapes box --out out/data    # somewhere else (to compare)
 
 Each shape is identified in the nominal world (``WorldParams()``) from 400 random pushes
-(seed 0; held-out: 200 of seed 10000) plus the residual grid: about 30 s per shape.
+(seed 0; held-out: 200 of seed 10000) plus the residual grid: about 30 s per shape. The
+held-out errors of every model that docs/robust.md renders (``docs/calibration/held_out.json``)
+are the same identification's, recorded with the tree that made them by
+``python benchmarks/held_out.py``.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -31,7 +32,7 @@ from push_env.mechanics.geometry import SHAPES
 
 SHIPPED_SEED = 0  # identification seed of the shipped data
 HELD_OUT_FILE = "docs/calibration/held_out.json"  # every model's held-out errors (docs/robust.md)
-HELD_OUT_COMMAND = f"python -m calibrate.ship --held-out {HELD_OUT_FILE}"
+HELD_OUT_SHAPES = ("box", "triangle", "z_shape")  # the shapes docs/robust.md's table shows
 
 
 def source_data_dir() -> Path:
@@ -43,29 +44,29 @@ def source_data_dir() -> Path:
     return package / "data"
 
 
-def ship(
-    shapes: Sequence[str], folder: Path, *, residual: bool = True, held_out: Path | None = None
-) -> list[Path]:
-    """Identify every shape of ``shapes`` and store it in ``folder``; returns the files. With
-    ``held_out``: every model's held-out one-push errors as JSON there (docs/robust.md's
-    table is rendered from it)."""
+def ship(shapes: Sequence[str], folder: Path, *, residual: bool = True) -> list[Path]:
+    """Identify every shape of ``shapes`` and store it in ``folder``; returns the files."""
     written: list[Path] = []
-    doc: dict[str, Any] = {"command": HELD_OUT_COMMAND, "seed": SHIPPED_SEED, "shapes": {}}
     for shape in shapes:
         report = calibration_report(shape, seed=SHIPPED_SEED, residual=residual)
         print(format_report(report))
         written += save_report(report, folder)
+    return sorted(set(written))
+
+
+def held_out_doc(shapes: Sequence[str] = HELD_OUT_SHAPES) -> dict[str, Any]:
+    """Every model's held-out one-push errors on ``shapes``, from the shipped identification
+    (seed :data:`SHIPPED_SEED`, residual grid included): the JSON docs/robust.md renders."""
+    doc: dict[str, Any] = {"seed": SHIPPED_SEED, "shapes": {}}
+    for shape in shapes:
+        report = calibration_report(shape, seed=SHIPPED_SEED, residual=True)
         doc["shapes"][shape] = {
             "train_pushes": len(report.train),
             "held_out_pushes": len(report.test),
             "held_out_seed": report.seed + HELD_OUT_SEED_OFFSET,
             "rows": [{"model": name, **errors} for name, errors in report.rows],
         }
-    if held_out is not None:
-        held_out.parent.mkdir(parents=True, exist_ok=True)
-        held_out.write_text(json.dumps(doc, indent=1) + "\n")
-        written.append(held_out)
-    return sorted(set(written))
+    return doc
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -73,16 +74,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m calibrate.ship", description=__doc__)
     parser.add_argument("--shapes", nargs="+", default=list(SHAPES), choices=list(SHAPES))
     parser.add_argument("--out", type=Path, default=None, help="folder (default: push_env/data)")
-    parser.add_argument(
-        "--held-out", type=Path, default=None, help=f"held-out errors as JSON ({HELD_OUT_FILE})"
-    )
     args = parser.parse_args(argv)
     try:
         folder = args.out if args.out is not None else source_data_dir()
     except ValueError as exc:
         print(f"calibrate.ship: error: {exc}", file=sys.stderr)
         return 2
-    for path in ship(args.shapes, folder, held_out=args.held_out):
+    for path in ship(args.shapes, folder):
         print(f"  wrote {path}")
     return 0
 

@@ -257,7 +257,7 @@ def readme(r: Results) -> str:
     )
 
 
-#: calibrate.ship's held-out errors of every model (python -m calibrate.ship --held-out ...)
+#: every model's held-out one-push errors of the shipped calibration (benchmarks/held_out.py)
 CALIBRATION = "docs/calibration/held_out.json"
 CALIBRATION_SHAPES = (("box", "box"), ("triangle", "triangle"), ("z_shape", "Z"))
 CALIBRATION_MODELS = {  # calibrate.report's row names -> the table's
