@@ -8,11 +8,19 @@
 # - 100 training pushes per episode (robust takes 40-56 under --randomize all);
 # - the final error priced at 30 per metre when an episode ends (ppo_residual.yml's
 #   --reward-final 30, here the env's own final_weight: the model world has no reward wrapper).
-# What the model world changes: 16 envs x 64 steps is a rollout of 1,024 pushes (ppo_residual.yml:
-# 2 x 512), a minibatch of 256 keeps four gradient steps an epoch. A decision of the planner
-# costs the same batched or not (its particles' lookups are one numpy call either way,
-# benchmarks/bench_hybrid.py), so the envs are few: rollouts stay short and updates frequent.
-# Not tuned beyond that: one setting, chosen before the run.
+# What changes, after a first run of this recipe with gamma 0.99, 1,024-push rollouts and
+# ppo_residual.yml's bounds left the planner within 25,000 pushes on the validation seeds
+# (0.052-0.066 m against robust-plan's 0.022, its mean contact residual drifting to -0.05):
+# - gamma 1: the env's shaping (path progress and lateral error, potential-based) telescopes to
+#   the episode's end state only when undiscounted; discounted, it pays for progress early and
+#   biases the residual away from the final error it is there to cut;
+# - 16 envs x 128 steps, a rollout of 2,048 pushes (about 30 episodes), minibatches of 512:
+#   an episode's return is mostly the world's draw, so fewer, larger updates;
+# - train with --residual-contact 0.02 --residual-stroke 0.1 (ppo_residual.yml's runs: 0.05 and
+#   0.25): a contact 1.4 cm off robust's cost it three times its error, so the bounds are those
+#   of a correction. A decision of the planner costs the same batched or not (its particles'
+#   lookups are one numpy call either way, benchmarks/bench_hybrid.py): the envs are few.
+# Not tuned beyond that.
 SensorlessPush-v0:
   n_timesteps: 1000000
   policy: MlpPolicy
@@ -21,10 +29,10 @@ SensorlessPush-v0:
     max_episode_steps: 100
     final_weight: 30.0
   zero_init_action: true
-  n_steps: 64
-  batch_size: 256
+  n_steps: 128
+  batch_size: 512
   n_epochs: 10
-  gamma: 0.99
+  gamma: 1.0
   gae_lambda: 0.95
   learning_rate: 0.00005
   clip_range: 0.2
