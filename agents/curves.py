@@ -14,8 +14,10 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents.base_planner import BASES
+
 #: the reference rows of evaluations.csv: the paper's planner, or a run's base planner
-REFERENCES = ("analytic", "robust", "robust-nominal")
+REFERENCES = ("analytic", *BASES)
 
 
 def read_curve(run: str | Path) -> dict[str, dict[str, np.ndarray]]:
