@@ -125,32 +125,35 @@ def _search(folder: str) -> Callable[[Path, Path], None]:
 
 
 def _curves(folder: str, seeds: int) -> Callable[[Path, Path], None]:
-    def draw(root: Path, out: Path) -> None:
-        from agents.curves import plot_curves
-
-        plot_curves([root / folder / f"seed{s}" for s in range(seeds)], out)
-
-    return draw
+    """The curves of ``folder``'s runs ``seed0`` .. ``seed<seeds - 1>``, labelled by seed."""
+    runs = tuple(f"{folder}/seed{s}" for s in range(seeds))
+    return _runs_curves(runs, labels=False)
 
 
 def _seed_runs(folder: str, pattern: str) -> tuple[str, ...]:
     """The ``seed<S>/`` runs of ``folder``'s subfolders matching ``pattern`` in this repository,
     by subfolder and seed (a run's seeds join the figure as their logs are committed)."""
+    from experiments.compare import seed_folders
+
     base = Path(__file__).resolve().parents[2]
     found = [
-        p.relative_to(base)
-        for p in (base / folder).glob(f"{pattern}/seed*")
-        if p.name[4:].isdigit() and (p / "evaluations.csv").is_file()
+        run.relative_to(base)
+        for group in sorted((base / folder).glob(pattern))
+        for _, run in seed_folders(group)
+        if (run / "evaluations.csv").is_file()
     ]
-    return tuple(str(p) for p in sorted(found, key=lambda p: (p.parent.name, int(p.name[4:]))))
+    return tuple(str(p) for p in found)
 
 
-def _runs_curves(runs: tuple[str, ...]) -> Callable[[Path, Path], None]:
+def _runs_curves(runs: tuple[str, ...], labels: bool = True) -> Callable[[Path, Path], None]:
+    """The curves of ``runs`` in one figure, each labelled ``group/seed<S>`` (``labels``) or as
+    :func:`agents.curves.plot_curves` labels runs of one group."""
+
     def draw(root: Path, out: Path) -> None:
         from agents.curves import plot_curves
 
-        labels = [f"{Path(r).parent.name}/{Path(r).name}" for r in runs]
-        plot_curves([root / r for r in runs], out, labels=labels)
+        names = [f"{Path(r).parent.name}/{Path(r).name}" for r in runs] if labels else None
+        plot_curves([root / r for r in runs], out, labels=names)
 
     return draw
 

@@ -1,0 +1,2 @@
+final_error_m: 0.022447549579130602
+timesteps: 0
