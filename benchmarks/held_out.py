@@ -14,11 +14,10 @@ provenance (commit the code first: a record from a dirty tree says so).
 from __future__ import annotations
 
 import argparse
-import json
-import shlex
-import sys
 from collections.abc import Sequence
 from pathlib import Path
+
+from record import write_record
 
 from calibrate.ship import HELD_OUT_SHAPES, held_out_doc
 
@@ -33,14 +32,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             cells = "  ".join(f"{k} {v:.4g}" for k, v in row.items() if k != "model")
             print(f"{shape:9s} {row['model']:28s} {cells}")
     if args.out is not None:
-        from experiments.provenance import provenance, stamp
-
-        given = sys.argv[1:] if argv is None else argv
-        doc = {"command": shlex.join(["python", "benchmarks/held_out.py", *given]), **doc}
-        doc = stamp(doc, provenance(Path(__file__).resolve().parents[1]))
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(json.dumps(doc, indent=1) + "\n")
-        print(f"wrote {args.out}")
+        write_record(doc, args.out, "held_out.py", argv)
     return 0
 
 

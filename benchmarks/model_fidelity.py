@@ -19,14 +19,12 @@ code first: a record from a dirty tree says so).
 from __future__ import annotations
 
 import argparse
-import json
-import shlex
-import sys
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from record import write_record
 
 from calibrate.world_models import model_error_std, one_push_errors
 from push_env.tasks import Task
@@ -89,14 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     print(f"noise std refit on seed {NOISE_SEED} [m, m, rad]: {doc['noise_refit']['std']}")
     if args.out is not None:
-        from experiments.provenance import provenance, stamp
-
-        given = sys.argv[1:] if argv is None else argv
-        doc = {"command": shlex.join(["python", "benchmarks/model_fidelity.py", *given]), **doc}
-        doc = stamp(doc, provenance(Path(__file__).resolve().parents[1]))
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(json.dumps(doc, indent=1) + "\n")
-        print(f"wrote {args.out}")
+        write_record(doc, args.out, "model_fidelity.py", argv)
     return 0
 
 
